@@ -1,0 +1,56 @@
+/// \file
+/// The backend interface: something that advances an ensemble by whole revolutions.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/ensemble.hpp"
+
+namespace rotorsweep {
+
+/// What one advance() call does.
+struct advance_request {
+  int first_rev = 0;   // global index of the first revolution advanced by this call
+  int revs = 1;        // revolutions to advance
+  int transient = 0;   // sections are recorded for global revolutions >= transient
+};
+
+/// How to build a backend.
+struct backend_options {
+  std::string name = "auto";  // auto | scalar | simd | cuda
+  int threads = 0;            // 0 = all hardware threads
+  std::string simd_arch;      // empty = best the CPU supports
+};
+
+/// Advances ensembles. Lanes are independent: results never depend on the thread count or
+/// on which other lanes share the call.
+class backend {
+ public:
+  virtual ~backend() = default;
+  /// "scalar", "simd", "cuda".
+  virtual std::string name() const = 0;
+  /// Instruction set or device in use ("none" for the scalar reference).
+  virtual std::string instruction_set() const = 0;
+  virtual int threads() const = 0;
+  /// Advances every lane by req.revs revolutions, recording sections and observers.
+  virtual void advance(ensemble<double>& e, const trig_table<double>& t,
+                       const advance_request& req) = 0;
+  virtual void advance(ensemble<float>& e, const trig_table<float>& t,
+                       const advance_request& req) = 0;
+};
+
+/// Builds the backend named in opts; input_error for an unknown or unavailable one.
+std::unique_ptr<backend> make_backend(const backend_options& opts);
+
+/// Names of the backends compiled in and usable on this machine, best first.
+std::vector<std::string> available_backends();
+
+/// The scalar double/float reference backend.
+std::unique_ptr<backend> make_scalar_backend(int threads);
+
+/// Hardware threads to use for a request of `threads` (0 = all).
+int resolve_threads(int threads);
+
+}  // namespace rotorsweep

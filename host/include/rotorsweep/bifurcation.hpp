@@ -1,0 +1,85 @@
+/// \file
+/// One-parameter sweeps: independent or continuation, multi-start, transient and recorded
+/// Poincare sections (DESIGN 2 "Sweeps").
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/params.hpp"
+#include "rotorsweep/sweep.hpp"
+
+namespace rotorsweep {
+
+enum class precision { float64, float32 };
+std::string to_string(precision p);
+precision parse_precision(std::string_view text);
+
+/// Fixed-step RK4 settings.
+struct integrator_settings {
+  int steps_per_rev = 4096;  // N: RK4 steps per revolution, h = 2 pi / N in phase
+  int transient = 100;       // revolutions integrated before recording
+  int sections = 100;        // recorded Poincare sections (phase 2 pi)
+};
+
+/// Initial states: start 0 is `initial`; starts 1..K-1 are drawn uniformly from
+/// initial +/- box, reproducibly from `seed` (the same draw for any thread count or backend).
+struct start_settings {
+  std::array<double, 4> initial{0, 0, 0, 0};  // x, y, vx, vy [m, m, m/s, m/s]
+  int starts = 1;
+  std::optional<std::array<double, 4>> box;   // half widths; default delta, delta, delta w_n x2
+  std::uint64_t seed = 1;
+};
+
+struct bifurcation_spec {
+  param_set params;
+  axis_spec axis;
+  integrator_settings integ;
+  start_settings start;
+  bool continuation = false;  // the final state of sample i seeds sample i + 1
+  precision prec = precision::float64;
+};
+
+/// Everything a sweep produced, in double whatever the precision (float values are exact).
+struct bifurcation_result {
+  std::vector<double> axis_values;           // [count]
+  std::vector<model_params> samples;         // [count], resolved
+  std::int64_t count = 0;
+  int starts = 1;
+  int sections = 0;
+  std::vector<double> sections_data;         // [count][starts][sections][4]
+  std::vector<double> initial_states;        // [count][starts][4]
+  std::vector<double> max_force;             // [count][starts], N
+  std::vector<double> amplitude;             // [count][starts], max sqrt(x^2 + y^2), m
+  std::vector<double> contact_fraction;      // [count][starts]
+  std::vector<std::uint8_t> flag;            // [count][starts], 1 = non-finite or runaway
+  double wall_seconds = 0;
+  double lane_steps = 0;
+};
+
+/// Progress: lane-steps done and total.
+using progress_fn = std::function<void(double done, double total)>;
+
+/// Checks the whole spec (every sample's parameters, integrator settings, memory) and throws
+/// input_error on the first problem. run_bifurcation calls it first.
+void check_spec(const bifurcation_spec& spec);
+
+/// Total lane-steps the spec will integrate.
+double planned_lane_steps(const bifurcation_spec& spec);
+
+/// The start states of a sweep: [count][starts][4] (continuation: only sample 0's are used).
+std::vector<double> start_states(const bifurcation_spec& spec,
+                                 const std::vector<model_params>& samples);
+
+bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be,
+                                   const progress_fn& progress = {});
+
+/// Bytes of memory available to this process (physical, from the OS).
+double available_memory_bytes();
+
+}  // namespace rotorsweep

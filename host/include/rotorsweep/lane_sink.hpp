@@ -1,0 +1,53 @@
+/// \file
+/// Shared by the CPU backends: what happens at a Poincare section for a range of lanes, and
+/// splitting lanes over threads. Not a public header for users.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <thread>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+
+namespace rotorsweep::detail {
+
+/// Records section `g - transient` of lane i when g is a recorded revolution.
+template <class T>
+inline void record_section(ensemble<T>& e, std::size_t i, int g, const advance_request& req,
+                           T x, T y, T vx, T vy, T contact, int steps_per_rev, bool ok) {
+  if (!ok) e.flag[i] = 1;
+  if (g < req.transient) return;
+  const int k = g - req.transient;
+  if (k < e.sections) {
+    T* out = e.section_data.data() + (i * static_cast<std::size_t>(e.sections) + k) * 4;
+    out[0] = x;
+    out[1] = y;
+    out[2] = vx;
+    out[3] = vy;
+  }
+  e.contact_steps[i] += static_cast<double>(contact);
+  e.observed_steps[i] += steps_per_rev;
+}
+
+/// Runs body(begin, end) over [0, n) cut into `threads` contiguous ranges whose bounds are
+/// multiples of `grain`.
+template <class F>
+inline void parallel_ranges(std::size_t n, std::size_t grain, int threads, F&& body) {
+  const std::size_t groups = (n + grain - 1) / grain;
+  const std::size_t t = std::max<std::size_t>(1, std::min<std::size_t>(threads, groups));
+  if (t == 1) {
+    body(std::size_t(0), n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(t);
+  for (std::size_t w = 0; w < t; ++w) {
+    const std::size_t b = std::min(n, groups * w / t * grain);
+    const std::size_t en = std::min(n, groups * (w + 1) / t * grain);
+    pool.emplace_back([&body, b, en] { body(b, en); });
+  }
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace rotorsweep::detail

@@ -1,0 +1,40 @@
+/// \file
+/// meta.json: every base parameter, the grid, integrator settings, backend and timing.
+#pragma once
+
+#include <string>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+
+namespace rotorsweep {
+
+/// The version string of this build.
+std::string version();
+
+/// Extra facts the CLI knows and the driver does not.
+struct run_context {
+  std::string command;      // "bifurcation"
+  std::string command_line; // as typed
+  std::string preset;
+  std::string plot;
+  double convergence_max_diff = -1;  // scaled state, < 0 = not checked
+};
+
+/// meta.json text for a finished sweep.
+std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcation_result& r,
+                                  const backend& be, const run_context& ctx);
+
+}  // namespace rotorsweep
+
+namespace rotorsweep {
+
+enum class plot_coord;
+
+/// Writes poincare.npy, axis.npy, starts.npy, the observables, bifurcation.png and (last)
+/// meta.json into dir, each atomically.
+void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec,
+                               const bifurcation_result& r, const backend& be,
+                               const run_context& ctx, plot_coord coord);
+
+}  // namespace rotorsweep

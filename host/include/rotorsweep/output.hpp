@@ -1,0 +1,53 @@
+/// \file
+/// Writers: atomic files, NPY (version 1.0, little-endian, C order) and a folder check.
+/// Writers know nothing of backends.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace rotorsweep {
+
+/// A file written aside (`NAME.part`) and renamed into place by commit(); destroyed
+/// uncommitted, it removes the partial file. A killed run never leaves a file that looks
+/// complete.
+class atomic_file {
+ public:
+  explicit atomic_file(std::filesystem::path target);
+  ~atomic_file();
+  atomic_file(const atomic_file&) = delete;
+  atomic_file& operator=(const atomic_file&) = delete;
+  std::ofstream& stream() { return out_; }
+  /// Flushes, syncs and renames; throws std::runtime_error on an I/O failure.
+  void commit();
+
+ private:
+  std::filesystem::path target_, temp_;
+  std::ofstream out_;
+  bool done_ = false;
+};
+
+/// Writes bytes to `path` atomically.
+void write_file_atomic(const std::filesystem::path& path, const std::string& bytes);
+
+/// NPY element types written by rotorsweep.
+enum class npy_dtype { f8, f4, u1, i4 };
+
+/// The NPY 1.0 header (magic, version, length, dict padded to 64 bytes) for a C-order array.
+std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape);
+
+/// Writes doubles as float64 (f8) or float32 (f4), atomically.
+void write_npy(const std::filesystem::path& path, std::span<const double> data,
+               const std::vector<std::int64_t>& shape, npy_dtype dtype = npy_dtype::f8);
+/// Writes bytes as uint8, atomically.
+void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
+               const std::vector<std::int64_t>& shape);
+
+/// Creates `dir` if needed and proves it writable; input_error otherwise.
+void ensure_writable_dir(const std::filesystem::path& dir);
+
+}  // namespace rotorsweep

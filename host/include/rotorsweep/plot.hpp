@@ -1,0 +1,26 @@
+/// \file
+/// Images of sweep results: density-rendered bifurcation diagrams.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/image.hpp"
+
+namespace rotorsweep {
+
+/// Which section coordinate goes up the bifurcation diagram.
+enum class plot_coord { x, y, vx, vy, r };
+plot_coord parse_plot_coord(std::string_view text);
+std::string to_string(plot_coord c);
+
+/// Swept value across, the chosen coordinate of every recorded section up, each pixel shaded
+/// by how many points fall in it (log scale), with a frame, ticks and a legend strip.
+rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis_name,
+                            plot_coord coord, const std::string& title);
+
+/// "Nice" tick values covering [lo, hi] (about `target` of them).
+std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+
+}  // namespace rotorsweep

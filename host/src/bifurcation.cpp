@@ -1,0 +1,220 @@
+#include "rotorsweep/bifurcation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "rotorsweep/error.hpp"
+
+namespace rotorsweep {
+
+std::string to_string(precision p) { return p == precision::float64 ? "double" : "float"; }
+
+precision parse_precision(std::string_view t) {
+  if (t == "double" || t == "float64") return precision::float64;
+  if (t == "float" || t == "float32") return precision::float32;
+  throw input_error("unknown precision '" + std::string(t) + "' (known: double, float)");
+}
+
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit)
+    if (key == "MemAvailable:") return kb * 1024.0;
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 1e18;
+}
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// Uniform in [0, 1), a pure function of (seed, sample, start, component).
+double draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int comp) {
+  std::uint64_t h = splitmix64(seed);
+  h = splitmix64(h ^ sample);
+  h = splitmix64(h ^ start);
+  h = splitmix64(h ^ static_cast<std::uint64_t>(comp));
+  return static_cast<double>(h >> 11) * 0x1.0p-53;
+}
+
+std::array<double, 4> default_box(const model_params& p) {
+  const double d = p.R - p.L;
+  return {d, d, d * p.omega_n(), d * p.omega_n()};
+}
+
+std::size_t lanes_of(const bifurcation_spec& s) {
+  return s.continuation ? static_cast<std::size_t>(s.start.starts)
+                        : static_cast<std::size_t>(s.axis.count) * s.start.starts;
+}
+
+template <class T>
+void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
+              double& done, double total, const progress_fn& progress) {
+  const double lane_rev = double(e.lanes) * in.steps_per_rev;
+  const int chunk = static_cast<int>(std::clamp(std::floor(2e8 / (double(e.padded) * in.steps_per_rev)),
+                                                1.0, 1e6));
+  auto run = [&](int from, int to) {
+    for (int r = from; r < to;) {
+      const int n = std::min(chunk, to - r);
+      be.advance(e, table, advance_request{r, n, in.transient});
+      r += n;
+      done += lane_rev * n;
+      if (progress) progress(done, total);
+    }
+  };
+  run(0, in.transient);
+  e.reset_observers();
+  run(in.transient, in.transient + in.sections);
+}
+
+template <class T>
+void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, bifurcation_result& r) {
+  const int S = e.sections;
+  const T* src = e.section_data.data() + lane * S * 4;
+  std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
+  const bool bad = e.flag[lane] != 0;
+  const double nan = std::nan("");
+  r.flag[out] = e.flag[lane];
+  r.max_force[out] = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
+  r.amplitude[out] = bad ? nan : std::sqrt(double(e.max_r2[lane]));
+  r.contact_fraction[out] =
+      bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
+}
+
+template <class T>
+void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& progress,
+               bifurcation_result& r) {
+  const int K = spec.start.starts;
+  const auto count = static_cast<std::size_t>(spec.axis.count);
+  const auto& in = spec.integ;
+  const auto table = trig_table<T>::make(in.steps_per_rev, r.samples[0].blades);
+  const double total = planned_lane_steps(spec);
+  double done = 0;
+
+  ensemble<T> e;
+  e.blades = r.samples[0].blades;
+  e.law = r.samples[0].contact;
+  e.resize(lanes_of(spec), in.sections, in.steps_per_rev);
+  auto start_of = [&](std::size_t sample, int k) {
+    const double* s = r.initial_states.data() + (sample * K + k) * 4;
+    return std::array<double, 4>{s[0], s[1], s[2], s[3]};
+  };
+
+  if (!spec.continuation) {
+    for (std::size_t i = 0; i < count; ++i)
+      for (int k = 0; k < K; ++k) {
+        e.set_params(i * K + k, r.samples[i]);
+        e.set_state(i * K + k, start_of(i, k));
+      }
+    e.fill_padding();
+    run_pass(e, table, be, in, done, total, progress);
+    for (std::size_t l = 0; l < e.lanes; ++l) gather(e, l, l, r);
+    return;
+  }
+  // Continuation: one chain per start; a chain that ran away restarts from its start state.
+  for (std::size_t i = 0; i < count; ++i) {
+    for (int k = 0; k < K; ++k) {
+      e.set_params(k, r.samples[i]);
+      if (i == 0 || e.flag[k]) e.set_state(k, start_of(0, k));
+      e.flag[k] = 0;
+    }
+    e.fill_padding();
+    run_pass(e, table, be, in, done, total, progress);
+    for (int k = 0; k < K; ++k) {
+      gather(e, k, i * K + k, r);
+      // Later samples of the chain start where this one ended (also in initial_states).
+      if (i + 1 < count) {
+        double* next = r.initial_states.data() + ((i + 1) * K + k) * 4;
+        const auto s = e.state(k);
+        std::copy(s.begin(), s.end(), next);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double planned_lane_steps(const bifurcation_spec& s) {
+  return double(s.axis.count) * s.start.starts * s.integ.steps_per_rev *
+         (double(s.integ.transient) + s.integ.sections);
+}
+
+void check_spec(const bifurcation_spec& spec) {
+  const auto& in = spec.integ;
+  if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
+    throw input_error("--steps-per-rev must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
+  if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
+  if (in.sections < 1) throw input_error("--sections must be >= 1, got " + std::to_string(in.sections));
+  if (double(in.transient) + in.sections > 2e9) throw input_error("--transient + --sections is too large");
+  if (spec.start.starts < 1) throw input_error("--starts must be >= 1, got " + std::to_string(spec.start.starts));
+  if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
+  for (double v : spec.start.initial)
+    if (!std::isfinite(v)) throw input_error("--initial must be four finite numbers");
+  if (spec.start.box)
+    for (double v : *spec.start.box)
+      if (!std::isfinite(v) || v < 0) throw input_error("--start-box must be four finite numbers >= 0");
+  // Memory: outputs in double plus the ensemble (state, coefficients, observers, sections).
+  const double lanes_out = double(spec.axis.count) * spec.start.starts;
+  const double elem = spec.prec == precision::float64 ? 8.0 : 4.0;
+  const double bytes = lanes_out * (in.sections * 4 * 8.0 + 4 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
+                       double(lanes_of(spec)) * (elem * (6 + kernels::coeff_count + 4.0 * in.sections) + 40);
+  const double avail = available_memory_bytes();
+  if (bytes > 0.8 * avail)
+    throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +
+                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
+                      " GiB available: use fewer samples, starts or sections");
+  sample_params(spec.params, spec.axis);  // every sample valid
+}
+
+std::vector<double> start_states(const bifurcation_spec& spec, const std::vector<model_params>& samples) {
+  const int K = spec.start.starts;
+  const auto count = static_cast<std::size_t>(spec.axis.count);
+  const auto box = spec.start.box.value_or(default_box(samples[0]));
+  std::vector<double> out(count * K * 4);
+  for (std::size_t i = 0; i < count; ++i)
+    for (int k = 0; k < K; ++k)
+      for (int c = 0; c < 4; ++c) {
+        const double u = k == 0 ? 0.5 : draw(spec.start.seed, spec.continuation ? 0 : i, k, c);
+        out[(i * K + k) * 4 + c] = spec.start.initial[c] + box[c] * (2.0 * u - 1.0);
+      }
+  return out;
+}
+
+bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, const progress_fn& progress) {
+  check_spec(spec);
+  bifurcation_result r;
+  r.samples = sample_params(spec.params, spec.axis);
+  r.axis_values = spec.axis.values();
+  r.count = spec.axis.count;
+  r.starts = spec.start.starts;
+  r.sections = spec.integ.sections;
+  const std::size_t out = static_cast<std::size_t>(r.count) * r.starts;
+  r.sections_data.assign(out * r.sections * 4, 0.0);
+  r.initial_states = start_states(spec, r.samples);
+  r.max_force.assign(out, 0.0);
+  r.amplitude.assign(out, 0.0);
+  r.contact_fraction.assign(out, 0.0);
+  r.flag.assign(out, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (spec.prec == precision::float64)
+    run_typed<double>(spec, be, progress, r);
+  else
+    run_typed<float>(spec, be, progress, r);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.lane_steps = planned_lane_steps(spec);
+  return r;
+}
+
+}  // namespace rotorsweep

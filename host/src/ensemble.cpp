@@ -1,0 +1,89 @@
+#include "rotorsweep/ensemble.hpp"
+
+#include <cmath>
+
+#include "rotorsweep/kernels/trig.hpp"
+
+namespace rotorsweep {
+
+template <class T>
+void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_revolution) {
+  steps_per_rev = steps_per_revolution;
+  lanes = n;
+  padded = (n + lane_padding - 1) / lane_padding * lane_padding;
+  sections = sections_per_lane;
+  for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2}) v->assign(padded, T(0));
+  for (auto& c : coeffs) c.assign(padded, T(0));
+  force_scale.assign(padded, 1.0);
+  contact_steps.assign(padded, 0.0);
+  observed_steps.assign(padded, 0.0);
+  flag.assign(padded, 0);
+  section_data.assign(padded * static_cast<std::size_t>(sections) * 4, T(0));
+}
+
+template <class T>
+void ensemble<T>::set_params(std::size_t i, const kernels::model_params& p) {
+  const auto q = kernels::make_coeffs(p, steps_per_rev);
+  int f = 0;
+#define ROTORSWEEP_STORE_FIELD(name) coeffs[f++][i] = static_cast<T>(q.name);
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_STORE_FIELD)
+#undef ROTORSWEEP_STORE_FIELD
+  force_scale[i] = kernels::force_scale(p, steps_per_rev);
+}
+
+template <class T>
+void ensemble<T>::set_state(std::size_t i, const std::array<double, 4>& s) {
+  x[i] = static_cast<T>(s[0]);
+  y[i] = static_cast<T>(s[1]);
+  vx[i] = static_cast<T>(s[2]);
+  vy[i] = static_cast<T>(s[3]);
+}
+
+template <class T>
+std::array<double, 4> ensemble<T>::state(std::size_t i) const {
+  return {double(x[i]), double(y[i]), double(vx[i]), double(vy[i])};
+}
+
+template <class T>
+void ensemble<T>::reset_observers() {
+  std::fill(max_force_h.begin(), max_force_h.end(), T(0));
+  std::fill(max_r2.begin(), max_r2.end(), T(0));
+  std::fill(contact_steps.begin(), contact_steps.end(), 0.0);
+  std::fill(observed_steps.begin(), observed_steps.end(), 0.0);
+}
+
+template <class T>
+void ensemble<T>::fill_padding() {
+  for (std::size_t i = lanes; i < padded; ++i) {
+    for (auto& c : coeffs) c[i] = c[0];
+    force_scale[i] = force_scale[0];
+    x[i] = x[0];
+    y[i] = y[0];
+    vx[i] = vx[0];
+    vy[i] = vy[0];
+  }
+}
+
+template <class T>
+trig_table<T> trig_table<T>::make(int steps_per_rev, int blades) {
+  trig_table t;
+  t.steps_per_rev = steps_per_rev;
+  t.blades = blades;
+  t.data.resize(static_cast<std::size_t>(2 * steps_per_rev + 1) * blades * kernels::trig_per_blade);
+  long double e[3];
+  for (std::int64_t k = 0; k <= 2 * static_cast<std::int64_t>(steps_per_rev); ++k)
+    for (int j = 0; j < blades; ++j) {
+      kernels::blade_trig_entry(k, steps_per_rev, j, blades, e);
+      const auto o = static_cast<std::size_t>(kernels::trig_offset(k, blades)) +
+                     static_cast<std::size_t>(j * kernels::trig_per_blade);
+      for (int c = 0; c < 3; ++c) t.data[o + c] = static_cast<T>(e[c]);
+    }
+  return t;
+}
+
+template struct ensemble<double>;
+template struct ensemble<float>;
+template struct trig_table<double>;
+template struct trig_table<float>;
+
+}  // namespace rotorsweep

@@ -1,0 +1,125 @@
+#include "rotorsweep/output.hpp"
+
+#include <cstring>
+#include <fcntl.h>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+
+#include "rotorsweep/error.hpp"
+
+namespace rotorsweep {
+
+atomic_file::atomic_file(std::filesystem::path target)
+    : target_(std::move(target)), temp_(target_.string() + ".part") {
+  out_.open(temp_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw std::runtime_error("cannot write " + temp_.string() + ": " + std::strerror(errno));
+}
+
+atomic_file::~atomic_file() {
+  if (!done_) {
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+  }
+}
+
+void atomic_file::commit() {
+  out_.flush();
+  if (!out_) throw std::runtime_error("write failed: " + temp_.string());
+  out_.close();
+  // fsync so that a rename never exposes a file whose bytes are not on disk yet.
+  const int fd = ::open(temp_.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  std::filesystem::rename(temp_, target_);
+  done_ = true;
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& bytes) {
+  atomic_file f(path);
+  f.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  f.commit();
+}
+
+std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape) {
+  const char* descr = dtype == npy_dtype::f8 ? "<f8" : dtype == npy_dtype::f4 ? "<f4"
+                      : dtype == npy_dtype::u1 ? "|u1" : "<i4";
+  std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (";
+  for (std::size_t i = 0; i < shape.size(); ++i) {
+    dict += std::to_string(shape[i]);
+    if (shape.size() == 1 || i + 1 < shape.size()) dict += ",";
+    if (i + 1 < shape.size()) dict += " ";
+  }
+  dict += "), }";
+  const std::size_t prefix = 10;  // magic (6) + version (2) + header length (2)
+  std::size_t total = prefix + dict.size() + 1;
+  const std::size_t pad = (64 - total % 64) % 64;
+  dict.append(pad, ' ');
+  dict += '\n';
+  const auto len = static_cast<std::uint16_t>(dict.size());
+  std::string h = "\x93NUMPY";
+  h += '\x01';
+  h += '\x00';
+  h += static_cast<char>(len & 0xff);
+  h += static_cast<char>(len >> 8);
+  return h + dict;
+}
+
+namespace {
+std::int64_t elements(const std::vector<std::int64_t>& shape) {
+  std::int64_t n = 1;
+  for (auto s : shape) n *= s;
+  return n;
+}
+}  // namespace
+
+void write_npy(const std::filesystem::path& path, std::span<const double> data,
+               const std::vector<std::int64_t>& shape, npy_dtype dtype) {
+  if (elements(shape) != static_cast<std::int64_t>(data.size()))
+    throw std::logic_error("write_npy: shape does not match data for " + path.string());
+  atomic_file f(path);
+  const std::string h = npy_header(dtype, shape);
+  f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
+  // x86-64 and aarch64 Linux are little-endian, as NPY '<' requires.
+  if (dtype == npy_dtype::f8) {
+    f.stream().write(reinterpret_cast<const char*>(data.data()),
+                     static_cast<std::streamsize>(data.size() * sizeof(double)));
+  } else if (dtype == npy_dtype::f4) {
+    std::vector<float> tmp(data.begin(), data.end());
+    f.stream().write(reinterpret_cast<const char*>(tmp.data()),
+                     static_cast<std::streamsize>(tmp.size() * sizeof(float)));
+  } else {
+    throw std::logic_error("write_npy: doubles go out as f8 or f4");
+  }
+  f.commit();
+}
+
+void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
+               const std::vector<std::int64_t>& shape) {
+  if (elements(shape) != static_cast<std::int64_t>(data.size()))
+    throw std::logic_error("write_npy: shape does not match data for " + path.string());
+  atomic_file f(path);
+  const std::string h = npy_header(npy_dtype::u1, shape);
+  f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
+  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+  f.commit();
+}
+
+void ensure_writable_dir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
+    throw input_error("--out " + dir.string() + " exists and is not a directory");
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw input_error("cannot create output directory " + dir.string() + ": " + ec.message());
+  const auto probe = dir / (".rotorsweep-write-test." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0)
+    throw input_error("output directory " + dir.string() + " is not writable: " + std::strerror(errno));
+  ::close(fd);
+  std::filesystem::remove(probe, ec);
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,72 @@
+// The scalar reference backend: one lane at a time, T = double or float, threads over lanes.
+#include <memory>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/lane_sink.hpp"
+
+namespace rotorsweep {
+
+namespace {
+
+template <kernels::contact_law Law, int Blades, class T>
+void advance_lanes(ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
+                   std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    kernels::lane_coeffs<T> p;
+    int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = e.coeffs[f++][i];
+    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+    kernels::state4<T> s{e.x[i], e.y[i], e.vx[i], e.vy[i]};
+    kernels::step_observers<T> ob{e.max_force_h[i], e.max_r2[i], T(0)};
+    kernels::integrate_revolutions<Law, Blades>(
+        s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs,
+        [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
+          detail::record_section(e, i, req.first_rev + r, req, st.x, st.y, st.vx, st.vy,
+                                 o.contact, t.steps_per_rev, ok);
+        });
+    e.x[i] = s.x;
+    e.y[i] = s.y;
+    e.vx[i] = s.vx;
+    e.vy[i] = s.vy;
+    e.max_force_h[i] = ob.max_force_h;
+    e.max_r2[i] = ob.max_r2;
+  }
+}
+
+template <class T>
+void advance_any(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, int threads) {
+  detail::parallel_ranges(e.padded, 1, threads, [&](std::size_t b, std::size_t en) {
+    kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
+      advance_lanes<decltype(law)::value, decltype(blades)::value>(e, t, req, b, en);
+    });
+  });
+}
+
+class scalar_backend final : public backend {
+ public:
+  explicit scalar_backend(int threads) : threads_(resolve_threads(threads)) {}
+  std::string name() const override { return "scalar"; }
+  std::string instruction_set() const override { return "none"; }
+  int threads() const override { return threads_; }
+  void advance(ensemble<double>& e, const trig_table<double>& t,
+               const advance_request& req) override {
+    advance_any(e, t, req, threads_);
+  }
+  void advance(ensemble<float>& e, const trig_table<float>& t,
+               const advance_request& req) override {
+    advance_any(e, t, req, threads_);
+  }
+
+ private:
+  int threads_;
+};
+
+}  // namespace
+
+std::unique_ptr<backend> make_scalar_backend(int threads) {
+  return std::make_unique<scalar_backend>(threads);
+}
+
+}  // namespace rotorsweep

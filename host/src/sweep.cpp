@@ -1,0 +1,65 @@
+#include "rotorsweep/sweep.hpp"
+
+#include <string>
+
+#include "rotorsweep/error.hpp"
+
+namespace rotorsweep {
+
+std::vector<double> axis_spec::values() const {
+  std::vector<double> v(static_cast<std::size_t>(count));
+  if (count == 1) {
+    v[0] = from;
+    return v;
+  }
+  const double span = to - from;
+  for (std::int64_t i = 0; i < count; ++i)
+    v[static_cast<std::size_t>(i)] =
+        i == count - 1 ? to : from + span * static_cast<double>(i) / static_cast<double>(count - 1);
+  return v;
+}
+
+axis_spec parse_axis(std::string_view text) {
+  const std::string t(text);
+  const auto eq = t.find('=');
+  if (eq == std::string::npos)
+    throw input_error("sweep '" + t + "': expected NAME=FROM:TO:COUNT");
+  axis_spec a;
+  a.name = t.substr(0, eq);
+  if (!is_sweepable(a.name)) {
+    std::string known;
+    for (const auto& p : param_table()) known += (known.empty() ? "" : ", ") + p.name;
+    throw input_error("sweep '" + t + "': unknown parameter '" + a.name +
+                      "' (sweepable: " + known + ")");
+  }
+  const std::string rest = t.substr(eq + 1);
+  const auto c1 = rest.find(':');
+  const auto c2 = c1 == std::string::npos ? std::string::npos : rest.find(':', c1 + 1);
+  if (c1 == std::string::npos || c2 == std::string::npos || rest.find(':', c2 + 1) != std::string::npos)
+    throw input_error("sweep '" + t + "': expected NAME=FROM:TO:COUNT");
+  a.from = parse_double(rest.substr(0, c1), "sweep " + a.name + " FROM");
+  a.to = parse_double(rest.substr(c1 + 1, c2 - c1 - 1), "sweep " + a.name + " TO");
+  a.count = parse_int(rest.substr(c2 + 1), "sweep " + a.name + " COUNT", 1, 1LL << 40);
+  return a;
+}
+
+std::vector<model_params> sample_params(const param_set& base, const axis_spec& axis) {
+  std::vector<model_params> out;
+  const auto vals = axis.values();
+  out.reserve(vals.size());
+  for (std::size_t i = 0; i < vals.size(); ++i) {
+    param_set ps = base;
+    set_param(ps, axis.name, vals[i]);
+    model_params p = resolve(ps);
+    try {
+      validate(p);
+    } catch (const input_error& e) {
+      throw input_error(std::string(e.what()) + " at " + axis.name + " = " +
+                        format_number(vals[i]));
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,29 @@
+// One place for the host/device annotation and the scalar stand-ins for the SIMD vocabulary,
+// so the model is written once for double, float, xsimd batches and CUDA threads.
+#pragma once
+
+#include <cmath>
+
+#if defined(__CUDACC__)
+#define ROTORSWEEP_HD __host__ __device__
+#define ROTORSWEEP_INLINE __forceinline__
+#else
+#define ROTORSWEEP_HD
+#define ROTORSWEEP_INLINE inline __attribute__((always_inline))
+#endif
+
+namespace rotorsweep::kernels {
+
+// For T = float/double these are found by ordinary lookup; for xsimd batches the batch
+// overloads are found by argument-dependent lookup. The kernels never include xsimd.
+ROTORSWEEP_HD ROTORSWEEP_INLINE double select(bool m, double a, double b) { return m ? a : b; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE float select(bool m, float a, float b) { return m ? a : b; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(bool m) { return m; }
+
+}  // namespace rotorsweep::kernels
+
+namespace rotorsweep::kernels {
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(int m) { return m != 0; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE double select(int m, double a, double b) { return m ? a : b; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE float select(int m, float a, float b) { return m ? a : b; }
+}  // namespace rotorsweep::kernels

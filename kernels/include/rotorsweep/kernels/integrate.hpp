@@ -1,0 +1,80 @@
+// Whole revolutions of one lane group (a scalar, a SIMD batch or a CUDA thread), with the
+// per-step observers kept in registers and handed to a sink at every Poincare section.
+#pragma once
+
+#include "rotorsweep/kernels/config.hpp"
+#include "rotorsweep/kernels/rk4.hpp"
+
+namespace rotorsweep::kernels {
+
+/// Running per-lane observers over the steps of a revolution.
+template <class T>
+struct step_observers {
+  T max_force_h;  // max over step starts of sum P g / m (see force_scale)
+  T max_r2;       // max of x^2 + y^2 at step starts
+  T contact;      // steps of this revolution that started in contact
+};
+
+/// True where the lane is finite and inside the runaway bounds.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coeffs<T>& p) {
+  const T r2 = s.x * s.x + s.y * s.y;
+  const T v2 = s.vx * s.vx + s.vy * s.vy;
+  // NaN and inf compare false, so they fail here too.
+  return (r2 * p.inv_pos2 + v2 * p.inv_vel2) < T(1);
+}
+
+/// Blades > 0: blade count fixed at compile time; 0: taken from `blades`.
+/// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3].
+/// sink(rev, state, observers, ok) runs at each section (phase 2 pi); the observers' contact
+/// count restarts every revolution. Lanes that fail lane_ok become NaN and stay so.
+template <contact_law Law, int Blades, class T, class S, class Sink>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_observers<T>& ob,
+                                                           const lane_coeffs<T>& p, const S* table,
+                                                           int blades, int N, int revs, Sink&& sink) {
+  const int stride = trig_per_blade * blades;
+  for (int r = 0; r < revs; ++r) {
+    ob.contact = T(0);
+    const S* t = table;
+    for (int n = 0; n < N; ++n, t += 2 * stride) {
+      const T r2 = s.x * s.x + s.y * s.y;
+      T f0;
+      rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
+      ob.max_force_h = select(f0 > ob.max_force_h, f0, ob.max_force_h);
+      ob.max_r2 = select(r2 > ob.max_r2, r2, ob.max_r2);
+      ob.contact += select(f0 > T(0), T(1), T(0));
+    }
+    const auto ok = lane_ok(s, p);
+    const T nan(NAN);
+    s.x = select(ok, s.x, nan);
+    s.y = select(ok, s.y, nan);
+    s.vx = select(ok, s.vx, nan);
+    s.vy = select(ok, s.vy, nan);
+    sink(r, s, ob, ok);
+  }
+}
+
+}  // namespace rotorsweep::kernels
+
+#include <type_traits>
+
+namespace rotorsweep::kernels {
+
+/// Calls f(law_constant, blades_constant) with compile-time constants for the runtime law and
+/// blade count (3 blades unrolled, any other count through the runtime loop).
+template <class F>
+inline void dispatch_model(contact_law law, int blades, F&& f) {
+  auto with_law = [&](auto lc) {
+    if (blades == 3)
+      f(lc, std::integral_constant<int, 3>{});
+    else
+      f(lc, std::integral_constant<int, 0>{});
+  };
+  switch (law) {
+    case contact_law::linear: with_law(std::integral_constant<contact_law, contact_law::linear>{}); break;
+    case contact_law::exp: with_law(std::integral_constant<contact_law, contact_law::exp>{}); break;
+    case contact_law::exp0: with_law(std::integral_constant<contact_law, contact_law::exp0>{}); break;
+  }
+}
+
+}  // namespace rotorsweep::kernels

@@ -1,0 +1,71 @@
+// Right-hand side ds/dphi of the bladed rotor, written once for every T.
+#pragma once
+
+#include <cmath>
+
+#include "rotorsweep/kernels/config.hpp"
+#include "rotorsweep/kernels/contact.hpp"
+#include "rotorsweep/kernels/model.hpp"
+#include "rotorsweep/kernels/trig.hpp"
+
+namespace rotorsweep::kernels {
+
+/// rho^2 - R^2 of blade j, expanded so that no two nearly equal numbers are subtracted at
+/// grazing. With u = y + y0 - delta:
+///   D = q + 2L (x cos + u sin - delta (1 - sin)),  q = x^2 + u (u + 2 delta),
+/// where q is shared by the blades and 1 - sin comes exact from the table.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_key(const T& q, const T& x, const T& u, const T& c,
+                                                   const T& s, const T& oms, const lane_coeffs<T>& p) {
+  return q + p.two_L * (x * c + u * s - p.delta * oms);
+}
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_shared(const T& x, const T& u, const lane_coeffs<T>& p) {
+  return x * x + u * (u + T(2) * p.delta);
+}
+
+/// Half-step increment (h/2) ds/dphi at state s; trig points at this stage's
+/// [blade][cos, sin, 1 - sin]. force_h receives sum_j P_j g / m over the blades in contact.
+/// Blades > 0 fixes the blade count at compile time (unrolled); 0 takes `blades`.
+template <contact_law Law, int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p,
+                                         const S* trig, int blades, state4<T>& ds, T& force_h) {
+  const int nb = Blades > 0 ? Blades : blades;
+  using std::sqrt;
+  T ax = -(p.c_h * s.vx + p.k_h * s.x);
+  T ay = -(p.c_h * s.vy + p.k_h * s.y);
+  T fsum(0);
+  const T u = s.y + p.e;
+  const T q = penetration_shared(s.x, u, p);
+  for (int j = 0; j < nb; ++j) {
+    const T cj(trig[trig_per_blade * j + 0]);
+    const T sj(trig[trig_per_blade * j + 1]);
+    const T oj(trig[trig_per_blade * j + 2]);
+    const T D = penetration_key(q, s.x, u, cj, sj, oj, p);
+    const auto in = D > T(0);
+    if (any(in)) {
+      const T rx = s.x + p.L * cj;
+      const T ry = u + p.delta + p.L * sj;
+      const T rho = sqrt(p.R2 + D);
+      const T dlt = D / (rho + p.R);
+      const T P = select(in, contact_force_h<Law>(dlt, p), T(0));
+      const T g = select(in, P / rho, T(0));
+      // Sign of the tangential contact velocity (tip velocity, rotated radius).
+      const T tvx = s.vx - p.L_omega * sj;
+      const T tvy = s.vy + p.L_omega * cj;
+      const T cross = rx * tvy - ry * tvx;
+      const T ms = select(cross > T(0), p.mu, select(cross < T(0), -p.mu, T(0)));
+      ax -= g * (rx - ms * ry);
+      ay -= g * (ms * rx + ry);
+      fsum += P;
+    }
+  }
+  ds.x = p.hw * s.vx;
+  ds.y = p.hw * s.vy;
+  ds.vx = ax;
+  ds.vy = ay;
+  force_h = fsum;
+}
+
+}  // namespace rotorsweep::kernels

@@ -1,0 +1,33 @@
+// Lane-independent stage trigonometry. RK4 stages fall on phases k*pi/N (k = 0..2N) for every
+// lane, so one table per run serves every lane, warp and block.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+namespace rotorsweep::kernels {
+
+/// Per blade and stage phase: cos, sin and 1 - sin (formed without cancellation, it feeds
+/// the grazing penetration).
+inline constexpr int trig_per_blade = 3;
+
+/// Entry k (phase k*pi/N) for blade j of B, in long double; k may run from 0 to 2N.
+inline void blade_trig_entry(std::int64_t k, int N, int j, int B, long double out[3]) {
+  // Reduce the angle exactly in rational turns: k/(2N) + j/B = (k*B + j*2N) / (2N*B).
+  const std::int64_t den = 2 * static_cast<std::int64_t>(N) * B;
+  const std::int64_t num = (k * B + static_cast<std::int64_t>(j) * 2 * N) % den;
+  const long double two_pi = 6.283185307179586476925286766559005768L;
+  const long double theta = two_pi * static_cast<long double>(num) / static_cast<long double>(den);
+  out[0] = std::cos(theta);
+  out[1] = std::sin(theta);
+  // 1 - sin(theta) = 2 sin^2(pi/4 - theta/2)
+  const long double h = std::sin(two_pi / 8 - theta / 2);
+  out[2] = 2 * h * h;
+}
+
+/// Offset (in scalars) of stage-phase entry k in a table laid out [k][blade][3].
+inline constexpr std::int64_t trig_offset(std::int64_t k, int blades) {
+  return k * blades * trig_per_blade;
+}
+
+}  // namespace rotorsweep::kernels

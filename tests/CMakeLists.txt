@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(rotorsweep_tests
+  kernels/test_contact.cpp
+  kernels/test_rk4.cpp
+  host/test_params.cpp
+  host/test_output.cpp
+  host/test_backends.cpp)
+target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::host rotorsweep::warnings GTest::gtest GTest::gtest_main)
+gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
+
+# End to end through the CLI binary.
+add_executable(rotorsweep_cli_tests tools/test_cli.cpp)
+target_link_libraries(rotorsweep_cli_tests PRIVATE rotorsweep::warnings GTest::gtest GTest::gtest_main)
+target_compile_definitions(rotorsweep_cli_tests PRIVATE
+  ROTORSWEEP_BIN="$<TARGET_FILE:rotorsweep>"
+  ROTORSWEEP_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/cli_work")
+add_dependencies(rotorsweep_cli_tests rotorsweep)
+gtest_discover_tests(rotorsweep_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The NPY files must load with numpy itself.
+find_package(Python3 COMPONENTS Interpreter)
+add_test(NAME npy_loads_with_numpy
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHON=${Python3_EXECUTABLE}"
+          sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_npy.sh $<TARGET_FILE:rotorsweep> ${CMAKE_CURRENT_BINARY_DIR}/npy_work
+          ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_npy.py)
+set_tests_properties(npy_loads_with_numpy PROPERTIES SKIP_RETURN_CODE 77)

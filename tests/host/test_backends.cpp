@@ -1,0 +1,195 @@
+// Every backend test is written once and runs for each backend present.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/kernels/model.hpp"
+
+namespace rs = rotorsweep;
+
+namespace {
+
+// The paper's equations in physical time, written independently of kernels/: hypot for the
+// tip radius, Heaviside and sgn as printed, sin/cos of w t + 2 pi j / B at every stage.
+struct physical_time_reference {
+  rs::model_params p;
+  void deriv(double t, const double* s, double* ds) const {
+    const double w = p.spin();
+    double fx = 0, fy = 0;
+    for (int j = 0; j < p.blades; ++j) {
+      const double ph = w * t + 2 * M_PI * j / p.blades;
+      const double rx = s[0] + p.L * std::cos(ph), ry = s[1] + p.y0 + p.L * std::sin(ph);
+      const double rho = std::hypot(rx, ry);
+      if (rho <= p.R) continue;
+      const double P = p.k1 * (rho - p.R);
+      const double vx = s[2] - p.L * w * std::sin(ph), vy = s[3] + p.L * w * std::cos(ph);
+      const double vt = (-ry * vx + rx * vy) / rho;
+      const double sg = (vt > 0) - (vt < 0);
+      fx += -P / rho * (rx - p.mu * sg * ry);
+      fy += -P / rho * (p.mu * sg * rx + ry);
+    }
+    ds[0] = s[2];
+    ds[1] = s[3];
+    ds[2] = (fx - p.c * s[2] - p.k * s[0]) / p.m;
+    ds[3] = (fy - p.c * s[3] - p.k * s[1]) / p.m;
+  }
+  // Sections after each revolution (N steps of h = 2 pi / (N w)).
+  std::vector<double> sections(int N, int revs) const {
+    const double h = 2 * M_PI / (N * p.spin());
+    double s[4] = {0, 0, 0, 0}, k1[4], k2[4], k3[4], k4[4], tmp[4];
+    std::vector<double> out;
+    for (long n = 0; n < long(N) * revs; ++n) {
+      const double t = n * h;
+      deriv(t, s, k1);
+      for (int i = 0; i < 4; ++i) tmp[i] = s[i] + 0.5 * h * k1[i];
+      deriv(t + 0.5 * h, tmp, k2);
+      for (int i = 0; i < 4; ++i) tmp[i] = s[i] + 0.5 * h * k2[i];
+      deriv(t + 0.5 * h, tmp, k3);
+      for (int i = 0; i < 4; ++i) tmp[i] = s[i] + h * k3[i];
+      deriv(t + h, tmp, k4);
+      for (int i = 0; i < 4; ++i) s[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+      if ((n + 1) % N == 0) out.insert(out.end(), s, s + 4);
+    }
+    return out;
+  }
+};
+
+rs::bifurcation_spec small_spec(const std::string& axis, int N, int transient, int sections) {
+  rs::bifurcation_spec s;
+  s.params = rs::preset("paper");
+  s.axis = rs::parse_axis(axis);
+  s.integ.steps_per_rev = N;
+  s.integ.transient = transient;
+  s.integ.sections = sections;
+  return s;
+}
+
+// Largest difference of two section arrays in the scaled state (x/delta, v/(delta w_n)),
+// relative to the largest scaled magnitude.
+double scaled_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  const double d = 0.01, v = 0.1;
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double sc = (i % 4) < 2 ? d : v;
+    num = std::max(num, std::fabs(a[i] - b[i]) / sc);
+    den = std::max(den, std::fabs(b[i]) / sc);
+  }
+  return num / den;
+}
+
+class backend_test : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::unique_ptr<rs::backend> make(int threads = 0) { return rs::make_backend({GetParam(), threads, ""}); }
+};
+
+}  // namespace
+
+TEST_P(backend_test, phase_stepping_matches_physical_time_rk4) {
+  auto be = make();
+  // Periodic orbits with contact (at 0.5 the motion is chaotic and roundoff grows).
+  for (double om : {0.25, 0.37, 0.42, 0.6}) {
+    const int N = 1024, revs = 40;
+    auto spec = small_spec("omega=" + std::to_string(om) + ":" + std::to_string(om) + ":1", N, 0, revs);
+    const auto r = rs::run_bifurcation(spec, *be);
+    physical_time_reference ref{r.samples[0]};
+    const auto expect = ref.sections(N, revs);
+    ASSERT_EQ(expect.size(), r.sections_data.size());
+    EXPECT_LT(scaled_relative_difference(r.sections_data, expect), 1e-9) << "omega " << om;
+    EXPECT_GT(r.contact_fraction[0], 0.0) << "the check must exercise contact at omega " << om;
+  }
+}
+
+TEST_P(backend_test, continuation_equals_samples_run_one_after_another) {
+  auto be = make();
+  auto spec = small_spec("omega=0.5:0.7:4", 512, 5, 3);
+  spec.continuation = true;
+  const auto chained = rs::run_bifurcation(spec, *be);
+  std::array<double, 4> state{0, 0, 0, 0};
+  const auto values = spec.axis.values();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    auto one = small_spec("omega=0:0:1", 512, 5, 3);
+    one.axis.from = one.axis.to = values[i];
+    one.start.initial = state;
+    const auto r = rs::run_bifurcation(one, *be);
+    for (int k = 0; k < 3 * 4; ++k) EXPECT_EQ(r.sections_data[k], chained.sections_data[i * 12 + k]) << i;
+    std::copy(r.sections_data.end() - 4, r.sections_data.end(), state.begin());
+  }
+}
+
+TEST_P(backend_test, repeated_runs_and_thread_counts_give_identical_output) {
+  auto spec = small_spec("omega=0.3:0.9:7", 256, 3, 4);
+  spec.start.starts = 2;
+  auto b1 = make(1);
+  auto b2 = make(2);
+  const auto a = rs::run_bifurcation(spec, *b1);
+  const auto b = rs::run_bifurcation(spec, *b1);
+  const auto c = rs::run_bifurcation(spec, *b2);
+  EXPECT_EQ(a.sections_data, b.sections_data);
+  EXPECT_EQ(a.sections_data, c.sections_data);
+  EXPECT_EQ(a.max_force, c.max_force);
+}
+
+TEST_P(backend_test, float_tracks_double_on_a_periodic_orbit) {
+  auto be = make();
+  auto spec = small_spec("omega=0.25:0.25:1", 1024, 50, 20);
+  const auto d = rs::run_bifurcation(spec, *be);
+  spec.prec = rs::precision::float32;
+  const auto f = rs::run_bifurcation(spec, *be);
+  const double rel = scaled_relative_difference(f.sections_data, d.sections_data);
+  RecordProperty("float_vs_double_scaled_relative", std::to_string(rel));
+  EXPECT_LT(rel, 1e-4);
+}
+
+TEST_P(backend_test, a_runaway_lane_is_flagged_and_poisons_no_other) {
+  auto be = make();
+  auto p = rs::resolve(rs::preset("paper"));
+  p.omega = 0.6;
+  auto bad = p;
+  bad.c = -40;  // negative damping: grows without bound
+  const int N = 256;
+  const auto table = rs::trig_table<double>::make(N, 3);
+  auto run = [&](const std::vector<rs::model_params>& ps) {
+    rs::ensemble<double> e;
+    e.resize(ps.size(), 30, N);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      e.set_params(i, ps[i]);
+      e.set_state(i, {0.001, 0, 0, 0});
+    }
+    e.fill_padding();
+    be->advance(e, table, {0, 30, 0});
+    return e;
+  };
+  const auto mixed = run({p, bad, p});
+  const auto clean = run({p, p});
+  EXPECT_EQ(mixed.flag[0], 0);
+  EXPECT_EQ(mixed.flag[1], 1);
+  EXPECT_EQ(mixed.flag[2], 0);
+  EXPECT_TRUE(std::isnan(mixed.section_data[(1 * 30 + 29) * 4]));
+  for (int k = 0; k < 30 * 4; ++k) {
+    EXPECT_EQ(mixed.section_data[k], clean.section_data[k]);
+    EXPECT_EQ(mixed.section_data[2 * 30 * 4 + k], clean.section_data[30 * 4 + k]);
+  }
+}
+
+TEST_P(backend_test, multi_start_keeps_start_zero_and_is_reproducible) {
+  auto be = make();
+  auto spec = small_spec("omega=0.4:0.8:3", 256, 2, 2);
+  const auto single = rs::run_bifurcation(spec, *be);
+  spec.start.starts = 3;
+  const auto multi = rs::run_bifurcation(spec, *be);
+  const auto again = rs::run_bifurcation(spec, *be);
+  EXPECT_EQ(multi.initial_states, again.initial_states);
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 2 * 4; ++k) EXPECT_EQ(single.sections_data[i * 8 + k], multi.sections_data[i * 3 * 8 + k]);
+  spec.start.seed = 2;
+  EXPECT_NE(rs::start_states(spec, multi.samples), multi.initial_states);
+  for (std::size_t i = 0; i < multi.initial_states.size(); ++i) {
+    const double box = (i % 4) < 2 ? 0.01 : 0.1;
+    EXPECT_LE(std::fabs(multi.initial_states[i]), box * (1 + 1e-12));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::available_backends()),
+                         [](const auto& param_info) { return param_info.param; });

@@ -1,0 +1,287 @@
+// The rotorsweep command-line interface (DESIGN 4).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/config_file.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/meta.hpp"
+#include "rotorsweep/output.hpp"
+#include "rotorsweep/plot.hpp"
+
+namespace rs = rotorsweep;
+
+namespace {
+
+constexpr const char* prog = "rotorsweep";
+
+std::string human(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+// Percent, ETA and lane-steps/s on a terminal; nothing (the summary line follows) otherwise.
+class progress_line {
+ public:
+  progress_line() : tty_(::isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()) {}
+  void operator()(double done, double total) {
+    if (!tty_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double el = std::chrono::duration<double>(now - t0_).count();
+    const double rate = el > 0 ? done / el : 0;
+    const double eta = rate > 0 ? (total - done) / rate : NAN;
+    std::fprintf(stderr, "\r%s: %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s   ", prog,
+                 total > 0 ? 100.0 * done / total : 100.0, human(done).c_str(), human(total).c_str(),
+                 human(rate).c_str(), clock_text(eta).c_str());
+    if (done >= total) std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+
+ private:
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+};
+
+struct common_opts {
+  std::string backend = "auto";
+  std::string precision = "double";
+  int threads = 0;
+  std::string preset = "paper";
+  std::vector<std::string> sets;
+  std::string config;
+  std::string out;
+};
+
+void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
+  sc->add_option("--backend", c.backend, "auto | scalar | simd | cuda (auto: the fastest present)")
+      ->capture_default_str();
+  sc->add_option("--precision", c.precision, "double | float")->capture_default_str();
+  sc->add_option("--threads", c.threads, "CPU threads (0 = all cores)")->capture_default_str();
+  sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
+      ->capture_default_str();
+  sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sc->add_option("--config", c.config, "TOML job file; command-line options override it");
+  if (needs_out) sc->add_option("--out", c.out, "output directory (created if needed)")->required();
+}
+
+std::array<double, 4> parse4(const std::string& text, const char* what) {
+  std::array<double, 4> v{};
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    if (n == 4) throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+    v[n++] = rs::parse_double(item, what);
+  }
+  if (n != 4) throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+rs::param_set model_from(const common_opts& c) {
+  rs::param_set ps = rs::preset(c.preset);
+  for (const auto& s : c.sets) rs::apply_assignment(ps, s);
+  return ps;
+}
+
+std::string joined_command_line(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    if (i) s += ' ';
+    s += argv[i];
+  }
+  return s;
+}
+
+double max_scaled_difference(const rs::bifurcation_result& a, const rs::bifurcation_result& b) {
+  double worst = 0;
+  const std::size_t per = std::size_t(a.starts) * a.sections * 4;
+  for (std::int64_t i = 0; i < a.count; ++i) {
+    const auto& p = a.samples[i];
+    const double d = p.R - p.L, v = d * p.omega_n();
+    for (std::size_t k = 0; k < per; ++k) {
+      const double scale = (k % 4) < 2 ? d : v;
+      const double diff = std::fabs(a.sections_data[i * per + k] - b.sections_data[i * per + k]) / scale;
+      if (std::isfinite(diff)) worst = std::max(worst, diff);
+    }
+  }
+  return worst;
+}
+
+int run_info() {
+  std::printf("rotorsweep %s\n", rs::version().c_str());
+  std::printf("model: Jeffcott rotor with rigid blades rubbing an outer ring (Thiery & Aidanpaa 2012)\n");
+  std::string names;
+  for (const auto& n : rs::available_backends()) names += (names.empty() ? "" : ", ") + n;
+  std::printf("backends: %s\n", names.c_str());
+  auto be = rs::make_backend({});
+  std::printf("default backend: %s (instruction set: %s, %d threads)\n", be->name().c_str(),
+              be->instruction_set().c_str(), be->threads());
+  std::printf("precisions: double, float\n");
+  std::printf("GPUs: none (built without CUDA)\n");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "rotorsweep: massive parameter sweeps of a Jeffcott rotor whose rigid blades rub an outer ring\n"
+      "(Thiery & Aidanpaa 2012). Every lane is an independent rotor; RK4 in phase; Poincare sections at 2 pi."};
+  app.name("rotorsweep");
+  app.require_subcommand(1);
+  app.set_version_flag("--version", rs::version());
+  app.footer(
+      "Examples:\n"
+      "  rotorsweep bifurcation --sweep omega=0.1:1.0:1000 --out fig2c\n"
+      "  rotorsweep bifurcation --sweep omega=0.7:0.8:400 --continuation --set y0=0.01000002 --out zoom\n"
+      "  rotorsweep info\n"
+      "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
+
+  common_opts common;
+  rs::bifurcation_spec spec;
+  std::string sweep, initial, box, plot = "y";
+  long long seed = 1;
+  bool check_convergence = false;
+
+  auto* bif = app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
+  bif->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  bif->add_option("--sweep", sweep, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:5000")->required();
+  bif->add_flag("--continuation", spec.continuation,
+                "seed each sample with the final state of the previous one (the paper's method)");
+  bif->add_option("--transient", spec.integ.transient, "revolutions before recording")->capture_default_str();
+  bif->add_option("--sections", spec.integ.sections, "recorded Poincare sections (phase 2 pi)")->capture_default_str();
+  bif->add_option("--steps-per-rev", spec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+  bif->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+  bif->add_option("--starts", spec.start.starts, "initial states per sample: the first is --initial, the rest "
+                                                 "are drawn from --start-box")->capture_default_str();
+  bif->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
+                                      "delta*w_n,delta*w_n)");
+  bif->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
+  bif->add_option("--plot", plot, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
+  bif->add_flag("--check-convergence", check_convergence,
+                "also run at 2N steps per revolution and report the largest section difference");
+  add_common(bif, common, true);
+
+  auto* info = app.add_subcommand("info", "version, backends, instruction set, GPUs");
+  info->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+
+  // The job file's options go first so that the command line overrides them.
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    std::string sub, cfg;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (sub.empty() && !args[i].empty() && args[i][0] != '-') sub = args[i];
+      if (args[i] == "--config" && i + 1 < args.size()) cfg = args[i + 1];
+      if (args[i].rfind("--config=", 0) == 0) cfg = args[i].substr(9);
+    }
+    if (!cfg.empty() && !sub.empty()) {
+      CLI::App* sc = nullptr;
+      try {
+        sc = app.get_subcommand(sub);
+      } catch (const CLI::OptionNotFound&) {
+      }
+      if (sc) {
+        auto tokens = rs::config_tokens(
+            cfg, sub, [&](const std::string& o) { return sc->get_option_no_throw("--" + o) != nullptr; },
+            [&](const std::string& o) {
+              auto* op = sc->get_option_no_throw("--" + o);
+              return op && op->get_type_size() == 0;
+            });
+        auto pos = std::find(args.begin(), args.end(), sub);
+        args.insert(pos + 1, tokens.begin(), tokens.end());
+      }
+    }
+    std::vector<std::string> rev(args.rbegin(), args.rend());
+    app.parse(rev);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << (app.get_subcommands().empty() ? app.help() : app.get_subcommands().front()->help());
+    return 0;
+  } catch (const CLI::CallForAllHelp&) {
+    std::cout << app.help("", CLI::AppFormatMode::All);
+    return 0;
+  } catch (const CLI::CallForVersion&) {
+    std::cout << rs::version() << "\n";
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (auto& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", prog, msg.c_str(), prog);
+    return 2;
+  } catch (const rs::input_error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prog, e.what());
+    return 2;
+  }
+
+  try {
+    if (info->parsed()) return run_info();
+
+    // Everything is checked before any integration starts.
+    spec.params = model_from(common);
+    spec.axis = rs::parse_axis(sweep);
+    spec.prec = rs::parse_precision(common.precision);
+    if (!initial.empty()) spec.start.initial = parse4(initial, "--initial");
+    if (!box.empty()) spec.start.box = parse4(box, "--start-box");
+    if (seed < 0) throw rs::input_error("--seed must be >= 0");
+    spec.start.seed = static_cast<std::uint64_t>(seed);
+    const auto coord = rs::parse_plot_coord(plot);
+    rs::check_spec(spec);
+    auto be = rs::make_backend({common.backend, common.threads, ""});
+    rs::ensure_writable_dir(common.out);
+
+    progress_line progress;
+    auto result = rs::run_bifurcation(spec, *be, std::ref(progress));
+    rs::run_context ctx{"bifurcation", joined_command_line(argc, argv), common.preset, rs::to_string(coord)};
+    if (check_convergence) {
+      auto fine = spec;
+      fine.integ.steps_per_rev *= 2;
+      std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
+      progress_line p2;
+      const auto r2 = rs::run_bifurcation(fine, *be, std::ref(p2));
+      ctx.convergence_max_diff = max_scaled_difference(result, r2);
+      std::fprintf(stderr, "%s: largest section difference N vs 2N: %.3g (scaled state)\n", prog,
+                   ctx.convergence_max_diff);
+    }
+    rs::write_bifurcation_outputs(common.out, spec, result, *be, ctx, coord);
+    std::size_t flagged = 0;
+    for (auto f : result.flag) flagged += f;
+    std::fprintf(stderr,
+                 "%s: bifurcation %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
+                 "%d threads)%s -> %s\n",
+                 prog, spec.axis.name.c_str(), static_cast<long long>(result.count), result.starts,
+                 human(result.lane_steps).c_str(), result.wall_seconds,
+                 human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
+                 rs::to_string(spec.prec).c_str(), be->threads(),
+                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common.out.c_str());
+    return 0;
+  } catch (const rs::input_error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prog, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
+    return 1;
+  }
+}
