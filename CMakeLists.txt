@@ -22,6 +22,12 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(xsimd REQUIRED)
+# Debian's xsimd target names the optional xtl as a link dependency; xsimd is header-only, so
+# take its headers alone.
+get_target_property(ROTORSWEEP_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
+add_library(rotorsweep_xsimd INTERFACE)
+target_include_directories(rotorsweep_xsimd SYSTEM INTERFACE ${ROTORSWEEP_XSIMD_INCLUDE})
 
 add_library(rotorsweep_warnings INTERFACE)
 target_compile_options(rotorsweep_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unknown-pragmas)
@@ -60,8 +66,35 @@ target_link_libraries(rotorsweep_host
   PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 add_library(rotorsweep::host ALIAS rotorsweep_host)
 
+# simd: kernels/ on xsimd batches; one object library per instruction set, each with its own
+# flags, behind a dispatcher compiled for the baseline.
+add_library(rotorsweep_simd STATIC simd/simd_backend.cpp)
+target_include_directories(rotorsweep_simd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/simd/include)
+target_link_libraries(rotorsweep_simd PUBLIC rotorsweep::host PRIVATE rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
+add_library(rotorsweep::simd ALIAS rotorsweep_simd)
+function(rotorsweep_simd_arch arch define)
+  add_library(rotorsweep_simd_${arch} OBJECT simd/simd_${arch}.cpp)
+  target_compile_options(rotorsweep_simd_${arch} PRIVATE ${ARGN})
+  target_link_libraries(rotorsweep_simd_${arch} PRIVATE rotorsweep::host rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
+  target_sources(rotorsweep_simd PRIVATE $<TARGET_OBJECTS:rotorsweep_simd_${arch}>)
+  target_compile_definitions(rotorsweep_simd PRIVATE ${define})
+endfunction()
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  rotorsweep_simd_arch(sse4_2 ROTORSWEEP_SIMD_SSE4_2 -msse4.2)
+  rotorsweep_simd_arch(avx2 ROTORSWEEP_SIMD_AVX2 -mavx2 -mfma)
+  # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd); not our code.
+  rotorsweep_simd_arch(avx512f ROTORSWEEP_SIMD_AVX512F -mavx512f -Wno-maybe-uninitialized)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
+  rotorsweep_simd_arch(neon64 ROTORSWEEP_SIMD_NEON64)
+endif()
+
+# backends: the registry that knows every backend (make_backend, available_backends).
+add_library(rotorsweep_backends STATIC host/src/registry.cpp host/src/throughput.cpp)
+target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::host rotorsweep::simd PRIVATE rotorsweep::warnings nlohmann_json::nlohmann_json)
+add_library(rotorsweep::backends ALIAS rotorsweep_backends)
+
 add_executable(rotorsweep tools/rotorsweep.cpp)
-target_link_libraries(rotorsweep PRIVATE rotorsweep::host rotorsweep::warnings CLI11::CLI11)
+target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings CLI11::CLI11)
 
 if(ROTORSWEEP_ENABLE_TESTS)
   enable_testing()

@@ -7,7 +7,7 @@ add_executable(rotorsweep_tests
   host/test_params.cpp
   host/test_output.cpp
   host/test_backends.cpp)
-target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::host rotorsweep::warnings GTest::gtest GTest::gtest_main)
+target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep::warnings GTest::gtest GTest::gtest_main)
 gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
 
 # End to end through the CLI binary.

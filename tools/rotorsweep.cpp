@@ -1,6 +1,7 @@
 // The rotorsweep command-line interface (DESIGN 4).
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -16,6 +17,8 @@
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/plot.hpp"
+#include "rotorsweep/simd_backend.hpp"
+#include "rotorsweep/throughput.hpp"
 
 namespace rs = rotorsweep;
 
@@ -68,6 +71,7 @@ struct common_opts {
   std::string backend = "auto";
   std::string precision = "double";
   int threads = 0;
+  std::string simd_arch;
   std::string preset = "paper";
   std::vector<std::string> sets;
   std::string config;
@@ -79,6 +83,7 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
       ->capture_default_str();
   sc->add_option("--precision", c.precision, "double | float")->capture_default_str();
   sc->add_option("--threads", c.threads, "CPU threads (0 = all cores)")->capture_default_str();
+  sc->add_option("--simd-arch", c.simd_arch, "force the SIMD instruction set: sse4.2 | avx2 | avx512f | neon64");
   sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
       ->capture_default_str();
   sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
@@ -139,6 +144,10 @@ int run_info() {
   auto be = rs::make_backend({});
   std::printf("default backend: %s (instruction set: %s, %d threads)\n", be->name().c_str(),
               be->instruction_set().c_str(), be->threads());
+  std::printf("SIMD instruction sets compiled in (best first):\n");
+  for (const auto& a : rs::simd_archs())
+    std::printf("  %-8s %-26s %2zu doubles / %2zu floats per batch  %s\n", a.name.c_str(), a.description.c_str(),
+                a.width_double, a.width_float, a.supported ? "supported by this CPU" : "not supported by this CPU");
   std::printf("precisions: double, float\n");
   std::printf("GPUs: none (built without CUDA)\n");
   return 0;
@@ -184,6 +193,18 @@ int main(int argc, char** argv) {
   bif->add_flag("--check-convergence", check_convergence,
                 "also run at 2N steps per revolution and report the largest section difference");
   add_common(bif, common, true);
+
+  auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
+  bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::vector<std::size_t> bench_lanes{4096};
+  int bench_steps = 4096, bench_revs = 1;
+  std::string bench_precision = "both", bench_json;
+  bench->add_option("--lanes", bench_lanes, "lane counts (comma-separated)")->delimiter(',')->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  bench->add_option("--steps-per-rev", bench_steps, "RK4 steps per revolution")->capture_default_str();
+  bench->add_option("--revs", bench_revs, "timed revolutions per row")->capture_default_str();
+  bench->add_option("--precision", bench_precision, "double | float | both")->capture_default_str();
+  bench->add_option("--json", bench_json, "also write the table as JSON to FILE");
 
   auto* info = app.add_subcommand("info", "version, backends, instruction set, GPUs");
   info->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -238,6 +259,24 @@ int main(int argc, char** argv) {
 
   try {
     if (info->parsed()) return run_info();
+    if (bench->parsed()) {
+      std::vector<rs::precision> precs;
+      if (bench_precision == "both")
+        precs = {rs::precision::float64, rs::precision::float32};
+      else
+        precs = {rs::parse_precision(bench_precision)};
+      if (bench_steps < 4 || bench_steps > (1 << 24)) throw rs::input_error("--steps-per-rev must be in 4..16777216");
+      if (bench_revs < 1) throw rs::input_error("--revs must be >= 1");
+      for (auto l : bench_lanes)
+        if (l < 1 || double(l) * (6 + 4 * 8) * 8 > 0.5 * rs::available_memory_bytes())
+          throw rs::input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
+      if (!bench_json.empty()) rs::ensure_writable_dir(std::filesystem::absolute(bench_json).parent_path());
+      const auto rows = rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs, ::isatty(STDERR_FILENO));
+      std::printf("reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 revolutions\n%s",
+                  bench_steps, bench_revs, rs::format_table(rows).c_str());
+      if (!bench_json.empty()) rs::write_file_atomic(bench_json, rs::table_json(rows, bench_steps, bench_revs));
+      return 0;
+    }
 
     // Everything is checked before any integration starts.
     spec.params = model_from(common);
@@ -249,7 +288,7 @@ int main(int argc, char** argv) {
     spec.start.seed = static_cast<std::uint64_t>(seed);
     const auto coord = rs::parse_plot_coord(plot);
     rs::check_spec(spec);
-    auto be = rs::make_backend({common.backend, common.threads, ""});
+    auto be = rs::make_backend({common.backend, common.threads, common.simd_arch});
     rs::ensure_writable_dir(common.out);
 
     progress_line progress;

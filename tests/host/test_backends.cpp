@@ -79,9 +79,13 @@ double scaled_relative_difference(const std::vector<double>& a, const std::vecto
   return num / den;
 }
 
-class backend_test : public ::testing::TestWithParam<std::string> {
+class backend_test : public ::testing::TestWithParam<rs::backend_variant> {
  protected:
-  std::unique_ptr<rs::backend> make(int threads = 0) { return rs::make_backend({GetParam(), threads, ""}); }
+  std::unique_ptr<rs::backend> make(int threads = 0) {
+    auto o = GetParam().options;
+    o.threads = threads;
+    return rs::make_backend(o);
+  }
 };
 
 }  // namespace
@@ -191,5 +195,44 @@ TEST_P(backend_test, multi_start_keeps_start_zero_and_is_reproducible) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::available_backends()),
-                         [](const auto& param_info) { return param_info.param; });
+TEST_P(backend_test, agrees_with_scalar_double_on_periodic_orbits_over_100_revolutions) {
+  auto be = make();
+  auto ref = rs::make_backend({"scalar", 0, ""});
+  auto spec = small_spec("omega=0.2:0.45:6", 4096, 0, 100);
+  spec.axis.count = 1;
+  for (double om : {0.25, 0.37, 0.42}) {
+    spec.axis.from = spec.axis.to = om;
+    const auto a = rs::run_bifurcation(spec, *be);
+    const auto b = rs::run_bifurcation(spec, *ref);
+    EXPECT_LT(scaled_relative_difference(a.sections_data, b.sections_data), 1e-12) << om;
+    EXPECT_NEAR(a.max_force[0], b.max_force[0], 1e-9 * b.max_force[0]) << om;
+    EXPECT_EQ(a.contact_fraction[0], b.contact_fraction[0]) << om;
+  }
+}
+
+TEST_P(backend_test, float_agrees_with_scalar_double_within_measured_bounds) {
+  auto be = make();
+  auto ref = rs::make_backend({"scalar", 0, ""});
+  auto spec = small_spec("omega=0.25:0.25:1", 4096, 0, 100);
+  const auto d = rs::run_bifurcation(spec, *ref);
+  spec.prec = rs::precision::float32;
+  const auto f = rs::run_bifurcation(spec, *be);
+  const double rel = scaled_relative_difference(f.sections_data, d.sections_data);
+  RecordProperty("float_vs_scalar_double", std::to_string(rel));
+  EXPECT_LT(rel, 1e-4);
+}
+
+TEST_P(backend_test, padding_lanes_never_reach_outputs_for_odd_lane_counts) {
+  auto be = make();
+  auto ref = rs::make_backend({"scalar", 0, ""});
+  for (int count : {1, 3, 17}) {
+    auto spec = small_spec("omega=0.3:0.6:" + std::to_string(count), 256, 2, 3);
+    const auto a = rs::run_bifurcation(spec, *be);
+    const auto b = rs::run_bifurcation(spec, *ref);
+    ASSERT_EQ(a.sections_data.size(), b.sections_data.size());
+    EXPECT_LT(scaled_relative_difference(a.sections_data, b.sections_data), 1e-12) << count;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),
+                         [](const auto& param_info) { return param_info.param.label; });

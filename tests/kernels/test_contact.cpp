@@ -162,8 +162,8 @@ TEST(contact, grazing_penetration_without_cancellation) {
   const auto qd = k::make_coeffs(p, N);
   const auto qf = k::cast_coeffs<float>(qd);
   const float uf = 0.0f + qf.e;
-  const float Df = k::penetration_key<float>(k::penetration_shared<float>(0.0f, uf, qf), 0.0f, uf, float(e[0]),
-                                             float(e[1]), float(e[2]), qf);
+  const float Df = k::penetration_key<float>(k::penetration_shared<float>(0.0f, uf, qf),
+                                             k::blade_reach<float>(0.0f, uf, float(e[0]), float(e[1]), float(e[2]), qf), qf);
   const float dltf = Df / (std::sqrt(qf.R2 + Df) + qf.R);
   EXPECT_NEAR(double(dltf), expect, 1e-6 * expect);
 }

@@ -47,6 +47,14 @@ std::unique_ptr<backend> make_backend(const backend_options& opts);
 /// Names of the backends compiled in and usable on this machine, best first.
 std::vector<std::string> available_backends();
 
+/// One entry per backend and instruction set (or GPU set) usable here: scalar, simd on each
+/// supported instruction set, ... What backend tests and benchmarks iterate over.
+struct backend_variant {
+  std::string label;  // "scalar", "simd_avx2", ... (a valid identifier)
+  backend_options options;
+};
+std::vector<backend_variant> backend_variants(int threads = 0);
+
 /// The scalar double/float reference backend.
 std::unique_ptr<backend> make_scalar_backend(int threads);
 

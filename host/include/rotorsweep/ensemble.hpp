@@ -14,7 +14,7 @@
 namespace rotorsweep {
 
 /// Lanes are stored padded to a multiple of this, so every SIMD or GPU group is whole.
-inline constexpr std::size_t lane_padding = 16;
+inline constexpr std::size_t lane_padding = 32;
 
 /// State, coefficients, observers and recorded sections of `lanes` rotors (SoA, padded).
 /// Padding lanes copy lane 0's coefficients and never reach the outputs.

@@ -1,6 +1,9 @@
 /// \file
 /// Shared by the CPU backends: what happens at a Poincare section for a range of lanes, and
 /// splitting lanes over threads. Not a public header for users.
+///
+/// Internal linkage on purpose: each instruction-set translation unit gets its own copy, so
+/// the linker can never hand AVX code to a caller compiled for the baseline.
 #pragma once
 
 #include <algorithm>
@@ -11,6 +14,7 @@
 #include "rotorsweep/backend.hpp"
 
 namespace rotorsweep::detail {
+namespace {
 
 /// Records section `g - transient` of lane i when g is a recorded revolution.
 template <class T>
@@ -50,4 +54,5 @@ inline void parallel_ranges(std::size_t n, std::size_t grain, int threads, F&& b
   for (auto& th : pool) th.join();
 }
 
+}  // namespace
 }  // namespace rotorsweep::detail

@@ -24,6 +24,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(bool m) { return m; }
 
 namespace rotorsweep::kernels {
 ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(int m) { return m != 0; }
+// x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
+ROTORSWEEP_HD ROTORSWEEP_INLINE double max(double a, double b) { return a > b ? a : b; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return a > b ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE double select(int m, double a, double b) { return m ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE float select(int m, float a, float b) { return m ? a : b; }
 }  // namespace rotorsweep::kernels

@@ -40,8 +40,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
       const T r2 = s.x * s.x + s.y * s.y;
       T f0;
       rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
-      ob.max_force_h = select(f0 > ob.max_force_h, f0, ob.max_force_h);
-      ob.max_r2 = select(r2 > ob.max_r2, r2, ob.max_r2);
+      // max(new, old) keeps old when new is NaN.
+      ob.max_force_h = max(f0, ob.max_force_h);
+      ob.max_r2 = max(r2, ob.max_r2);
       ob.contact += select(f0 > T(0), T(1), T(0));
     }
     const auto ok = lane_ok(s, p);

@@ -55,6 +55,7 @@ struct state4 {
   X(two_L)       /* 2 L */                                                                   \
   X(L_omega)     /* L w: blade tip speed */                                                  \
   X(delta)       /* R - L */                                                                 \
+  X(two_delta)   /* 2 (R - L) */                                                             \
   X(R)           /* ring radius */                                                           \
   X(R2)          /* R^2 */                                                                   \
   X(e)           /* y0 - delta, formed in double so float lanes keep it */                   \
@@ -124,6 +125,7 @@ inline lane_coeffs<double> make_coeffs(const model_params& p, int steps_per_rev)
   q.two_L = 2.0 * p.L;
   q.L_omega = p.L * om;
   q.delta = delta;
+  q.two_delta = 2.0 * delta;
   q.R = p.R;
   q.R2 = p.R * p.R;
   q.e = p.y0 - delta;

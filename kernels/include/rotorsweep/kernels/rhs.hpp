@@ -12,17 +12,22 @@ namespace rotorsweep::kernels {
 
 /// rho^2 - R^2 of blade j, expanded so that no two nearly equal numbers are subtracted at
 /// grazing. With u = y + y0 - delta:
-///   D = q + 2L (x cos + u sin - delta (1 - sin)),  q = x^2 + u (u + 2 delta),
+///   D_j = q + 2L w_j,  q = x^2 + u (u + 2 delta),  w_j = x cos + u sin - delta (1 - sin),
 /// where q is shared by the blades and 1 - sin comes exact from the table.
 template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_key(const T& q, const T& x, const T& u, const T& c,
-                                                   const T& s, const T& oms, const lane_coeffs<T>& p) {
-  return q + p.two_L * (x * c + u * s - p.delta * oms);
+ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_shared(const T& x, const T& u, const lane_coeffs<T>& p) {
+  return x * x + u * (u + p.two_delta);
 }
 
 template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_shared(const T& x, const T& u, const lane_coeffs<T>& p) {
-  return x * x + u * (u + T(2) * p.delta);
+ROTORSWEEP_HD ROTORSWEEP_INLINE T blade_reach(const T& x, const T& u, const T& c, const T& s, const T& oms,
+                                              const lane_coeffs<T>& p) {
+  return x * c + u * s - p.delta * oms;
+}
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_key(const T& q, const T& w, const lane_coeffs<T>& p) {
+  return q + p.two_L * w;
 }
 
 /// Half-step increment (h/2) ds/dphi at state s; trig points at this stage's
@@ -38,13 +43,21 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
   T fsum(0);
   const T u = s.y + p.e;
   const T q = penetration_shared(s.x, u, p);
-  for (int j = 0; j < nb; ++j) {
-    const T cj(trig[trig_per_blade * j + 0]);
-    const T sj(trig[trig_per_blade * j + 1]);
-    const T oj(trig[trig_per_blade * j + 2]);
-    const T D = penetration_key(q, s.x, u, cj, sj, oj, p);
-    const auto in = D > T(0);
-    if (any(in)) {
+  // D is monotone in w, so one test on the farthest-reaching blade tells whether any blade
+  // of any lane touches; the contact work is skipped otherwise.
+  T wmax = blade_reach(s.x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
+  for (int j = 1; j < nb; ++j) {
+    const S* t = trig + trig_per_blade * j;
+    wmax = max(blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), wmax);
+  }
+  if (any(penetration_key(q, wmax, p) > T(0))) {
+    for (int j = 0; j < nb; ++j) {
+      const T cj(trig[trig_per_blade * j + 0]);
+      const T sj(trig[trig_per_blade * j + 1]);
+      const T oj(trig[trig_per_blade * j + 2]);
+      const T D = penetration_key(q, blade_reach(s.x, u, cj, sj, oj, p), p);
+      const auto in = D > T(0);
+      if (!any(in)) continue;
       const T rx = s.x + p.L * cj;
       const T ry = u + p.delta + p.L * sj;
       const T rho = sqrt(p.R2 + D);

@@ -1,0 +1,42 @@
+/// \file
+/// Throughput measurement shared by `rotorsweep bench` and bench/: the reference-case
+/// ensemble and timed revolutions on a backend.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+
+namespace rotorsweep {
+
+/// `lanes` rotors of the reference case with Omega spread over 0.3..0.9, settled on their
+/// attractors (settling is done once on at most 4096 lanes and tiled, so a million lanes cost
+/// no more to prepare than four thousand).
+template <class T>
+ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs = 20);
+
+/// Lane-steps per second of `revs` revolutions of e on be (wall clock).
+template <class T>
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs);
+
+struct throughput_row {
+  std::string backend, instruction_set, precision;
+  int threads = 0;
+  std::size_t lanes = 0;
+  double lane_steps_per_s = 0;
+  double speedup_vs_scalar = 0;  // same precision, threads and lanes, same run
+};
+
+/// Every backend variant x precision x {1 thread, all threads} at each lane count.
+std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int steps_per_rev,
+                                             int revs, const std::vector<precision>& precisions,
+                                             bool verbose = false);
+
+/// The table as aligned text, and as JSON.
+std::string format_table(const std::vector<throughput_row>& rows);
+std::string table_json(const std::vector<throughput_row>& rows, int steps_per_rev, int revs);
+
+}  // namespace rotorsweep

@@ -1,0 +1,46 @@
+// The one place that knows every backend: scalar (host), SIMD (simd/), CUDA (cuda/).
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/simd_backend.hpp"
+
+namespace rotorsweep {
+
+std::vector<std::string> available_backends() {
+  std::vector<std::string> out;
+  for (const auto& a : simd_archs())
+    if (a.supported) {
+      out.push_back("simd");
+      break;
+    }
+  out.push_back("scalar");
+  return out;
+}
+
+std::vector<backend_variant> backend_variants(int threads) {
+  std::vector<backend_variant> out;
+  out.push_back({"scalar", {"scalar", threads, ""}});
+  for (const auto& a : simd_archs())
+    if (a.supported) {
+      std::string label = "simd_" + a.name;
+      for (auto& c : label)
+        if (c == '.') c = '_';
+      out.push_back({label, {"simd", threads, a.name}});
+    }
+  return out;
+}
+
+std::unique_ptr<backend> make_backend(const backend_options& opts) {
+  if (opts.threads < 0) throw input_error("--threads must be >= 0 (0 = all cores)");
+  if (!opts.simd_arch.empty() && opts.name != "simd" && opts.name != "auto")
+    throw input_error("--simd-arch applies to the simd backend, not '" + opts.name + "'");
+  if (opts.name == "scalar") return make_scalar_backend(opts.threads);
+  if (opts.name == "auto" || opts.name == "simd") {
+    if (auto b = make_simd_backend(opts.threads, opts.simd_arch)) return b;
+    if (opts.name == "simd") throw input_error("no SIMD instruction set of this build runs on this CPU");
+    return make_scalar_backend(opts.threads);
+  }
+  if (opts.name == "cuda") throw input_error("backend 'cuda' is not built into this rotorsweep (available: simd, scalar)");
+  throw input_error("unknown backend '" + opts.name + "' (known: auto, scalar, simd, cuda)");
+}
+
+}  // namespace rotorsweep

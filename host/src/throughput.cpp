@@ -1,0 +1,122 @@
+#include "rotorsweep/throughput.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "rotorsweep/meta.hpp"
+#include "rotorsweep/params.hpp"
+
+namespace rotorsweep {
+
+template <class T>
+ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs) {
+  const std::size_t base = std::min<std::size_t>(lanes, 1024);
+  auto fill = [&](ensemble<T>& e, std::size_t n) {
+    e.resize(n, 1, steps_per_rev);
+    param_set ps = preset("paper");
+    for (std::size_t i = 0; i < n; ++i) {
+      set_param(ps, "omega", 0.3 + 0.6 * double(i % base) / double(base));
+      e.set_params(i, resolve(ps));
+    }
+  };
+  ensemble<T> seed;
+  fill(seed, base);
+  seed.fill_padding();
+  if (settle_revs > 0) {
+    auto be = make_backend({});
+    const auto t = trig_table<T>::make(steps_per_rev, 3);
+    be->advance(seed, t, {0, settle_revs, settle_revs + 1});
+  }
+  ensemble<T> e;
+  fill(e, lanes);
+  for (std::size_t i = 0; i < lanes; ++i) e.set_state(i, seed.state(i % base));
+  e.fill_padding();
+  return e;
+}
+
+template <class T>
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs) {
+  const auto t0 = std::chrono::steady_clock::now();
+  be.advance(e, t, {0, revs, 1 << 30});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return double(e.lanes) * t.steps_per_rev * revs / s;
+}
+
+template ensemble<double> reference_ensemble<double>(std::size_t, int, int);
+template ensemble<float> reference_ensemble<float>(std::size_t, int, int);
+template double time_revolutions<double>(backend&, ensemble<double>&, const trig_table<double>&, int);
+template double time_revolutions<float>(backend&, ensemble<float>&, const trig_table<float>&, int);
+
+std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int N, int revs,
+                                             const std::vector<precision>& precisions, bool verbose) {
+  std::vector<throughput_row> rows;
+  const int all = resolve_threads(0);
+  std::vector<int> thread_counts{1};
+  if (all > 1) thread_counts.push_back(all);
+  for (std::size_t lanes : lane_counts)
+    for (precision pr : precisions)
+    {
+      // Settled once per lane count and precision; every row starts from a copy.
+      const auto ed = pr == precision::float64 ? reference_ensemble<double>(lanes, N) : ensemble<double>{};
+      const auto ef = pr == precision::float32 ? reference_ensemble<float>(lanes, N) : ensemble<float>{};
+      const auto td = trig_table<double>::make(N, 3);
+      const auto tf = trig_table<float>::make(N, 3);
+      for (int th : thread_counts) {
+        double scalar_rate = 0;
+        for (const auto& v : backend_variants(th)) {
+          auto be = make_backend(v.options);
+          throughput_row r{be->name(), be->instruction_set(), to_string(pr), be->threads(), lanes, 0, 0};
+          if (pr == precision::float64) {
+            auto e = ed;
+            r.lane_steps_per_s = time_revolutions(*be, e, td, revs);
+          } else {
+            auto e = ef;
+            r.lane_steps_per_s = time_revolutions(*be, e, tf, revs);
+          }
+          if (v.label == "scalar") scalar_rate = r.lane_steps_per_s;
+          r.speedup_vs_scalar = scalar_rate > 0 ? r.lane_steps_per_s / scalar_rate : 0;
+          if (verbose)
+            std::fprintf(stderr, "rotorsweep bench: %s/%s %s %d threads %zu lanes: %.3g lane-steps/s\n",
+                         r.backend.c_str(), r.instruction_set.c_str(), r.precision.c_str(), r.threads, lanes,
+                         r.lane_steps_per_s);
+          rows.push_back(r);
+        }
+      }
+    }
+  return rows;
+}
+
+std::string format_table(const std::vector<throughput_row>& rows) {
+  std::string out;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-8s %-8s %-9s %7s %9s %16s %12s\n", "backend", "isa", "precision", "threads",
+                "lanes", "lane-steps/s", "vs scalar");
+  out += buf;
+  for (const auto& r : rows) {
+    std::snprintf(buf, sizeof buf, "%-8s %-8s %-9s %7d %9zu %16.3e %11.2fx\n", r.backend.c_str(),
+                  r.instruction_set.c_str(), r.precision.c_str(), r.threads, r.lanes, r.lane_steps_per_s,
+                  r.speedup_vs_scalar);
+    out += buf;
+  }
+  return out;
+}
+
+std::string table_json(const std::vector<throughput_row>& rows, int N, int revs) {
+  nlohmann::ordered_json j;
+  j["rotorsweep_version"] = version();
+  j["case"] = {{"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
+  j["rows"] = nlohmann::ordered_json::array();
+  for (const auto& r : rows)
+    j["rows"].push_back({{"backend", r.backend},
+                         {"instruction_set", r.instruction_set},
+                         {"precision", r.precision},
+                         {"threads", r.threads},
+                         {"lanes", r.lanes},
+                         {"lane_steps_per_s", r.lane_steps_per_s},
+                         {"speedup_vs_scalar", r.speedup_vs_scalar}});
+  return j.dump(2) + "\n";
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,70 @@
+// The CPU SIMD backend's body, included once by each instruction-set translation unit:
+// kernels/ instantiated on xsimd::batch<T, Arch>, lanes in SoA batches, threads over batches.
+#pragma once
+
+#include <xsimd/xsimd.hpp>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/lane_sink.hpp"
+#include "simd_table.hpp"
+
+namespace rotorsweep::simd {
+
+template <class Arch, kernels::contact_law Law, int Blades, class T>
+void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
+                     std::size_t end) {
+  // One batch per lane group: interleaving two batches measured 8% slower on Zen 1 (the FP
+  // pipes are already full), see bench/RESULTS.md.
+  using P = xsimd::batch<T, Arch>;
+  constexpr std::size_t W = P::size;
+  alignas(64) T sx[W], sy[W], svx[W], svy[W], sc[W], sok[W];
+  for (std::size_t i = begin; i < end; i += W) {
+    kernels::lane_coeffs<P> p;
+    int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = P::load_unaligned(e.coeffs[f++].data() + i);
+    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+    kernels::state4<P> s{P::load_unaligned(e.x.data() + i), P::load_unaligned(e.y.data() + i), P::load_unaligned(e.vx.data() + i),
+                         P::load_unaligned(e.vy.data() + i)};
+    kernels::step_observers<P> ob{P::load_unaligned(e.max_force_h.data() + i), P::load_unaligned(e.max_r2.data() + i), P(T(0))};
+    kernels::integrate_revolutions<Law, Blades>(
+        s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs,
+        [&](int r, const kernels::state4<P>& st, const kernels::step_observers<P>& o, const auto& ok) {
+          st.x.store_unaligned(sx);
+          st.y.store_unaligned(sy);
+          st.vx.store_unaligned(svx);
+          st.vy.store_unaligned(svy);
+          o.contact.store_unaligned(sc);
+          xsimd::select(ok, P(T(1)), P(T(0))).store_unaligned(sok);
+          for (std::size_t j = 0; j < W; ++j)
+            detail::record_section(e, i + j, req.first_rev + r, req, sx[j], sy[j], svx[j], svy[j], sc[j],
+                                   t.steps_per_rev, sok[j] != T(0));
+        });
+    s.x.store_unaligned(e.x.data() + i);
+    s.y.store_unaligned(e.y.data() + i);
+    s.vx.store_unaligned(e.vx.data() + i);
+    s.vy.store_unaligned(e.vy.data() + i);
+    ob.max_force_h.store_unaligned(e.max_force_h.data() + i);
+    ob.max_r2.store_unaligned(e.max_r2.data() + i);
+  }
+}
+
+template <class Arch, class T>
+void advance(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, int threads) {
+  constexpr std::size_t W = xsimd::batch<T, Arch>::size;
+  static_assert(lane_padding % W == 0, "lanes are padded to whole lane groups");
+  detail::parallel_ranges(e.padded, W, threads, [&](std::size_t b, std::size_t en) {
+    kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
+      advance_batches<Arch, decltype(law)::value, decltype(blades)::value>(e, t, req, b, en);
+    });
+  });
+}
+
+template <class Arch>
+constexpr kernel_table make_table(const char* name, const char* description) {
+  return {name, description, xsimd::batch<double, Arch>::size, xsimd::batch<float, Arch>::size,
+          &advance<Arch, double>, &advance<Arch, float>};
+}
+
+}  // namespace rotorsweep::simd
