@@ -7,7 +7,15 @@ endif()
 
 option(ROTORSWEEP_ENABLE_TESTS "Build the GoogleTest suite" ON)
 option(ROTORSWEEP_ENABLE_BENCH "Build the Google Benchmark programs" ON)
-option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" OFF)
+# CUDA defaults to ON where CMake finds a CUDA compiler; the project builds either way.
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER)
+  set(ROTORSWEEP_CUDA_DEFAULT ON)
+else()
+  set(ROTORSWEEP_CUDA_DEFAULT OFF)
+endif()
+option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT})
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -42,7 +50,6 @@ configure_file(host/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rotorsw
 # kernels: header-only maths, written once for every T.
 add_library(rotorsweep_kernels INTERFACE)
 target_include_directories(rotorsweep_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/kernels/include)
-target_compile_features(rotorsweep_kernels INTERFACE cxx_std_20)
 add_library(rotorsweep::kernels ALIAS rotorsweep_kernels)
 
 # host: specs, ensembles, the scalar reference backend, drivers, writers.
@@ -88,9 +95,32 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   rotorsweep_simd_arch(neon64 ROTORSWEEP_SIMD_NEON64)
 endif()
 
+# cuda: kernels/ compiled by nvcc; without CUDA a stub with the same interface and no devices.
+if(ROTORSWEEP_ENABLE_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 80 90)  # A100, H100/H200
+  endif()
+  enable_language(CUDA)
+  # CMake 3.25 does not know nvcc 13's C++20 flag; tell it (the host headers use C++20).
+  if(NOT CMAKE_CUDA20_STANDARD_COMPILE_OPTION)
+    set(CMAKE_CUDA20_STANDARD_COMPILE_OPTION "-std=c++20")
+    set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
+  endif()
+  find_package(CUDAToolkit REQUIRED)
+  add_library(rotorsweep_cuda STATIC cuda/cuda_backend.cu)
+  set_target_properties(rotorsweep_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
+  target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE CUDA::cudart_static)
+else()
+  add_library(rotorsweep_cuda STATIC cuda/cuda_stub.cpp)
+  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE rotorsweep::warnings)
+endif()
+target_include_directories(rotorsweep_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cuda/include)
+add_library(rotorsweep::cuda ALIAS rotorsweep_cuda)
+
 # backends: the registry that knows every backend (make_backend, available_backends).
 add_library(rotorsweep_backends STATIC host/src/registry.cpp host/src/throughput.cpp)
-target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::host rotorsweep::simd PRIVATE rotorsweep::warnings nlohmann_json::nlohmann_json)
+target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::host rotorsweep::simd rotorsweep::cuda PRIVATE rotorsweep::warnings nlohmann_json::nlohmann_json)
 add_library(rotorsweep::backends ALIAS rotorsweep_backends)
 
 add_executable(rotorsweep tools/rotorsweep.cpp)

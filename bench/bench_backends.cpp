@@ -101,7 +101,9 @@ void register_all() {
       lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>, v.options));
       lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options));
     }
-    lanes(benchmark::RegisterBenchmark(("double/odeint/" + t).c_str(), bm_odeint, threads));
+    // The baseline's rate does not depend on the lane count; 4096 lanes keep it short.
+    benchmark::RegisterBenchmark(("double/odeint/" + t).c_str(), bm_odeint, threads)
+        ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
   }
 }
 

@@ -19,6 +19,7 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
   using P = xsimd::batch<T, Arch>;
   constexpr std::size_t W = P::size;
   alignas(64) T sx[W], sy[W], svx[W], svy[W], sc[W], sok[W];
+  const auto out = detail::outputs_of(e, req);
   for (std::size_t i = begin; i < end; i += W) {
     kernels::lane_coeffs<P> p;
     int f = 0;
@@ -38,8 +39,7 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
           o.contact.store_unaligned(sc);
           xsimd::select(ok, P(T(1)), P(T(0))).store_unaligned(sok);
           for (std::size_t j = 0; j < W; ++j)
-            detail::record_section(e, i + j, req.first_rev + r, req, sx[j], sy[j], svx[j], svy[j], sc[j],
-                                   t.steps_per_rev, sok[j] != T(0));
+            out.record(static_cast<long long>(i + j), r, sx[j], sy[j], svx[j], svy[j], sc[j], sok[j] != T(0));
         });
     s.x.store_unaligned(e.x.data() + i);
     s.y.store_unaligned(e.y.data() + i);

@@ -13,6 +13,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/config_file.hpp"
+#include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
@@ -72,6 +73,7 @@ struct common_opts {
   std::string precision = "double";
   int threads = 0;
   std::string simd_arch;
+  std::vector<int> gpus;
   std::string preset = "paper";
   std::vector<std::string> sets;
   std::string config;
@@ -84,6 +86,9 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
   sc->add_option("--precision", c.precision, "double | float")->capture_default_str();
   sc->add_option("--threads", c.threads, "CPU threads (0 = all cores)")->capture_default_str();
   sc->add_option("--simd-arch", c.simd_arch, "force the SIMD instruction set: sse4.2 | avx2 | avx512f | neon64");
+  sc->add_option("--gpus", c.gpus, "CUDA devices to use, e.g. 0,1 (default: all); lanes are split across them")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
       ->capture_default_str();
   sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
@@ -149,7 +154,15 @@ int run_info() {
     std::printf("  %-8s %-26s %2zu doubles / %2zu floats per batch  %s\n", a.name.c_str(), a.description.c_str(),
                 a.width_double, a.width_float, a.supported ? "supported by this CPU" : "not supported by this CPU");
   std::printf("precisions: double, float\n");
-  std::printf("GPUs: none (built without CUDA)\n");
+  const auto gpus = rs::cuda_devices();
+  if (!rs::cuda_built())
+    std::printf("GPUs: none (built without CUDA)\n");
+  else if (gpus.empty())
+    std::printf("GPUs: none found (CUDA backend built, no usable device or driver)\n");
+  else
+    for (const auto& g : gpus)
+      std::printf("GPU %d: %s, %.1f GiB, %d SMs, compute capability %d.%d\n", g.index, g.name.c_str(), g.memory_gib,
+                  g.sm_count, g.major, g.minor);
   return 0;
 }
 
@@ -205,6 +218,10 @@ int main(int argc, char** argv) {
   bench->add_option("--revs", bench_revs, "timed revolutions per row")->capture_default_str();
   bench->add_option("--precision", bench_precision, "double | float | both")->capture_default_str();
   bench->add_option("--json", bench_json, "also write the table as JSON to FILE");
+  std::vector<std::string> bench_backends;
+  bench->add_option("--backends", bench_backends, "only these backends, e.g. cuda,simd (default: all)")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 
   auto* info = app.add_subcommand("info", "version, backends, instruction set, GPUs");
   info->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -271,7 +288,11 @@ int main(int argc, char** argv) {
         if (l < 1 || double(l) * (6 + 4 * 8) * 8 > 0.5 * rs::available_memory_bytes())
           throw rs::input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
       if (!bench_json.empty()) rs::ensure_writable_dir(std::filesystem::absolute(bench_json).parent_path());
-      const auto rows = rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs, ::isatty(STDERR_FILENO));
+      for (const auto& b : bench_backends)
+        if (b != "scalar" && b != "simd" && b != "cuda")
+          throw rs::input_error("--backends: unknown backend '" + b + "' (known: scalar, simd, cuda)");
+      const auto rows =
+          rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs, ::isatty(STDERR_FILENO), bench_backends);
       std::printf("reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 revolutions\n%s",
                   bench_steps, bench_revs, rs::format_table(rows).c_str());
       if (!bench_json.empty()) rs::write_file_atomic(bench_json, rs::table_json(rows, bench_steps, bench_revs));
@@ -288,7 +309,10 @@ int main(int argc, char** argv) {
     spec.start.seed = static_cast<std::uint64_t>(seed);
     const auto coord = rs::parse_plot_coord(plot);
     rs::check_spec(spec);
-    auto be = rs::make_backend({common.backend, common.threads, common.simd_arch});
+    auto opts = rs::backend_named(common.backend, common.threads);
+    opts.simd_arch = common.simd_arch;
+    opts.gpus = common.gpus;
+    auto be = rs::make_backend(opts);
     rs::ensure_writable_dir(common.out);
 
     progress_line progress;

@@ -20,11 +20,11 @@ void advance_lanes(ensemble<T>& e, const trig_table<T>& t, const advance_request
 #undef ROTORSWEEP_LOAD_FIELD
     kernels::state4<T> s{e.x[i], e.y[i], e.vx[i], e.vy[i]};
     kernels::step_observers<T> ob{e.max_force_h[i], e.max_r2[i], T(0)};
+    const auto out = detail::outputs_of(e, req);
     kernels::integrate_revolutions<Law, Blades>(
         s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs,
         [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
-          detail::record_section(e, i, req.first_rev + r, req, st.x, st.y, st.vx, st.vy,
-                                 o.contact, t.steps_per_rev, ok);
+          out.record(static_cast<long long>(i), r, st.x, st.y, st.vx, st.vy, o.contact, ok);
         });
     e.x[i] = s.x;
     e.y[i] = s.y;

@@ -1,5 +1,6 @@
 #include "rotorsweep/throughput.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -50,7 +51,12 @@ template double time_revolutions<double>(backend&, ensemble<double>&, const trig
 template double time_revolutions<float>(backend&, ensemble<float>&, const trig_table<float>&, int);
 
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int N, int revs,
-                                             const std::vector<precision>& precisions, bool verbose) {
+                                             const std::vector<precision>& precisions, bool verbose,
+                                             const std::vector<std::string>& only) {
+  auto wanted = [&](const backend_variant& v) {
+    if (v.label == "cuda_split_chunked") return false;  // a test variant, not a configuration
+    return only.empty() || std::find(only.begin(), only.end(), v.options.name) != only.end();
+  };
   std::vector<throughput_row> rows;
   const int all = resolve_threads(0);
   std::vector<int> thread_counts{1};
@@ -66,6 +72,7 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
       for (int th : thread_counts) {
         double scalar_rate = 0;
         for (const auto& v : backend_variants(th)) {
+          if (!wanted(v) || (v.options.name == "cuda" && th != thread_counts.front())) continue;
           auto be = make_backend(v.options);
           throughput_row r{be->name(), be->instruction_set(), to_string(pr), be->threads(), lanes, 0, 0};
           if (pr == precision::float64) {
@@ -91,13 +98,15 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
 std::string format_table(const std::vector<throughput_row>& rows) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-8s %-8s %-9s %7s %9s %16s %12s\n", "backend", "isa", "precision", "threads",
-                "lanes", "lane-steps/s", "vs scalar");
+  std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7s %9s %16s %12s\n", "backend", "isa or gpu", "precision",
+                "threads", "lanes", "lane-steps/s", "vs scalar");
   out += buf;
   for (const auto& r : rows) {
-    std::snprintf(buf, sizeof buf, "%-8s %-8s %-9s %7d %9zu %16.3e %11.2fx\n", r.backend.c_str(),
-                  r.instruction_set.c_str(), r.precision.c_str(), r.threads, r.lanes, r.lane_steps_per_s,
-                  r.speedup_vs_scalar);
+    char ratio[32] = "           -";
+    if (r.speedup_vs_scalar > 0) std::snprintf(ratio, sizeof ratio, "%11.2fx", r.speedup_vs_scalar);
+    const std::string isa = r.instruction_set.substr(0, 24);
+    std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7d %9zu %16.3e %s\n", r.backend.c_str(), isa.c_str(),
+                  r.precision.c_str(), r.threads, r.lanes, r.lane_steps_per_s, ratio);
     out += buf;
   }
   return out;

@@ -197,7 +197,7 @@ TEST_P(backend_test, multi_start_keeps_start_zero_and_is_reproducible) {
 
 TEST_P(backend_test, agrees_with_scalar_double_on_periodic_orbits_over_100_revolutions) {
   auto be = make();
-  auto ref = rs::make_backend({"scalar", 0, ""});
+  auto ref = rs::make_backend(rs::backend_named("scalar"));
   auto spec = small_spec("omega=0.2:0.45:6", 4096, 0, 100);
   spec.axis.count = 1;
   for (double om : {0.25, 0.37, 0.42}) {
@@ -212,7 +212,7 @@ TEST_P(backend_test, agrees_with_scalar_double_on_periodic_orbits_over_100_revol
 
 TEST_P(backend_test, float_agrees_with_scalar_double_within_measured_bounds) {
   auto be = make();
-  auto ref = rs::make_backend({"scalar", 0, ""});
+  auto ref = rs::make_backend(rs::backend_named("scalar"));
   auto spec = small_spec("omega=0.25:0.25:1", 4096, 0, 100);
   const auto d = rs::run_bifurcation(spec, *ref);
   spec.prec = rs::precision::float32;
@@ -224,7 +224,7 @@ TEST_P(backend_test, float_agrees_with_scalar_double_within_measured_bounds) {
 
 TEST_P(backend_test, padding_lanes_never_reach_outputs_for_odd_lane_counts) {
   auto be = make();
-  auto ref = rs::make_backend({"scalar", 0, ""});
+  auto ref = rs::make_backend(rs::backend_named("scalar"));
   for (int count : {1, 3, 17}) {
     auto spec = small_spec("omega=0.3:0.6:" + std::to_string(count), 256, 2, 3);
     const auto a = rs::run_bifurcation(spec, *be);

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rotorsweep/ensemble.hpp"
@@ -22,7 +23,17 @@ struct backend_options {
   std::string name = "auto";  // auto | scalar | simd | cuda
   int threads = 0;            // 0 = all hardware threads
   std::string simd_arch;      // empty = best the CPU supports
+  std::vector<int> gpus;      // CUDA devices, one lane range each; empty = all
+  std::size_t cuda_chunk = 0; // lanes per transfer cap (0 = as many as fit)
 };
+
+/// Options naming a backend, everything else at its default.
+inline backend_options backend_named(std::string name, int threads = 0) {
+  backend_options o;
+  o.name = std::move(name);
+  o.threads = threads;
+  return o;
+}
 
 /// Advances ensembles. Lanes are independent: results never depend on the thread count or
 /// on which other lanes share the call.

@@ -12,26 +12,16 @@
 #include <vector>
 
 #include "rotorsweep/backend.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
 
 namespace rotorsweep::detail {
 namespace {
 
-/// Records section `g - transient` of lane i when g is a recorded revolution.
+/// The ensemble's outputs as the kernels' lane_outputs view.
 template <class T>
-inline void record_section(ensemble<T>& e, std::size_t i, int g, const advance_request& req,
-                           T x, T y, T vx, T vy, T contact, int steps_per_rev, bool ok) {
-  if (!ok) e.flag[i] = 1;
-  if (g < req.transient) return;
-  const int k = g - req.transient;
-  if (k < e.sections) {
-    T* out = e.section_data.data() + (i * static_cast<std::size_t>(e.sections) + k) * 4;
-    out[0] = x;
-    out[1] = y;
-    out[2] = vx;
-    out[3] = vy;
-  }
-  e.contact_steps[i] += static_cast<double>(contact);
-  e.observed_steps[i] += steps_per_rev;
+inline kernels::lane_outputs<T> outputs_of(ensemble<T>& e, const advance_request& req) {
+  return {e.section_data.data(), e.contact_steps.data(), e.observed_steps.data(), e.flag.data(),
+          e.sections,            e.steps_per_rev,        req.first_rev,          req.transient};
 }
 
 /// Runs body(begin, end) over [0, n) cut into `threads` contiguous ranges whose bounds are

@@ -30,10 +30,11 @@ struct throughput_row {
   double speedup_vs_scalar = 0;  // same precision, threads and lanes, same run
 };
 
-/// Every backend variant x precision x {1 thread, all threads} at each lane count.
+/// Every backend variant (or those whose backend name is in `only`) x precision x
+/// {1 thread, all threads} at each lane count; GPU rows once per precision and lane count.
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int steps_per_rev,
                                              int revs, const std::vector<precision>& precisions,
-                                             bool verbose = false);
+                                             bool verbose = false, const std::vector<std::string>& only = {});
 
 /// The table as aligned text, and as JSON.
 std::string format_table(const std::vector<throughput_row>& rows);

@@ -15,6 +15,38 @@ struct step_observers {
   T contact;      // steps of this revolution that started in contact
 };
 
+/// Where a backend's lanes put what happens at a section: raw pointers (host or device), so
+/// every backend records the same way whatever owns the memory. Lane i is relative to the
+/// pointers.
+template <class T>
+struct lane_outputs {
+  T* sections;              // [lane][sections_per_lane][4]
+  double* contact_steps;    // recorded steps that started in contact
+  double* observed_steps;   // recorded steps
+  unsigned char* flag;      // 1 = non-finite or runaway
+  int sections_per_lane;
+  int steps_per_rev;
+  int first_rev;            // global index of the call's first revolution
+  int transient;            // sections are recorded for global revolutions >= transient
+
+  ROTORSWEEP_HD ROTORSWEEP_INLINE void record(long long i, int r, T x, T y, T vx, T vy, T contact,
+                                              bool ok) const {
+    if (!ok) flag[i] = 1;
+    const int g = first_rev + r;
+    if (g < transient) return;
+    const int k = g - transient;
+    if (k < sections_per_lane) {
+      T* o = sections + (i * sections_per_lane + k) * 4;
+      o[0] = x;
+      o[1] = y;
+      o[2] = vx;
+      o[3] = vy;
+    }
+    contact_steps[i] += static_cast<double>(contact);
+    observed_steps[i] += steps_per_rev;
+  }
+};
+
 /// True where the lane is finite and inside the runaway bounds.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coeffs<T>& p) {

@@ -1,0 +1,288 @@
+// The CUDA backend: kernels/ compiled unchanged by nvcc, one thread per lane with the state,
+// coefficients and observers in registers for a whole chunk of revolutions, the stage
+// trigonometry read from one table that every thread of a warp reads at the same address
+// (a broadcast). Lanes are split over the GPUs and go through each in chunks that fit its
+// memory. Every CUDA call and launch is checked and a failure names the call.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "rotorsweep/cuda_backend.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
+
+namespace rotorsweep {
+
+namespace {
+
+void check(cudaError_t e, const char* what, const char* file, int line) {
+  if (e != cudaSuccess)
+    throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e) + " (" + file +
+                             ":" + std::to_string(line) + ")");
+}
+#define ROTORSWEEP_CUDA(call) check((call), #call, __FILE__, __LINE__)
+
+constexpr int block_size = 128;
+
+template <class T>
+struct device_lanes {
+  T* x;
+  T* y;
+  T* vx;
+  T* vy;
+  T* coeffs[kernels::coeff_count];
+  T* max_force_h;
+  T* max_r2;
+  kernels::lane_outputs<T> out;
+  long long lanes;
+};
+
+template <kernels::contact_law Law, int Blades, class T>
+__global__ void __launch_bounds__(block_size)
+    advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs) {
+  const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i >= d.lanes) return;
+  kernels::lane_coeffs<T> p;
+  int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+  kernels::state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
+  kernels::step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
+  kernels::integrate_revolutions<Law, Blades>(
+      s, ob, p, table, blades, N, revs,
+      [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
+        d.out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
+      });
+  d.x[i] = s.x;
+  d.y[i] = s.y;
+  d.vx[i] = s.vx;
+  d.vy[i] = s.vy;
+  d.max_force_h[i] = ob.max_force_h;
+  d.max_r2[i] = ob.max_r2;
+}
+
+// Device memory of one GPU for one precision, grown on demand and kept between calls.
+template <class T>
+struct gpu_buffers {
+  std::size_t lanes = 0;
+  int sections = -1;
+  std::size_t table_n = 0;
+  T* fields = nullptr;  // x, y, vx, vy, coeffs..., max_force_h, max_r2: [nf][lanes]
+  double* counts = nullptr;  // contact, observed: [2][lanes]
+  unsigned char* flag = nullptr;
+  T* sections_data = nullptr;
+  T* table = nullptr;
+  static constexpr int nf = 6 + kernels::coeff_count;
+
+  void release() {
+    cudaFree(fields);
+    cudaFree(counts);
+    cudaFree(flag);
+    cudaFree(sections_data);
+    cudaFree(table);
+    fields = nullptr;
+    counts = nullptr;
+    flag = nullptr;
+    sections_data = nullptr;
+    table = nullptr;
+    lanes = 0;
+    sections = -1;
+    table_n = 0;
+  }
+  void ensure(std::size_t n, int s, std::size_t tn) {
+    if (n > lanes || s != sections) {
+      release();
+      ROTORSWEEP_CUDA(cudaMalloc(&fields, sizeof(T) * nf * n));
+      ROTORSWEEP_CUDA(cudaMalloc(&counts, sizeof(double) * 2 * n));
+      ROTORSWEEP_CUDA(cudaMalloc(&flag, n));
+      ROTORSWEEP_CUDA(cudaMalloc(&sections_data, sizeof(T) * 4 * std::max(1, s) * n));
+      lanes = n;
+      sections = s;
+    }
+    if (tn > table_n) {
+      cudaFree(table);
+      table = nullptr;
+      ROTORSWEEP_CUDA(cudaMalloc(&table, sizeof(T) * tn));
+      table_n = tn;
+    }
+  }
+  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + 2 * sizeof(double) + 1; }
+};
+
+struct gpu {
+  int device;
+  cudaStream_t stream = nullptr;
+  gpu_buffers<double> d;
+  gpu_buffers<float> f;
+  gpu_buffers<double>& buffers(double*) { return d; }
+  gpu_buffers<float>& buffers(float*) { return f; }
+};
+
+class cuda_backend final : public backend {
+ public:
+  cuda_backend(std::vector<int> devices, std::size_t max_chunk) : max_chunk_(max_chunk) {
+    for (int dev : devices) {
+      gpus_.push_back(std::make_unique<gpu>());
+      gpus_.back()->device = dev;
+      ROTORSWEEP_CUDA(cudaSetDevice(dev));
+      ROTORSWEEP_CUDA(cudaStreamCreateWithFlags(&gpus_.back()->stream, cudaStreamNonBlocking));
+      cudaDeviceProp prop{};
+      ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
+      names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
+    }
+  }
+  ~cuda_backend() override {
+    for (auto& g : gpus_) {
+      cudaSetDevice(g->device);
+      g->d.release();
+      g->f.release();
+      if (g->stream) cudaStreamDestroy(g->stream);
+    }
+  }
+  std::string name() const override { return "cuda"; }
+  std::string instruction_set() const override { return names_; }
+  int threads() const override { return static_cast<int>(gpus_.size()); }
+  void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
+    run(e, t, req);
+  }
+  void advance(ensemble<float>& e, const trig_table<float>& t, const advance_request& req) override {
+    run(e, t, req);
+  }
+
+ private:
+  template <class T>
+  void run(ensemble<T>& e, const trig_table<T>& t, const advance_request& req) {
+    // Contiguous lane ranges, one per GPU, in whole warps.
+    const std::size_t G = gpus_.size(), n = e.padded;
+    const std::size_t warps = (n + 31) / 32;
+    std::vector<std::exception_ptr> errors(G);
+    std::vector<std::thread> pool;
+    for (std::size_t g = 0; g < G; ++g) {
+      const std::size_t b = std::min(n, warps * g / G * 32), en = std::min(n, warps * (g + 1) / G * 32);
+      pool.emplace_back([&, g, b, en] {
+        try {
+          if (en > b) run_range(*gpus_[g], e, t, req, b, en);
+        } catch (...) {
+          errors[g] = std::current_exception();
+        }
+      });
+    }
+    for (auto& th : pool) th.join();
+    for (auto& ep : errors)
+      if (ep) std::rethrow_exception(ep);
+  }
+
+  template <class T>
+  void run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
+                 std::size_t end) {
+    ROTORSWEEP_CUDA(cudaSetDevice(g.device));
+    auto& buf = g.buffers(static_cast<T*>(nullptr));
+    const int S = e.sections;
+    std::size_t chunk = end - begin;
+    if (max_chunk_ > 0) chunk = std::min(chunk, max_chunk_);
+    if (buf.lanes < chunk || buf.sections != S) {
+      std::size_t free_b = 0, total_b = 0;
+      ROTORSWEEP_CUDA(cudaMemGetInfo(&free_b, &total_b));
+      const std::size_t fit = static_cast<std::size_t>(0.8 * double(free_b + buf.lanes * buf.bytes_per_lane(buf.sections))) /
+                              buf.bytes_per_lane(S);
+      chunk = std::max<std::size_t>(32, std::min(chunk, fit / 32 * 32));
+    }
+    buf.ensure(std::max(buf.lanes, chunk), S, t.data.size());
+    cudaStream_t st = g.stream;
+    ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(), cudaMemcpyHostToDevice, st));
+    // Host arrays of the fields, in the device layout's order.
+    std::vector<T*> host_fields{e.x.data(), e.y.data(), e.vx.data(), e.vy.data()};
+    for (auto& c : e.coeffs) host_fields.push_back(c.data());
+    host_fields.push_back(e.max_force_h.data());
+    host_fields.push_back(e.max_r2.data());
+    const int k0 = std::max(req.first_rev, req.transient) - req.transient;
+    const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
+    for (std::size_t c = begin; c < end; c += chunk) {
+      const std::size_t m = std::min(chunk, end - c);
+      device_lanes<T> d{};
+      T* dev = buf.fields;
+      for (std::size_t f = 0; f < host_fields.size(); ++f) {
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
+      }
+      d.x = dev;
+      d.y = dev + buf.lanes;
+      d.vx = dev + 2 * buf.lanes;
+      d.vy = dev + 3 * buf.lanes;
+      for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = dev + (4 + f) * buf.lanes;
+      d.max_force_h = dev + (4 + kernels::coeff_count) * buf.lanes;
+      d.max_r2 = dev + (5 + kernels::coeff_count) * buf.lanes;
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
+                                      cudaMemcpyHostToDevice, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.flag, e.flag.data() + c, m, cudaMemcpyHostToDevice, st));
+      d.out = {buf.sections_data, buf.counts, buf.counts + buf.lanes, buf.flag, S, t.steps_per_rev, req.first_rev,
+               req.transient};
+      d.lanes = static_cast<long long>(m);
+      const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
+      kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
+        advance_kernel<decltype(law)::value, decltype(blades)::value, T>
+            <<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs);
+      });
+      ROTORSWEEP_CUDA(cudaGetLastError());
+      for (std::size_t f = 0; f < host_fields.size(); ++f) {
+        if (f >= 4 && f < 4 + kernels::coeff_count) continue;  // coefficients are read-only
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m, cudaMemcpyDeviceToHost, st));
+      }
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, buf.counts, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
+                                      cudaMemcpyDeviceToHost, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
+      if (k1 > k0) {
+        // Only the sections this call wrote; the pitch is a lane's whole section block.
+        const std::size_t pitch = sizeof(T) * 4 * S;
+        ROTORSWEEP_CUDA(cudaMemcpy2DAsync(e.section_data.data() + (c * S + k0) * 4, pitch, buf.sections_data + k0 * 4,
+                                          pitch, sizeof(T) * 4 * (k1 - k0), m, cudaMemcpyDeviceToHost, st));
+      }
+      ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
+    }
+  }
+
+  std::vector<std::unique_ptr<gpu>> gpus_;
+  std::string names_;
+  std::size_t max_chunk_;
+};
+
+}  // namespace
+
+bool cuda_built() { return true; }
+
+std::vector<gpu_info> cuda_devices() {
+  int n = 0;
+  if (cudaGetDeviceCount(&n) != cudaSuccess) {
+    cudaGetLastError();  // no driver or no device: clear the sticky error, report none
+    return {};
+  }
+  std::vector<gpu_info> out;
+  for (int i = 0; i < n; ++i) {
+    cudaDeviceProp p{};
+    if (cudaGetDeviceProperties(&p, i) != cudaSuccess) continue;
+    out.push_back({i, p.name, double(p.totalGlobalMem) / 1073741824.0, p.multiProcessorCount, p.major, p.minor});
+  }
+  return out;
+}
+
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes) {
+  const auto devs = cuda_devices();
+  if (devs.empty()) throw input_error("--backend cuda: no usable CUDA GPU found on this machine");
+  std::vector<int> use = gpus;
+  if (use.empty())
+    for (const auto& d : devs) use.push_back(d.index);
+  for (int g : use)
+    if (g < 0 || g >= static_cast<int>(devs.size()))
+      throw input_error("--gpus: there is no GPU " + std::to_string(g) + " (this machine has " +
+                        std::to_string(devs.size()) + ")");
+  return std::make_unique<cuda_backend>(use, max_chunk_lanes);
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,13 @@
+// Built when ROTORSWEEP_ENABLE_CUDA is off: the same interface, no devices.
+#include "rotorsweep/cuda_backend.hpp"
+#include "rotorsweep/error.hpp"
+
+namespace rotorsweep {
+
+bool cuda_built() { return false; }
+std::vector<gpu_info> cuda_devices() { return {}; }
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>&, std::size_t) {
+  throw input_error("backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,34 @@
+/// \file
+/// The CUDA backend: kernels/ compiled by nvcc, one thread per lane, lanes split over GPUs.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+
+namespace rotorsweep {
+
+/// One visible CUDA device.
+struct gpu_info {
+  int index;
+  std::string name;
+  double memory_gib;
+  int sm_count;
+  int major, minor;  // compute capability
+};
+
+/// True when this build contains the CUDA backend.
+bool cuda_built();
+
+/// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).
+std::vector<gpu_info> cuda_devices();
+
+/// The CUDA backend on the listed devices (empty = all); each entry takes one contiguous lane
+/// range, so a device listed twice gets two. input_error when a device is missing or none is
+/// usable.
+/// max_chunk_lanes > 0 caps the lanes per transfer (tests use it to force several chunks).
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0);
+
+}  // namespace rotorsweep
