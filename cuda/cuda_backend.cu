@@ -118,6 +118,7 @@ struct gpu_buffers {
 struct gpu {
   int device;
   cudaStream_t stream = nullptr;
+  cudaEvent_t start = nullptr, stop = nullptr;
   gpu_buffers<double> d;
   gpu_buffers<float> f;
   gpu_buffers<double>& buffers(double*) { return d; }
@@ -132,6 +133,8 @@ class cuda_backend final : public backend {
       gpus_.back()->device = dev;
       ROTORSWEEP_CUDA(cudaSetDevice(dev));
       ROTORSWEEP_CUDA(cudaStreamCreateWithFlags(&gpus_.back()->stream, cudaStreamNonBlocking));
+      ROTORSWEEP_CUDA(cudaEventCreate(&gpus_.back()->start));
+      ROTORSWEEP_CUDA(cudaEventCreate(&gpus_.back()->stop));
       cudaDeviceProp prop{};
       ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
       names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
@@ -143,11 +146,14 @@ class cuda_backend final : public backend {
       g->d.release();
       g->f.release();
       if (g->stream) cudaStreamDestroy(g->stream);
+      if (g->start) cudaEventDestroy(g->start);
+      if (g->stop) cudaEventDestroy(g->stop);
     }
   }
   std::string name() const override { return "cuda"; }
   std::string instruction_set() const override { return names_; }
   int threads() const override { return static_cast<int>(gpus_.size()); }
+  double last_kernel_seconds() const override { return kernel_seconds_; }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }
@@ -162,12 +168,13 @@ class cuda_backend final : public backend {
     const std::size_t G = gpus_.size(), n = e.padded;
     const std::size_t warps = (n + 31) / 32;
     std::vector<std::exception_ptr> errors(G);
+    std::vector<double> kernel_s(G, 0.0);
     std::vector<std::thread> pool;
     for (std::size_t g = 0; g < G; ++g) {
       const std::size_t b = std::min(n, warps * g / G * 32), en = std::min(n, warps * (g + 1) / G * 32);
       pool.emplace_back([&, g, b, en] {
         try {
-          if (en > b) run_range(*gpus_[g], e, t, req, b, en);
+          if (en > b) kernel_s[g] = run_range(*gpus_[g], e, t, req, b, en);
         } catch (...) {
           errors[g] = std::current_exception();
         }
@@ -176,10 +183,13 @@ class cuda_backend final : public backend {
     for (auto& th : pool) th.join();
     for (auto& ep : errors)
       if (ep) std::rethrow_exception(ep);
+    // The GPUs run side by side: the call took as long as the slowest.
+    kernel_seconds_ = *std::max_element(kernel_s.begin(), kernel_s.end());
   }
 
+  // Returns the seconds spent in kernels.
   template <class T>
-  void run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
+  double run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
                  std::size_t end) {
     ROTORSWEEP_CUDA(cudaSetDevice(g.device));
     auto& buf = g.buffers(static_cast<T*>(nullptr));
@@ -203,6 +213,7 @@ class cuda_backend final : public backend {
     host_fields.push_back(e.max_r2.data());
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
+    double kernel_s = 0;
     for (std::size_t c = begin; c < end; c += chunk) {
       const std::size_t m = std::min(chunk, end - c);
       device_lanes<T> d{};
@@ -225,11 +236,13 @@ class cuda_backend final : public backend {
                req.transient};
       d.lanes = static_cast<long long>(m);
       const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
+      ROTORSWEEP_CUDA(cudaEventRecord(g.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
         advance_kernel<decltype(law)::value, decltype(blades)::value, T>
             <<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs);
       });
       ROTORSWEEP_CUDA(cudaGetLastError());
+      ROTORSWEEP_CUDA(cudaEventRecord(g.stop, st));
       for (std::size_t f = 0; f < host_fields.size(); ++f) {
         if (f >= 4 && f < 4 + kernels::coeff_count) continue;  // coefficients are read-only
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m, cudaMemcpyDeviceToHost, st));
@@ -245,12 +258,17 @@ class cuda_backend final : public backend {
                                           pitch, sizeof(T) * 4 * (k1 - k0), m, cudaMemcpyDeviceToHost, st));
       }
       ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
+      float ms = 0;
+      ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, g.start, g.stop));
+      kernel_s += ms * 1e-3;
     }
+    return kernel_s;
   }
 
   std::vector<std::unique_ptr<gpu>> gpus_;
   std::string names_;
   std::size_t max_chunk_;
+  double kernel_seconds_ = 0;
 };
 
 }  // namespace

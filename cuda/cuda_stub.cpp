@@ -10,4 +10,6 @@ std::unique_ptr<backend> make_cuda_backend(const std::vector<int>&, std::size_t)
   throw input_error("backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");
 }
 
+double cuda_baseline_lane_steps_per_s(std::size_t, int, int, bool) { return 0; }
+
 }  // namespace rotorsweep

@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/params.hpp"
 
@@ -38,17 +39,20 @@ ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_
 }
 
 template <class T>
-double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs) {
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate) {
+  be.advance(e, t, {0, 1, 1 << 30});  // warm-up: allocations, module load, caches
   const auto t0 = std::chrono::steady_clock::now();
-  be.advance(e, t, {0, revs, 1 << 30});
+  be.advance(e, t, {1, revs, 1 << 30});
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return double(e.lanes) * t.steps_per_rev * revs / s;
+  const double work = double(e.lanes) * t.steps_per_rev * revs;
+  if (kernel_rate) *kernel_rate = be.last_kernel_seconds() > 0 ? work / be.last_kernel_seconds() : 0;
+  return work / s;
 }
 
 template ensemble<double> reference_ensemble<double>(std::size_t, int, int);
 template ensemble<float> reference_ensemble<float>(std::size_t, int, int);
-template double time_revolutions<double>(backend&, ensemble<double>&, const trig_table<double>&, int);
-template double time_revolutions<float>(backend&, ensemble<float>&, const trig_table<float>&, int);
+template double time_revolutions<double>(backend&, ensemble<double>&, const trig_table<double>&, int, double*);
+template double time_revolutions<float>(backend&, ensemble<float>&, const trig_table<float>&, int, double*);
 
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int N, int revs,
                                              const std::vector<precision>& precisions, bool verbose,
@@ -74,13 +78,13 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
         for (const auto& v : backend_variants(th)) {
           if (!wanted(v) || (v.options.name == "cuda" && th != thread_counts.front())) continue;
           auto be = make_backend(v.options);
-          throughput_row r{be->name(), be->instruction_set(), to_string(pr), be->threads(), lanes, 0, 0};
+          throughput_row r{be->name(), be->instruction_set(), to_string(pr), be->threads(), lanes, 0, 0, 0};
           if (pr == precision::float64) {
             auto e = ed;
-            r.lane_steps_per_s = time_revolutions(*be, e, td, revs);
+            r.lane_steps_per_s = time_revolutions(*be, e, td, revs, &r.kernel_lane_steps_per_s);
           } else {
             auto e = ef;
-            r.lane_steps_per_s = time_revolutions(*be, e, tf, revs);
+            r.lane_steps_per_s = time_revolutions(*be, e, tf, revs, &r.kernel_lane_steps_per_s);
           }
           if (v.label == "scalar") scalar_rate = r.lane_steps_per_s;
           r.speedup_vs_scalar = scalar_rate > 0 ? r.lane_steps_per_s / scalar_rate : 0;
@@ -89,6 +93,14 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
                          r.backend.c_str(), r.instruction_set.c_str(), r.precision.c_str(), r.threads, lanes,
                          r.lane_steps_per_s);
           rows.push_back(r);
+          if (v.options.name == "cuda") {
+            // The straightforward kernel beside it, kernel-only, same lanes and precision.
+            throughput_row nb{"cuda", "baseline kernel (sincos)", to_string(pr), 1, lanes, 0, 0, 0};
+            nb.kernel_lane_steps_per_s = cuda_baseline_lane_steps_per_s(lanes, N, revs, pr == precision::float32);
+            nb.lane_steps_per_s = nb.kernel_lane_steps_per_s;
+            nb.speedup_vs_scalar = scalar_rate > 0 ? nb.lane_steps_per_s / scalar_rate : 0;
+            rows.push_back(nb);
+          }
         }
       }
     }
@@ -98,15 +110,17 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
 std::string format_table(const std::vector<throughput_row>& rows) {
   std::string out;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7s %9s %16s %12s\n", "backend", "isa or gpu", "precision",
-                "threads", "lanes", "lane-steps/s", "vs scalar");
+  std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7s %9s %16s %16s %12s\n", "backend", "isa or gpu", "precision",
+                "threads", "lanes", "lane-steps/s", "kernel only", "vs scalar");
   out += buf;
   for (const auto& r : rows) {
     char ratio[32] = "           -";
     if (r.speedup_vs_scalar > 0) std::snprintf(ratio, sizeof ratio, "%11.2fx", r.speedup_vs_scalar);
     const std::string isa = r.instruction_set.substr(0, 24);
-    std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7d %9zu %16.3e %s\n", r.backend.c_str(), isa.c_str(),
-                  r.precision.c_str(), r.threads, r.lanes, r.lane_steps_per_s, ratio);
+    char kern[32] = "               -";
+    if (r.kernel_lane_steps_per_s > 0) std::snprintf(kern, sizeof kern, "%16.3e", r.kernel_lane_steps_per_s);
+    std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %7d %9zu %16.3e %s %s\n", r.backend.c_str(), isa.c_str(),
+                  r.precision.c_str(), r.threads, r.lanes, r.lane_steps_per_s, kern, ratio);
     out += buf;
   }
   return out;
@@ -124,6 +138,7 @@ std::string table_json(const std::vector<throughput_row>& rows, int N, int revs)
                          {"threads", r.threads},
                          {"lanes", r.lanes},
                          {"lane_steps_per_s", r.lane_steps_per_s},
+                         {"kernel_lane_steps_per_s", r.kernel_lane_steps_per_s},
                          {"speedup_vs_scalar", r.speedup_vs_scalar}});
   return j.dump(2) + "\n";
 }

@@ -97,6 +97,9 @@ TEST(cli, bad_input_gets_one_line_and_exit_2_before_any_work) {
       {"bad plot", "bifurcation " + sweep + " --plot z"},
       {"unknown option", "bifurcation " + sweep + " --frobnicate"},
       {"not a number", "bifurcation " + sweep + " --transient ten"},
+      {"unknown simd arch", "bifurcation " + sweep + " --simd-arch mmx"},
+      {"simd arch on scalar", "bifurcation " + sweep + " --backend scalar --simd-arch sse4.2"},
+      {"gpus on simd", "bifurcation " + sweep + " --backend simd --gpus 0"},
   };
   for (const auto& [what, args] : cases) {
     const auto dir = work() / ("bad-" + std::to_string(&what - &cases[0].first));
@@ -130,6 +133,30 @@ TEST(cli, job_file_with_command_line_override) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
   EXPECT_NE(bad.err.find("sweeep"), std::string::npos);
+}
+
+TEST(cli, bench_prints_the_table_and_writes_json) {
+  const auto json = work() / "bench.json";
+  const auto r = run("bench --lanes 32,64 --steps-per-rev 64 --precision float --json " + json.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("lane-steps/s"), std::string::npos);
+  EXPECT_NE(r.out.find("scalar"), std::string::npos);
+  EXPECT_NE(r.out.find("1.00x"), std::string::npos);
+  const auto j = slurp(json);
+  EXPECT_NE(j.find("\"lane_steps_per_s\""), std::string::npos);
+  EXPECT_NE(j.find("\"lanes\": 64"), std::string::npos);
+  const auto bad = run("bench --backends quantum");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+}
+
+TEST(cli, forced_simd_arch_is_recorded_in_meta) {
+  const auto dir = work() / "sse";
+  const auto r = run("bifurcation --sweep omega=0.3:0.6:4 " + small + " --backend simd --simd-arch sse4.2 --out " +
+                     dir.string());
+  if (r.code == 2 && r.err.find("sse4.2") != std::string::npos) GTEST_SKIP() << "no SSE4.2 build here: " << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "meta.json").find("\"instruction_set\": \"sse4.2\""), std::string::npos);
 }
 
 TEST(cli, help_and_info) {

@@ -50,6 +50,9 @@ class backend {
                        const advance_request& req) = 0;
   virtual void advance(ensemble<float>& e, const trig_table<float>& t,
                        const advance_request& req) = 0;
+  /// Seconds the last advance() spent in device kernels alone (transfers excluded); 0 for
+  /// backends without a device.
+  virtual double last_kernel_seconds() const { return 0; }
 };
 
 /// Builds the backend named in opts; input_error for an unknown or unavailable one.

@@ -18,15 +18,17 @@ namespace rotorsweep {
 template <class T>
 ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs = 20);
 
-/// Lane-steps per second of `revs` revolutions of e on be (wall clock).
+/// Lane-steps per second of `revs` revolutions of e on be (wall clock), after one untimed
+/// warm-up revolution; kernel_rate receives the kernel-only rate where the backend has one.
 template <class T>
-double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs);
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate = nullptr);
 
 struct throughput_row {
   std::string backend, instruction_set, precision;
   int threads = 0;
   std::size_t lanes = 0;
-  double lane_steps_per_s = 0;
+  double lane_steps_per_s = 0;         // end to end (transfers included)
+  double kernel_lane_steps_per_s = 0;  // device kernels alone; 0 on the CPU
   double speedup_vs_scalar = 0;  // same precision, threads and lanes, same run
 };
 
