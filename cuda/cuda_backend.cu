@@ -31,13 +31,7 @@ constexpr int block_size = 128;
 
 template <class T>
 struct device_lanes {
-  T* x;
-  T* y;
-  T* vx;
-  T* vy;
-  T* coeffs[kernels::coeff_count];
-  T* max_force_h;
-  T* max_r2;
+  kernels::soa_lanes<T> soa;
   kernels::lane_outputs<T> out;
   long long lanes;
 };
@@ -46,25 +40,7 @@ template <kernels::contact_law Law, int Blades, class T>
 __global__ void __launch_bounds__(block_size)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i >= d.lanes) return;
-  kernels::lane_coeffs<T> p;
-  int f = 0;
-#define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
-  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
-#undef ROTORSWEEP_LOAD_FIELD
-  kernels::state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
-  kernels::step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
-  kernels::integrate_revolutions<Law, Blades>(
-      s, ob, p, table, blades, N, revs,
-      [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
-        d.out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
-      });
-  d.x[i] = s.x;
-  d.y[i] = s.y;
-  d.vx[i] = s.vx;
-  d.vy[i] = s.vy;
-  d.max_force_h[i] = ob.max_force_h;
-  d.max_r2[i] = ob.max_r2;
+  if (i < d.lanes) kernels::advance_lane<Law, Blades>(d.soa, i, table, blades, N, revs, d.out);
 }
 
 // Device memory of one GPU for one precision, grown on demand and kept between calls.
@@ -221,13 +197,13 @@ class cuda_backend final : public backend {
       for (std::size_t f = 0; f < host_fields.size(); ++f) {
         ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
       }
-      d.x = dev;
-      d.y = dev + buf.lanes;
-      d.vx = dev + 2 * buf.lanes;
-      d.vy = dev + 3 * buf.lanes;
-      for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = dev + (4 + f) * buf.lanes;
-      d.max_force_h = dev + (4 + kernels::coeff_count) * buf.lanes;
-      d.max_r2 = dev + (5 + kernels::coeff_count) * buf.lanes;
+      d.soa.x = dev;
+      d.soa.y = dev + buf.lanes;
+      d.soa.vx = dev + 2 * buf.lanes;
+      d.soa.vy = dev + 3 * buf.lanes;
+      for (int f = 0; f < kernels::coeff_count; ++f) d.soa.coeffs[f] = dev + (4 + f) * buf.lanes;
+      d.soa.max_force_h = dev + (4 + kernels::coeff_count) * buf.lanes;
+      d.soa.max_r2 = dev + (5 + kernels::coeff_count) * buf.lanes;
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));

@@ -39,32 +39,34 @@ void rgb_image::fill_rect(int x0, int y0, int x1, int y1, rgb c) {
 void rgb_image::hline(int x0, int x1, int y, rgb c) { fill_rect(x0, y, x1, y, c); }
 void rgb_image::vline(int x, int y0, int y1, rgb c) { fill_rect(x, y0, x, y1, c); }
 
-void rgb_image::text(int x, int y, std::string_view s, rgb c, int scale) {
+namespace {
+// Calls ink(letter, col, row) for every lit font pixel of s (row counted with descenders).
+template <class F>
+void for_each_ink(std::string_view s, F&& ink) {
   for (std::size_t i = 0; i < s.size(); ++i) {
     const int ch = static_cast<unsigned char>(s[i]);
     const auto& g = detail::font5x7[(ch >= 32 && ch < 127) ? ch - 32 : '?' - 32];
     const int drop = detail::has_descender(ch) ? 1 : 0;
     for (int row = 0; row < 7; ++row)
       for (int col = 0; col < 5; ++col)
-        if (g[row] & (0x10 >> col))
-          fill_rect(x + (int(i) * 6 + col) * scale, y + (row + drop) * scale,
-                    x + (int(i) * 6 + col) * scale + scale - 1, y + (row + drop) * scale + scale - 1, c);
+        if (g[row] & (0x10 >> col)) ink(static_cast<int>(i), col, row + drop);
   }
+}
+}  // namespace
+
+void rgb_image::text(int x, int y, std::string_view s, rgb c, int scale) {
+  for_each_ink(s, [&](int i, int col, int row) {
+    const int px = x + (i * 6 + col) * scale, py = y + row * scale;
+    fill_rect(px, py, px + scale - 1, py + scale - 1, c);
+  });
 }
 
 void rgb_image::text_vertical(int x, int y, std::string_view s, rgb c, int scale) {
-  // Glyph column `col` of letter i goes to image row y - (i*6 + col); glyph row to column x + row.
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const int ch = static_cast<unsigned char>(s[i]);
-    const auto& g = detail::font5x7[(ch >= 32 && ch < 127) ? ch - 32 : '?' - 32];
-    const int drop = detail::has_descender(ch) ? 1 : 0;
-    for (int row = 0; row < 7; ++row)
-      for (int col = 0; col < 5; ++col)
-        if (g[row] & (0x10 >> col)) {
-          const int px = x + (row + drop) * scale, py = y - (int(i) * 6 + col) * scale;
-          fill_rect(px, py - scale + 1, px + scale - 1, py, c);
-        }
-  }
+  // Glyph column `col` of letter i goes up from y; glyph row `row` goes right from x.
+  for_each_ink(s, [&](int i, int col, int row) {
+    const int px = x + row * scale, py = y - (i * 6 + col) * scale;
+    fill_rect(px, py - scale + 1, px + scale - 1, py, c);
+  });
 }
 
 namespace {

@@ -10,29 +10,13 @@ namespace rotorsweep {
 namespace {
 
 template <kernels::contact_law Law, int Blades, class T>
-void advance_lanes(ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
-                   std::size_t begin, std::size_t end) {
-  for (std::size_t i = begin; i < end; ++i) {
-    kernels::lane_coeffs<T> p;
-    int f = 0;
-#define ROTORSWEEP_LOAD_FIELD(name) p.name = e.coeffs[f++][i];
-    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
-#undef ROTORSWEEP_LOAD_FIELD
-    kernels::state4<T> s{e.x[i], e.y[i], e.vx[i], e.vy[i]};
-    kernels::step_observers<T> ob{e.max_force_h[i], e.max_r2[i], T(0)};
-    const auto out = detail::outputs_of(e, req);
-    kernels::integrate_revolutions<Law, Blades>(
-        s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs,
-        [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
-          out.record(static_cast<long long>(i), r, st.x, st.y, st.vx, st.vy, o.contact, ok);
-        });
-    e.x[i] = s.x;
-    e.y[i] = s.y;
-    e.vx[i] = s.vx;
-    e.vy[i] = s.vy;
-    e.max_force_h[i] = ob.max_force_h;
-    e.max_r2[i] = ob.max_r2;
-  }
+void advance_lanes(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
+                   std::size_t end) {
+  const auto lanes = detail::lanes_of(e);
+  const auto out = detail::outputs_of(e, req);
+  for (std::size_t i = begin; i < end; ++i)
+    kernels::advance_lane<Law, Blades>(lanes, static_cast<long long>(i), t.data.data(), e.blades, t.steps_per_rev,
+                                       req.revs, out);
 }
 
 template <class T>

@@ -17,6 +17,14 @@
 namespace rotorsweep::detail {
 namespace {
 
+/// The ensemble's lane storage as the kernels' soa_lanes view.
+template <class T>
+inline kernels::soa_lanes<T> lanes_of(ensemble<T>& e) {
+  kernels::soa_lanes<T> d{e.x.data(), e.y.data(), e.vx.data(), e.vy.data(), {}, e.max_force_h.data(), e.max_r2.data()};
+  for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = e.coeffs[f].data();
+  return d;
+}
+
 /// The ensemble's outputs as the kernels' lane_outputs view.
 template <class T>
 inline kernels::lane_outputs<T> outputs_of(ensemble<T>& e, const advance_request& req) {

@@ -93,6 +93,42 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
 
 namespace rotorsweep::kernels {
 
+/// Raw pointers (host or device) to structure-of-arrays lane storage.
+template <class T>
+struct soa_lanes {
+  T* x;
+  T* y;
+  T* vx;
+  T* vy;
+  T* coeffs[coeff_count];
+  T* max_force_h;
+  T* max_r2;
+};
+
+/// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
+/// backend's loop body and the CUDA thread's whole work).
+template <contact_law Law, int Blades, class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
+                                                  int N, int revs, const lane_outputs<T>& out) {
+  lane_coeffs<T> p;
+  int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+  state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
+  step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
+  integrate_revolutions<Law, Blades>(s, ob, p, table, blades, N, revs,
+                                     [&](int r, const state4<T>& st, const step_observers<T>& o, bool ok) {
+                                       out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
+                                     });
+  d.x[i] = s.x;
+  d.y[i] = s.y;
+  d.vx[i] = s.vx;
+  d.vy[i] = s.vy;
+  d.max_force_h[i] = ob.max_force_h;
+  d.max_r2[i] = ob.max_r2;
+}
+
 /// Calls f(law_constant, blades_constant) with compile-time constants for the runtime law and
 /// blade count (3 blades unrolled, any other count through the runtime loop).
 template <class F>
