@@ -64,7 +64,8 @@ add_library(rotorsweep_host STATIC
   host/src/image.cpp
   host/src/plot.cpp
   host/src/meta.cpp
-  host/src/config_file.cpp)
+  host/src/config_file.cpp
+  host/src/analysis.cpp)
 target_include_directories(rotorsweep_host
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

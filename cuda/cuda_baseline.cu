@@ -78,8 +78,8 @@ double run_naive(std::size_t lanes, int N, int revs) {
   check(cudaMemcpy(d_omega, omega.data(), sizeof(T) * lanes, cudaMemcpyHostToDevice), "cudaMemcpy");
   check(cudaMemcpy(d_state, state.data(), sizeof(T) * 4 * lanes, cudaMemcpyHostToDevice), "cudaMemcpy");
   const unsigned blocks = static_cast<unsigned>((lanes + 127) / 128);
-  // Settle (and warm up) as the backend rows do, then time with events.
-  naive_kernel<T><<<blocks, 128>>>(p, d_omega, d_state, static_cast<long long>(lanes), N, 20);
+  // Settle into contact (and warm up), then time with events.
+  naive_kernel<T><<<blocks, 128>>>(p, d_omega, d_state, static_cast<long long>(lanes), N, 5);
   check(cudaGetLastError(), "naive_kernel launch");
   cudaEvent_t a, b;
   check(cudaEventCreate(&a), "cudaEventCreate");

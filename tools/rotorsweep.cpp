@@ -187,6 +187,8 @@ int main(int argc, char** argv) {
   std::string sweep, initial, box, plot = "y";
   long long seed = 1;
   bool check_convergence = false;
+  double period_tol = 1e-6;
+  int period_max = 32;
 
   auto* bif = app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
   bif->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -203,6 +205,10 @@ int main(int argc, char** argv) {
                                       "delta*w_n,delta*w_n)");
   bif->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
   bif->add_option("--plot", plot, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
+  bif->add_option("--period-tol", period_tol, "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
+      ->capture_default_str();
+  bif->add_option("--period-max", period_max, "largest period detected (period.npy: 0 = not periodic)")
+      ->capture_default_str();
   bif->add_flag("--check-convergence", check_convergence,
                 "also run at 2N steps per revolution and report the largest section difference");
   add_common(bif, common, true);
@@ -308,6 +314,8 @@ int main(int argc, char** argv) {
     if (seed < 0) throw rs::input_error("--seed must be >= 0");
     spec.start.seed = static_cast<std::uint64_t>(seed);
     const auto coord = rs::parse_plot_coord(plot);
+    if (!(period_tol > 0) || !std::isfinite(period_tol)) throw rs::input_error("--period-tol must be a positive number");
+    if (period_max < 1) throw rs::input_error("--period-max must be >= 1");
     rs::check_spec(spec);
     auto opts = rs::backend_named(common.backend, common.threads);
     opts.simd_arch = common.simd_arch;
@@ -318,6 +326,8 @@ int main(int argc, char** argv) {
     progress_line progress;
     auto result = rs::run_bifurcation(spec, *be, std::ref(progress));
     rs::run_context ctx{"bifurcation", joined_command_line(argc, argv), common.preset, rs::to_string(coord)};
+    ctx.period_tol = period_tol;
+    ctx.period_max = period_max;
     if (check_convergence) {
       auto fine = spec;
       fine.integ.steps_per_rev *= 2;

@@ -87,6 +87,10 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
                   {"precision", to_string(spec.prec)}};
   std::size_t flagged = 0;
   for (auto f : r.flag) flagged += f;
+  j["periods"] = {{"file", "period.npy"},
+                  {"tolerance_scaled", ctx.period_tol},
+                  {"max_period", ctx.period_max},
+                  {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the recorded sections; 0 = not periodic"}};
   j["outputs"] = {{"poincare", "poincare.npy"},
                   {"plot", ctx.plot},
                   {"flagged_lanes", flagged}};
@@ -100,6 +104,7 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
 
 #include <filesystem>
 
+#include "rotorsweep/analysis.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/plot.hpp"
 
@@ -122,6 +127,8 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
   write_npy(d / "amplitude.npy", r.amplitude, lane_shape, dt);
   write_npy(d / "contact_fraction.npy", r.contact_fraction, lane_shape);
   write_npy(d / "flag.npy", r.flag, lane_shape);
+  const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, {ctx.period_tol, ctx.period_max});
+  write_npy(d / "period.npy", periods, lane_shape);
   const std::string title = "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
                             to_string(r.samples.front().contact) + " contact, N = " +
                             std::to_string(spec.integ.steps_per_rev) + ", " +

@@ -108,6 +108,17 @@ void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> 
   f.commit();
 }
 
+void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> data,
+               const std::vector<std::int64_t>& shape) {
+  if (elements(shape) != static_cast<std::int64_t>(data.size()))
+    throw std::logic_error("write_npy: shape does not match data for " + path.string());
+  atomic_file f(path);
+  const std::string h = npy_header(npy_dtype::i4, shape);
+  f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
+  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * 4));
+  f.commit();
+}
+
 void ensure_writable_dir(const std::filesystem::path& dir) {
   std::error_code ec;
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))

@@ -79,6 +79,15 @@ double scaled_relative_difference(const std::vector<double>& a, const std::vecto
   return num / den;
 }
 
+}  // namespace
+
+namespace rotorsweep {
+// gtest prints the parameter with its label instead of raw bytes.
+inline void PrintTo(const backend_variant& v, std::ostream* os) { *os << v.label; }
+}  // namespace rotorsweep
+
+namespace {
+
 class backend_test : public ::testing::TestWithParam<rs::backend_variant> {
  protected:
   std::unique_ptr<rs::backend> make(int threads = 0) {

@@ -159,6 +159,16 @@ TEST(cli, forced_simd_arch_is_recorded_in_meta) {
   EXPECT_NE(slurp(dir / "meta.json").find("\"instruction_set\": \"sse4.2\""), std::string::npos);
 }
 
+TEST(cli, convergence_check_reports_n_against_2n) {
+  const auto dir = work() / "conv";
+  const auto r = run("bifurcation --sweep omega=0.25:0.4:3 " + small + " --check-convergence --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("N vs 2N"), std::string::npos) << r.err;
+  const auto meta = slurp(dir / "meta.json");
+  EXPECT_NE(meta.find("\"compared_with_steps_per_rev\": 512"), std::string::npos);
+  EXPECT_NE(meta.find("\"max_section_difference_scaled\""), std::string::npos);
+}
+
 TEST(cli, help_and_info) {
   const auto h = run("bifurcation --help");
   EXPECT_EQ(h.code, 0);

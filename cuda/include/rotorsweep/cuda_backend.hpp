@@ -32,7 +32,7 @@ std::vector<gpu_info> cuda_devices();
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0);
 
 /// Kernel-only lane-steps/s of the comparison kernel (one thread per lane, physical time,
-/// sincos per blade per stage) on GPU 0, reference case, after 20 settling revolutions.
+/// sincos per blade per stage) on GPU 0, reference case, after 5 settling revolutions.
 /// 0 without a CUDA build or GPU.
 double cuda_baseline_lane_steps_per_s(std::size_t lanes, int steps_per_rev, int revs, bool single);
 

@@ -47,6 +47,10 @@ void write_npy(const std::filesystem::path& path, std::span<const double> data,
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
                const std::vector<std::int64_t>& shape);
 
+/// Writes 32-bit integers as int32, atomically.
+void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> data,
+               const std::vector<std::int64_t>& shape);
+
 /// Creates `dir` if needed and proves it writable; input_error otherwise.
 void ensure_writable_dir(const std::filesystem::path& dir);
 

@@ -1,0 +1,30 @@
+/// \file
+/// Analysis of recorded Poincare sections (DESIGN 2 "Periods").
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "rotorsweep/params.hpp"
+
+namespace rotorsweep {
+
+/// Settings of period detection.
+struct period_settings {
+  double tol = 1e-6;  // in the scaled state x/delta, y/delta, vx/(delta w_n), vy/(delta w_n)
+  int max_period = 32;
+};
+
+/// The smallest p <= max_period (and <= sections / 2) such that every recorded section
+/// matches the one p revolutions later within tol (largest component of the scaled
+/// difference); 0 = not periodic (quasi-periodic, chaotic, not settled, or non-finite).
+/// sections: [count][4] x, y, vx, vy.
+int detect_period(const double* sections, int count, const model_params& p, const period_settings& s);
+
+/// detect_period for every lane of a [lanes][sections][4] array whose lane l has the model
+/// params[l / starts].
+std::vector<std::int32_t> detect_periods(const std::vector<double>& sections, int sections_per_lane,
+                                         const std::vector<model_params>& params, int starts,
+                                         const period_settings& s);
+
+}  // namespace rotorsweep
