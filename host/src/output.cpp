@@ -76,47 +76,42 @@ std::int64_t elements(const std::vector<std::int64_t>& shape) {
 }
 }  // namespace
 
-void write_npy(const std::filesystem::path& path, std::span<const double> data,
-               const std::vector<std::int64_t>& shape, npy_dtype dtype) {
+namespace {
+template <class E>
+void write_npy_raw(const std::filesystem::path& path, std::span<const E> data, const std::vector<std::int64_t>& shape,
+                   npy_dtype dtype) {
   if (elements(shape) != static_cast<std::int64_t>(data.size()))
     throw std::logic_error("write_npy: shape does not match data for " + path.string());
   atomic_file f(path);
   const std::string h = npy_header(dtype, shape);
   f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
+  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(E)));
+  f.commit();
+}
+}  // namespace
+
+void write_npy(const std::filesystem::path& path, std::span<const double> data,
+               const std::vector<std::int64_t>& shape, npy_dtype dtype) {
   // x86-64 and aarch64 Linux are little-endian, as NPY '<' requires.
   if (dtype == npy_dtype::f8) {
-    f.stream().write(reinterpret_cast<const char*>(data.data()),
-                     static_cast<std::streamsize>(data.size() * sizeof(double)));
+    write_npy_raw(path, data, shape, dtype);
   } else if (dtype == npy_dtype::f4) {
-    std::vector<float> tmp(data.begin(), data.end());
-    f.stream().write(reinterpret_cast<const char*>(tmp.data()),
-                     static_cast<std::streamsize>(tmp.size() * sizeof(float)));
+    const std::vector<float> tmp(data.begin(), data.end());
+    write_npy_raw(path, std::span<const float>(tmp), shape, dtype);
   } else {
     throw std::logic_error("write_npy: doubles go out as f8 or f4");
   }
-  f.commit();
 }
+
 
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
                const std::vector<std::int64_t>& shape) {
-  if (elements(shape) != static_cast<std::int64_t>(data.size()))
-    throw std::logic_error("write_npy: shape does not match data for " + path.string());
-  atomic_file f(path);
-  const std::string h = npy_header(npy_dtype::u1, shape);
-  f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
-  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
-  f.commit();
+  write_npy_raw(path, data, shape, npy_dtype::u1);
 }
 
 void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> data,
                const std::vector<std::int64_t>& shape) {
-  if (elements(shape) != static_cast<std::int64_t>(data.size()))
-    throw std::logic_error("write_npy: shape does not match data for " + path.string());
-  atomic_file f(path);
-  const std::string h = npy_header(npy_dtype::i4, shape);
-  f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
-  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * 4));
-  f.commit();
+  write_npy_raw(path, data, shape, npy_dtype::i4);
 }
 
 void ensure_writable_dir(const std::filesystem::path& dir) {

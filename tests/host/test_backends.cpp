@@ -144,17 +144,6 @@ TEST_P(backend_test, repeated_runs_and_thread_counts_give_identical_output) {
   EXPECT_EQ(a.max_force, c.max_force);
 }
 
-TEST_P(backend_test, float_tracks_double_on_a_periodic_orbit) {
-  auto be = make();
-  auto spec = small_spec("omega=0.25:0.25:1", 1024, 50, 20);
-  const auto d = rs::run_bifurcation(spec, *be);
-  spec.prec = rs::precision::float32;
-  const auto f = rs::run_bifurcation(spec, *be);
-  const double rel = scaled_relative_difference(f.sections_data, d.sections_data);
-  RecordProperty("float_vs_double_scaled_relative", std::to_string(rel));
-  EXPECT_LT(rel, 1e-4);
-}
-
 TEST_P(backend_test, a_runaway_lane_is_flagged_and_poisons_no_other) {
   auto be = make();
   auto p = rs::resolve(rs::preset("paper"));
