@@ -36,11 +36,11 @@ struct device_lanes {
   long long lanes;
 };
 
-template <kernels::contact_law Law, int Blades, class T>
+template <kernels::contact_law Law, int Blades, bool Twin, class T>
 __global__ void __launch_bounds__(block_size)
-    advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs) {
+    advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < d.lanes) kernels::advance_lane<Law, Blades>(d.soa, i, table, blades, N, revs, d.out);
+  if (i < d.lanes) kernels::advance_lane<Law, Blades, Twin>(d.soa, i, table, blades, N, revs, d.out, eps);
 }
 
 // Device memory of one GPU for one precision, grown on demand and kept between calls.
@@ -49,12 +49,12 @@ struct gpu_buffers {
   std::size_t lanes = 0;
   int sections = -1;
   std::size_t table_n = 0;
-  T* fields = nullptr;  // x, y, vx, vy, coeffs..., max_force_h, max_r2: [nf][lanes]
-  double* counts = nullptr;  // contact, observed: [2][lanes]
+  T* fields = nullptr;  // x, y, vx, vy, coeffs..., max_force_h, max_r2, tx, ty, tvx, tvy: [nf][lanes]
+  double* counts = nullptr;  // contact, observed, log_sum: [3][lanes]
   unsigned char* flag = nullptr;
   T* sections_data = nullptr;
   T* table = nullptr;
-  static constexpr int nf = 6 + kernels::coeff_count;
+  static constexpr int nf = 10 + kernels::coeff_count;
 
   void release() {
     cudaFree(fields);
@@ -75,7 +75,7 @@ struct gpu_buffers {
     if (n > lanes || s != sections) {
       release();
       ROTORSWEEP_CUDA(cudaMalloc(&fields, sizeof(T) * nf * n));
-      ROTORSWEEP_CUDA(cudaMalloc(&counts, sizeof(double) * 2 * n));
+      ROTORSWEEP_CUDA(cudaMalloc(&counts, sizeof(double) * 3 * n));
       ROTORSWEEP_CUDA(cudaMalloc(&flag, n));
       ROTORSWEEP_CUDA(cudaMalloc(&sections_data, sizeof(T) * 4 * std::max(1, s) * n));
       lanes = n;
@@ -88,7 +88,7 @@ struct gpu_buffers {
       table_n = tn;
     }
   }
-  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + 2 * sizeof(double) + 1; }
+  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + 3 * sizeof(double) + 1; }
 };
 
 struct gpu {
@@ -187,6 +187,9 @@ class cuda_backend final : public backend {
     for (auto& c : e.coeffs) host_fields.push_back(c.data());
     host_fields.push_back(e.max_force_h.data());
     host_fields.push_back(e.max_r2.data());
+    const std::size_t plain_fields = host_fields.size();  // the twins follow, moved only with req.twin
+    for (auto* v : {&e.tx, &e.ty, &e.tvx, &e.tvy}) host_fields.push_back(v->data());
+    const std::size_t moved = req.twin ? host_fields.size() : plain_fields;
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     double kernel_s = 0;
@@ -194,7 +197,7 @@ class cuda_backend final : public backend {
       const std::size_t m = std::min(chunk, end - c);
       device_lanes<T> d{};
       T* dev = buf.fields;
-      for (std::size_t f = 0; f < host_fields.size(); ++f) {
+      for (std::size_t f = 0; f < moved; ++f) {
         ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
       }
       d.soa.x = dev;
@@ -204,6 +207,13 @@ class cuda_backend final : public backend {
       for (int f = 0; f < kernels::coeff_count; ++f) d.soa.coeffs[f] = dev + (4 + f) * buf.lanes;
       d.soa.max_force_h = dev + (4 + kernels::coeff_count) * buf.lanes;
       d.soa.max_r2 = dev + (5 + kernels::coeff_count) * buf.lanes;
+      d.soa.tx = dev + (6 + kernels::coeff_count) * buf.lanes;
+      d.soa.ty = dev + (7 + kernels::coeff_count) * buf.lanes;
+      d.soa.tvx = dev + (8 + kernels::coeff_count) * buf.lanes;
+      d.soa.tvy = dev + (9 + kernels::coeff_count) * buf.lanes;
+      d.soa.log_sum = buf.counts + 2 * buf.lanes;
+      if (req.twin)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(d.soa.log_sum, e.log_sum.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
@@ -214,12 +224,16 @@ class cuda_backend final : public backend {
       const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
       ROTORSWEEP_CUDA(cudaEventRecord(g.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-        advance_kernel<decltype(law)::value, decltype(blades)::value, T>
-            <<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs);
+        if (req.twin)
+          advance_kernel<decltype(law)::value, decltype(blades)::value, true, T><<<blocks, block_size, 0, st>>>(
+              d, buf.table, e.blades, t.steps_per_rev, req.revs, static_cast<T>(req.eps));
+        else
+          advance_kernel<decltype(law)::value, decltype(blades)::value, false, T><<<blocks, block_size, 0, st>>>(
+              d, buf.table, e.blades, t.steps_per_rev, req.revs, static_cast<T>(req.eps));
       });
       ROTORSWEEP_CUDA(cudaGetLastError());
       ROTORSWEEP_CUDA(cudaEventRecord(g.stop, st));
-      for (std::size_t f = 0; f < host_fields.size(); ++f) {
+      for (std::size_t f = 0; f < moved; ++f) {
         if (f >= 4 && f < 4 + kernels::coeff_count) continue;  // coefficients are read-only
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m, cudaMemcpyDeviceToHost, st));
       }
@@ -227,6 +241,8 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
+      if (req.twin)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(e.log_sum.data() + c, d.soa.log_sum, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
       if (k1 > k0) {
         // Only the sections this call wrote; the pitch is a lane's whole section block.
         const std::size_t pitch = sizeof(T) * 4 * S;

@@ -11,7 +11,7 @@
 
 namespace rotorsweep::simd {
 
-template <class Arch, kernels::contact_law Law, int Blades, class T>
+template <class Arch, kernels::contact_law Law, int Blades, bool Twin, class T>
 void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
                      std::size_t end) {
   // One batch per lane group: interleaving two batches measured 8% slower on Zen 1 (the FP
@@ -29,9 +29,7 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
     kernels::state4<P> s{P::load_unaligned(e.x.data() + i), P::load_unaligned(e.y.data() + i), P::load_unaligned(e.vx.data() + i),
                          P::load_unaligned(e.vy.data() + i)};
     kernels::step_observers<P> ob{P::load_unaligned(e.max_force_h.data() + i), P::load_unaligned(e.max_r2.data() + i), P(T(0))};
-    kernels::integrate_revolutions<Law, Blades>(
-        s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs,
-        [&](int r, const kernels::state4<P>& st, const kernels::step_observers<P>& o, const auto& ok) {
+    auto sink = [&](int r, const kernels::state4<P>& st, const kernels::step_observers<P>& o, const auto& ok) {
           st.x.store_unaligned(sx);
           st.y.store_unaligned(sy);
           st.vx.store_unaligned(svx);
@@ -40,7 +38,22 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
           xsimd::select(ok, P(T(1)), P(T(0))).store_unaligned(sok);
           for (std::size_t j = 0; j < W; ++j)
             out.record(static_cast<long long>(i + j), r, sx[j], sy[j], svx[j], svy[j], sc[j], sok[j] != T(0));
-        });
+        };
+    if constexpr (Twin) {
+      kernels::state4<P> w{P::load_unaligned(e.tx.data() + i), P::load_unaligned(e.ty.data() + i),
+                           P::load_unaligned(e.tvx.data() + i), P::load_unaligned(e.tvy.data() + i)};
+      P logs(T(0));
+      kernels::integrate_twin_revolutions<Law, Blades>(s, w, logs, ob, p, t.data.data(), e.blades, t.steps_per_rev,
+                                                       req.revs, P(static_cast<T>(req.eps)), sink);
+      w.x.store_unaligned(e.tx.data() + i);
+      w.y.store_unaligned(e.ty.data() + i);
+      w.vx.store_unaligned(e.tvx.data() + i);
+      w.vy.store_unaligned(e.tvy.data() + i);
+      logs.store_aligned(sc);
+      for (std::size_t j = 0; j < W; ++j) e.log_sum[i + j] += static_cast<double>(sc[j]);
+    } else {
+      kernels::integrate_revolutions<Law, Blades>(s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs, sink);
+    }
     s.x.store_unaligned(e.x.data() + i);
     s.y.store_unaligned(e.y.data() + i);
     s.vx.store_unaligned(e.vx.data() + i);
@@ -54,9 +67,13 @@ template <class Arch, class T>
 void advance(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, int threads) {
   constexpr std::size_t W = xsimd::batch<T, Arch>::size;
   static_assert(lane_padding % W == 0, "lanes are padded to whole lane groups");
-  detail::parallel_ranges(e.padded, W, threads, [&](std::size_t b, std::size_t en) {
+  // Whole batches up to the last real lane; the rest of the padding is never computed.
+  detail::parallel_ranges((e.lanes + W - 1) / W * W, W, threads, [&](std::size_t b, std::size_t en) {
     kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-      advance_batches<Arch, decltype(law)::value, decltype(blades)::value>(e, t, req, b, en);
+      if (req.twin)
+        advance_batches<Arch, decltype(law)::value, decltype(blades)::value, true>(e, t, req, b, en);
+      else
+        advance_batches<Arch, decltype(law)::value, decltype(blades)::value, false>(e, t, req, b, en);
     });
   });
 }

@@ -179,6 +179,7 @@ int main(int argc, char** argv) {
       "Examples:\n"
       "  rotorsweep bifurcation --sweep omega=0.1:1.0:1000 --out fig2c\n"
       "  rotorsweep bifurcation --sweep omega=0.7:0.8:400 --continuation --set y0=0.01000002 --out zoom\n"
+      "  rotorsweep lyapunov --sweep omega=0.1:1.0:500 --periods 2000 --out fig2d\n"
       "  rotorsweep info\n"
       "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
 
@@ -190,20 +191,26 @@ int main(int argc, char** argv) {
   double period_tol = 1e-6;
   int period_max = 32;
 
+  // Options both sweep subcommands share, bound to the same variables (one subcommand runs).
+  auto add_sweep = [&](CLI::App* sc, const char* sweep_help) {
+    sc->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    sc->add_option("--sweep", sweep, sweep_help)->required();
+    sc->add_flag("--continuation", spec.continuation,
+                 "seed each sample with the final state of the previous one (the paper's method)");
+    sc->add_option("--transient", spec.integ.transient, "revolutions before recording")->capture_default_str();
+    sc->add_option("--steps-per-rev", spec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+    sc->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+    sc->add_option("--starts", spec.start.starts, "initial states per sample: the first is --initial, the rest "
+                                                  "are drawn from --start-box")->capture_default_str();
+    sc->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
+                                       "delta*w_n,delta*w_n)");
+    sc->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
+    add_common(sc, common, true);
+  };
+
   auto* bif = app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
-  bif->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  bif->add_option("--sweep", sweep, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:5000")->required();
-  bif->add_flag("--continuation", spec.continuation,
-                "seed each sample with the final state of the previous one (the paper's method)");
-  bif->add_option("--transient", spec.integ.transient, "revolutions before recording")->capture_default_str();
+  add_sweep(bif, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:5000");
   bif->add_option("--sections", spec.integ.sections, "recorded Poincare sections (phase 2 pi)")->capture_default_str();
-  bif->add_option("--steps-per-rev", spec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
-  bif->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
-  bif->add_option("--starts", spec.start.starts, "initial states per sample: the first is --initial, the rest "
-                                                 "are drawn from --start-box")->capture_default_str();
-  bif->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
-                                      "delta*w_n,delta*w_n)");
-  bif->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
   bif->add_option("--plot", plot, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
   bif->add_option("--period-tol", period_tol, "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
       ->capture_default_str();
@@ -211,7 +218,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bif->add_flag("--check-convergence", check_convergence,
                 "also run at 2N steps per revolution and report the largest section difference");
-  add_common(bif, common, true);
+
+  int periods = 10000;
+  double eps = 1e-9;
+  std::string method = "twin";
+  auto* lya = app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter");
+  add_sweep(lya, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:1000");
+  lya->add_option("--periods", periods, "revolutions averaged after the transient")->capture_default_str();
+  lya->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")->capture_default_str();
+  lya->add_option("--method", method, "twin (the paper's renormalised twin trajectories)")->capture_default_str();
 
   auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
   bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -306,6 +321,17 @@ int main(int argc, char** argv) {
     }
 
     // Everything is checked before any integration starts.
+    const bool lyapunov = lya->parsed();
+    const std::string command = lyapunov ? "lyapunov" : "bifurcation";
+    if (lyapunov) {
+      if (method == "variational")
+        throw rs::input_error("--method variational is not available in this version (use twin)");
+      if (method != "twin") throw rs::input_error("unknown --method '" + method + "' (known: twin)");
+      if (periods < 1) throw rs::input_error("--periods must be >= 1, got " + std::to_string(periods));
+      spec.integ.sections = periods;
+      spec.keep_sections = false;
+      spec.lyapunov = {true, eps};
+    }
     spec.params = model_from(common);
     spec.axis = rs::parse_axis(sweep);
     spec.prec = rs::parse_precision(common.precision);
@@ -325,7 +351,7 @@ int main(int argc, char** argv) {
 
     progress_line progress;
     auto result = rs::run_bifurcation(spec, *be, std::ref(progress));
-    rs::run_context ctx{"bifurcation", joined_command_line(argc, argv), common.preset, rs::to_string(coord)};
+    rs::run_context ctx{command, joined_command_line(argc, argv), common.preset, rs::to_string(coord)};
     ctx.period_tol = period_tol;
     ctx.period_max = period_max;
     if (check_convergence) {
@@ -338,13 +364,16 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s: largest section difference N vs 2N: %.3g (scaled state)\n", prog,
                    ctx.convergence_max_diff);
     }
-    rs::write_bifurcation_outputs(common.out, spec, result, *be, ctx, coord);
+    if (lyapunov)
+      rs::write_lyapunov_outputs(common.out, spec, result, *be, ctx);
+    else
+      rs::write_bifurcation_outputs(common.out, spec, result, *be, ctx, coord);
     std::size_t flagged = 0;
     for (auto f : result.flag) flagged += f;
     std::fprintf(stderr,
-                 "%s: bifurcation %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
+                 "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
                  "%d threads)%s -> %s\n",
-                 prog, spec.axis.name.c_str(), static_cast<long long>(result.count), result.starts,
+                 prog, command.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count), result.starts,
                  human(result.lane_steps).c_str(), result.wall_seconds,
                  human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
                  rs::to_string(spec.prec).c_str(), be->threads(),

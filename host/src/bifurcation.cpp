@@ -61,14 +61,14 @@ std::size_t lanes_of(const bifurcation_spec& s) {
 
 template <class T>
 void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
-              double& done, double total, const progress_fn& progress) {
+              const lyapunov_settings& ly, double& done, double total, const progress_fn& progress) {
   const double lane_rev = double(e.lanes) * in.steps_per_rev;
   const int chunk = static_cast<int>(std::clamp(std::floor(2e8 / (double(e.padded) * in.steps_per_rev)),
                                                 1.0, 1e6));
   auto run = [&](int from, int to) {
     for (int r = from; r < to;) {
       const int n = std::min(chunk, to - r);
-      be.advance(e, table, advance_request{r, n, in.transient});
+      be.advance(e, table, advance_request{r, n, in.transient, ly.enabled && r >= in.transient, ly.eps});
       r += n;
       done += lane_rev * n;
       if (progress) progress(done, total);
@@ -76,14 +76,20 @@ void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   };
   run(0, in.transient);
   e.reset_observers();
+  if (ly.enabled) e.seed_twins(ly.eps);
   run(in.transient, in.transient + in.sections);
 }
 
 template <class T>
-void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, bifurcation_result& r) {
+void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifurcation_spec& spec,
+            bifurcation_result& r) {
   const int S = e.sections;
   const T* src = e.section_data.data() + lane * S * 4;
   std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
+  if (spec.lyapunov.enabled) {
+    const double t = spec.integ.sections * 6.283185307179586 / r.samples[out / r.starts].spin();
+    r.mle[out] = e.flag[lane] ? std::nan("") : e.log_sum[lane] / t;
+  }
   const bool bad = e.flag[lane] != 0;
   const double nan = std::nan("");
   r.flag[out] = e.flag[lane];
@@ -106,7 +112,7 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
   ensemble<T> e;
   e.blades = r.samples[0].blades;
   e.law = r.samples[0].contact;
-  e.resize(lanes_of(spec), in.sections, in.steps_per_rev);
+  e.resize(lanes_of(spec), spec.keep_sections ? in.sections : 0, in.steps_per_rev);
   auto start_of = [&](std::size_t sample, int k) {
     const double* s = r.initial_states.data() + (sample * K + k) * 4;
     return std::array<double, 4>{s[0], s[1], s[2], s[3]};
@@ -119,8 +125,8 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
         e.set_state(i * K + k, start_of(i, k));
       }
     e.fill_padding();
-    run_pass(e, table, be, in, done, total, progress);
-    for (std::size_t l = 0; l < e.lanes; ++l) gather(e, l, l, r);
+    run_pass(e, table, be, in, spec.lyapunov, done, total, progress);
+    for (std::size_t l = 0; l < e.lanes; ++l) gather(e, l, l, spec, r);
     return;
   }
   // Continuation: one chain per start; a chain that ran away restarts from its start state.
@@ -131,9 +137,9 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
       e.flag[k] = 0;
     }
     e.fill_padding();
-    run_pass(e, table, be, in, done, total, progress);
+    run_pass(e, table, be, in, spec.lyapunov, done, total, progress);
     for (int k = 0; k < K; ++k) {
-      gather(e, k, i * K + k, r);
+      gather(e, k, i * K + k, spec, r);
       // Later samples of the chain start where this one ended (also in initial_states).
       if (i + 1 < count) {
         double* next = r.initial_states.data() + ((i + 1) * K + k) * 4;
@@ -168,8 +174,11 @@ void check_spec(const bifurcation_spec& spec) {
   // Memory: outputs in double plus the ensemble (state, coefficients, observers, sections).
   const double lanes_out = double(spec.axis.count) * spec.start.starts;
   const double elem = spec.prec == precision::float64 ? 8.0 : 4.0;
-  const double bytes = lanes_out * (in.sections * 4 * 8.0 + 4 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
-                       double(lanes_of(spec)) * (elem * (6 + kernels::coeff_count + 4.0 * in.sections) + 40);
+  const double kept = spec.keep_sections ? in.sections : 0;
+  if (spec.lyapunov.enabled && !(spec.lyapunov.eps > 0 && spec.lyapunov.eps < 1))
+    throw input_error("--eps must be in (0, 1), got " + format_number(spec.lyapunov.eps));
+  const double bytes = lanes_out * (kept * 4 * 8.0 + 5 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
+                       double(lanes_of(spec)) * (elem * (10 + kernels::coeff_count + 4.0 * kept) + 48);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +
@@ -201,7 +210,9 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   r.starts = spec.start.starts;
   r.sections = spec.integ.sections;
   const std::size_t out = static_cast<std::size_t>(r.count) * r.starts;
+  if (!spec.keep_sections) r.sections = 0;
   r.sections_data.assign(out * r.sections * 4, 0.0);
+  if (spec.lyapunov.enabled) r.mle.assign(out, 0.0);
   r.initial_states = start_states(spec, r.samples);
   r.max_force.assign(out, 0.0);
   r.amplitude.assign(out, 0.0);

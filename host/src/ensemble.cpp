@@ -12,7 +12,8 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
   lanes = n;
   padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   sections = sections_per_lane;
-  for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2}) v->assign(padded, T(0));
+  for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2, &tx, &ty, &tvx, &tvy}) v->assign(padded, T(0));
+  log_sum.assign(padded, 0.0);
   for (auto& c : coeffs) c.assign(padded, T(0));
   force_scale.assign(padded, 1.0);
   contact_steps.assign(padded, 0.0);
@@ -50,6 +51,20 @@ void ensemble<T>::reset_observers() {
   std::fill(max_r2.begin(), max_r2.end(), T(0));
   std::fill(contact_steps.begin(), contact_steps.end(), 0.0);
   std::fill(observed_steps.begin(), observed_steps.end(), 0.0);
+}
+
+template <class T>
+void ensemble<T>::seed_twins(double eps) {
+  const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
+  const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
+  for (std::size_t i = 0; i < padded; ++i) {
+    const double pl = 0.5 * eps / double(dl[i]), pv = 0.5 * eps / double(dv[i]);
+    tx[i] = static_cast<T>(double(x[i]) + pl);
+    ty[i] = static_cast<T>(double(y[i]) + pl);
+    tvx[i] = static_cast<T>(double(vx[i]) + pv);
+    tvy[i] = static_cast<T>(double(vy[i]) + pv);
+    log_sum[i] = 0.0;
+  }
 }
 
 template <class T>

@@ -87,11 +87,19 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
                   {"precision", to_string(spec.prec)}};
   std::size_t flagged = 0;
   for (auto f : r.flag) flagged += f;
-  j["periods"] = {{"file", "period.npy"},
+  if (spec.lyapunov.enabled)
+    j["lyapunov"] = {{"method", "twin"},
+                     {"eps_scaled", spec.lyapunov.eps},
+                     {"renormalised", "at every section (phase 2 pi)"},
+                     {"averaged_revolutions", spec.integ.sections},
+                     {"unit", "1/s"},
+                     {"file", "mle.npy"}};
+  else
+    j["periods"] = {{"file", "period.npy"},
                   {"tolerance_scaled", ctx.period_tol},
                   {"max_period", ctx.period_max},
                   {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the recorded sections; 0 = not periodic"}};
-  j["outputs"] = {{"poincare", "poincare.npy"},
+  j["outputs"] = {{"poincare", spec.keep_sections ? "poincare.npy" : "not stored"},
                   {"plot", ctx.plot},
                   {"flagged_lanes", flagged}};
   j["timing"] = {{"wall_seconds", r.wall_seconds},
@@ -110,23 +118,34 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
 
 namespace rotorsweep {
 
-void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
-                               const backend& be, const run_context& ctx, plot_coord coord) {
-  const std::filesystem::path d(dir);
+namespace {
+std::vector<std::int64_t> lane_shape_of(const bifurcation_result& r) {
+  return r.starts == 1 ? std::vector<std::int64_t>{r.count} : std::vector<std::int64_t>{r.count, r.starts};
+}
+std::vector<std::int64_t> with_tail(std::vector<std::int64_t> s, std::initializer_list<std::int64_t> tail) {
+  s.insert(s.end(), tail);
+  return s;
+}
+// axis, starts and the per-lane observables: what every sweep writes.
+void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec, const bifurcation_result& r) {
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
-  const std::int64_t n = r.count, K = r.starts, S = r.sections;
-  std::vector<std::int64_t> lane_shape = K == 1 ? std::vector<std::int64_t>{n} : std::vector<std::int64_t>{n, K};
-  auto with = [&](std::vector<std::int64_t> s, std::initializer_list<std::int64_t> tail) {
-    s.insert(s.end(), tail);
-    return s;
-  };
-  write_npy(d / "poincare.npy", r.sections_data, with(lane_shape, {S, 4}), dt);
-  write_npy(d / "axis.npy", r.axis_values, {n});
-  write_npy(d / "starts.npy", r.initial_states, with(lane_shape, {4}));
+  const auto lane_shape = lane_shape_of(r);
+  write_npy(d / "axis.npy", r.axis_values, {r.count});
+  write_npy(d / "starts.npy", r.initial_states, with_tail(lane_shape, {4}));
   write_npy(d / "max_force.npy", r.max_force, lane_shape, dt);
   write_npy(d / "amplitude.npy", r.amplitude, lane_shape, dt);
   write_npy(d / "contact_fraction.npy", r.contact_fraction, lane_shape);
   write_npy(d / "flag.npy", r.flag, lane_shape);
+}
+}  // namespace
+
+void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
+                               const backend& be, const run_context& ctx, plot_coord coord) {
+  const std::filesystem::path d(dir);
+  const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
+  const auto lane_shape = lane_shape_of(r);
+  write_npy(d / "poincare.npy", r.sections_data, with_tail(lane_shape, {r.sections, 4}), dt);
+  write_lane_files(d, spec, r);
   const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, {ctx.period_tol, ctx.period_max});
   write_npy(d / "period.npy", periods, lane_shape);
   const std::string title = "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
@@ -134,6 +153,22 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
                             std::to_string(spec.integ.steps_per_rev) + ", " +
                             (spec.continuation ? "continuation" : "independent") + ")";
   write_png(d / "bifurcation.png", bifurcation_image(r, spec.axis.name, coord, title));
+  write_png(d / "max_force.png", curve_image(r.axis_values, r.max_force, r.starts, spec.axis.name,
+                                             "max contact force [N]", "maximum contact force vs " + spec.axis.name,
+                                             false));
+  write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
+}
+
+void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
+                            const backend& be, const run_context& ctx) {
+  const std::filesystem::path d(dir);
+  const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
+  write_npy(d / "mle.npy", r.mle, lane_shape_of(r), dt);
+  write_lane_files(d, spec, r);
+  const std::string title = "largest Lyapunov exponent vs " + spec.axis.name + "  (twin, eps = " +
+                            format_number(spec.lyapunov.eps) + ", " + std::to_string(spec.integ.sections) +
+                            " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
+  write_png(d / "lyapunov.png", curve_image(r.axis_values, r.mle, r.starts, spec.axis.name, "lambda_max [1/s]", title, true));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
 }
 

@@ -67,15 +67,120 @@ const char* coord_unit(plot_coord c) {
   return (c == plot_coord::vx || c == plot_coord::vy) ? "m/s" : "m";
 }
 
+struct frame {
+  int left, right, top, bottom;
+  double xlo, xhi, ylo, yhi;
+  int px(double v) const { return left + int(std::lround((v - xlo) / (xhi - xlo) * (right - left))); }
+  int py(double v) const { return top + int(std::lround((yhi - v) / (yhi - ylo) * (bottom - top))); }
+};
+
+const rgb black{0, 0, 0}, grey{120, 120, 120}, light{232, 232, 232};
+
+void draw_grid(rgb_image& img, const frame& f) {
+  for (double v : nice_ticks(f.xlo, f.xhi, 8)) img.vline(f.px(v), f.top, f.bottom, light);
+  for (double v : nice_ticks(f.ylo, f.yhi, 6)) img.hline(f.left, f.right, f.py(v), light);
+}
+
+// Frame, ticks with labels, axis names and title.
+void draw_axes(rgb_image& img, const frame& f, const std::string& x_name, const std::string& y_name,
+               const std::string& title) {
+  img.hline(f.left - 1, f.right + 1, f.top - 1, black);
+  img.hline(f.left - 1, f.right + 1, f.bottom + 1, black);
+  img.vline(f.left - 1, f.top - 1, f.bottom + 1, black);
+  img.vline(f.right + 1, f.top - 1, f.bottom + 1, black);
+  for (double v : nice_ticks(f.xlo, f.xhi, 8)) {
+    const int x = f.px(v);
+    img.vline(x, f.bottom + 1, f.bottom + 6, black);
+    const auto s = label(v);
+    img.text(x - rgb_image::text_width(s, 2) / 2, f.bottom + 12, s, black, 2);
+  }
+  for (double v : nice_ticks(f.ylo, f.yhi, 6)) {
+    const int y = f.py(v);
+    img.hline(f.left - 6, f.left - 1, y, black);
+    const auto s = label(v);
+    img.text(f.left - 10 - rgb_image::text_width(s, 1), y - 3, s, black, 1);
+  }
+  img.text((f.left + f.right) / 2 - rgb_image::text_width(x_name, 2) / 2, f.bottom + 38, x_name, black, 2);
+  img.text_vertical(14, (f.top + f.bottom) / 2 + rgb_image::text_width(y_name, 2) / 2, y_name, black, 2);
+  img.text(f.left, 14, title, black, 2);
+}
+
+// Finite range of v, padded by 4 %, never empty.
+std::pair<double, double> padded_range(const std::vector<double>& v) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double a : v)
+    if (std::isfinite(a)) lo = std::min(lo, a), hi = std::max(hi, a);
+  if (!(hi >= lo)) return {-1, 1};
+  if (!(hi > lo)) {
+    const double pad = std::max(std::fabs(lo) * 1e-6, 1e-12);
+    lo -= pad;
+    hi += pad;
+  }
+  const double p = 0.04 * (hi - lo);
+  return {lo - p, hi + p};
+}
+
 }  // namespace
+
+rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts, const std::string& x_name,
+                      const std::string& y_name, const std::string& title, bool zero_line) {
+  const int W = 1200, H = 720;
+  rgb_image img(W, H, rgb{255, 255, 255});
+  double xlo = x.front(), xhi = x.back();
+  if (xlo > xhi) std::swap(xlo, xhi);
+  if (!(xhi > xlo)) xlo -= 0.5, xhi += 0.5;
+  auto [ylo, yhi] = padded_range(y);
+  if (zero_line) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);
+  const frame f{110, W - 30, 46, H - 110, xlo, xhi, ylo, yhi};
+  draw_grid(img, f);
+  if (zero_line) {
+    for (int px = f.left; px <= f.right; px += 8) img.hline(px, std::min(px + 4, f.right), f.py(0.0), rgb{200, 30, 30});
+  }
+  const rgb ink{20, 70, 200};
+  int prev_x = -1, prev_y = -1;
+  std::size_t finite = 0, nan = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (int k = 0; k < starts; ++k) {
+      const double v = y[i * starts + k];
+      if (!std::isfinite(v)) {
+        ++nan;
+        if (k == 0) prev_x = -1;
+        continue;
+      }
+      ++finite;
+      const int px = f.px(x[i]), py = f.py(v);
+      img.fill_rect(px - 1, py - 1, px + 1, py + 1, ink);
+      if (k == 0) {
+        if (prev_x >= 0) {  // join consecutive samples of start 0
+          const int steps = std::max(std::abs(px - prev_x), std::abs(py - prev_y));
+          for (int t = 0; t <= steps; ++t)
+            img.set(prev_x + (px - prev_x) * t / std::max(steps, 1), prev_y + (py - prev_y) * t / std::max(steps, 1), ink);
+        }
+        prev_x = px;
+        prev_y = py;
+      }
+    }
+  draw_axes(img, f, x_name, y_name, title);
+  const int ly = H - 44;
+  img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
+  img.hline(0, W - 1, ly - 6, grey);
+  double vmin = INFINITY, vmax = -INFINITY;
+  for (double v : y)
+    if (std::isfinite(v)) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+  const std::string l1 = x_name + ": " + label(x.front()) + " .. " + label(x.back()) + " (" + std::to_string(x.size()) +
+                         " samples x " + std::to_string(starts) + " starts)    " + y_name + ": " +
+                         (finite ? label(vmin) + " .. " + label(vmax) : std::string("none finite")) +
+                         (nan ? "    " + std::to_string(nan) + " flagged/NaN" : "");
+  img.text(12, ly + 6, l1, black, 2);
+  return img;
+}
 
 rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis_name, plot_coord coord,
                             const std::string& title) {
   const int W = 1200, H = 780;
   const int left = 110, right = W - 30, top = 46, bottom = H - 130;
   const int pw = right - left + 1, ph = bottom - top + 1;
-  const rgb white{255, 255, 255}, black{0, 0, 0}, grey{120, 120, 120}, light{232, 232, 232};
-  rgb_image img(W, H, white);
+  rgb_image img(W, H, rgb{255, 255, 255});
 
   const std::size_t per_sample = static_cast<std::size_t>(r.starts) * r.sections;
   double vlo = INFINITY, vhi = -INFINITY;
@@ -113,12 +218,7 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
   const std::uint32_t cmax = std::max<std::uint32_t>(1, *std::max_element(cnt.begin(), cnt.end()));
   const double lmax = std::log1p(double(cmax));
 
-  // Grid lines under the points.
-  const auto xt = nice_ticks(xlo, xhi, 8), yt = nice_ticks(ylo, yhi, 6);
-  auto to_px = [&](double v) { return left + int(std::lround((v - xlo) / (xhi - xlo) * (pw - 1))); };
-  auto to_py = [&](double v) { return top + int(std::lround((yhi - v) / (yhi - ylo) * (ph - 1))); };
-  for (double v : xt) img.vline(to_px(v), top, bottom, light);
-  for (double v : yt) img.hline(left, right, to_py(v), light);
+  draw_grid(img, {left, right, top, bottom, xlo, xhi, ylo, yhi});
 
   for (int y = 0; y < ph; ++y)
     for (int x = 0; x < pw; ++x) {
@@ -131,28 +231,8 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
                   std::uint8_t(std::lround(200 * (1 - s) + 40 * (1 - s)))});
     }
 
-  // Frame, ticks, labels.
-  img.hline(left - 1, right + 1, top - 1, black);
-  img.hline(left - 1, right + 1, bottom + 1, black);
-  img.vline(left - 1, top - 1, bottom + 1, black);
-  img.vline(right + 1, top - 1, bottom + 1, black);
-  for (double v : xt) {
-    const int x = to_px(v);
-    img.vline(x, bottom + 1, bottom + 6, black);
-    const auto s = label(v);
-    img.text(x - rgb_image::text_width(s, 2) / 2, bottom + 12, s, black, 2);
-  }
-  for (double v : yt) {
-    const int y = to_py(v);
-    img.hline(left - 6, left - 1, y, black);
-    const auto s = label(v);
-    img.text(left - 10 - rgb_image::text_width(s, 1), y - 3, s, black, 1);
-  }
-  const std::string xname = axis_name;
-  img.text(left + pw / 2 - rgb_image::text_width(xname, 2) / 2, bottom + 38, xname, black, 2);
-  const std::string yname = to_string(coord) + " [" + coord_unit(coord) + "] at phase 2 pi";
-  img.text_vertical(14, top + ph / 2 + rgb_image::text_width(yname, 2) / 2, yname, black, 2);
-  img.text(left, 14, title, black, 2);
+  draw_axes(img, {left, right, top, bottom, xlo, xhi, ylo, yhi}, axis_name,
+            to_string(coord) + " [" + coord_unit(coord) + "] at phase 2 pi", title);
 
   // Legend strip with the ranges and the density scale.
   const int ly = H - 66;

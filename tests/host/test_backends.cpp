@@ -232,5 +232,35 @@ TEST_P(backend_test, padding_lanes_never_reach_outputs_for_odd_lane_counts) {
   }
 }
 
+namespace {
+double mle_at(rs::backend& be, const std::string& axis, int periods, std::vector<std::string> sets = {}) {
+  auto spec = small_spec(axis, 512, 100, periods);
+  for (const auto& a : sets) rs::apply_assignment(spec.params, a);
+  spec.keep_sections = false;
+  spec.lyapunov.enabled = true;
+  return rs::run_bifurcation(spec, be).mle[0];
+}
+}  // namespace
+
+TEST_P(backend_test, twin_exponent_without_contact_is_minus_c_over_2m) {
+  auto be = make();
+  // y0 = 0: no blade reaches the ring, the rotor is a damped oscillator: lambda = -c/(2m).
+  EXPECT_NEAR(mle_at(*be, "omega=0.5:0.5:1", 300, {"y0=0"}), -1.0, 2e-3);
+  EXPECT_NEAR(mle_at(*be, "omega=0.8:0.8:1", 300, {"y0=0", "c=4", "m=2"}), -1.0, 2e-3);
+  EXPECT_NEAR(mle_at(*be, "omega=0.3:0.3:1", 300, {"y0=0", "xi=0.05"}), -0.5, 2e-3);
+}
+
+TEST_P(backend_test, twin_exponent_negative_when_periodic_positive_when_chaotic_and_settles) {
+  auto be = make();
+  const double p1 = mle_at(*be, "omega=0.37:0.37:1", 200), p2 = mle_at(*be, "omega=0.37:0.37:1", 400),
+               p3 = mle_at(*be, "omega=0.37:0.37:1", 800);
+  EXPECT_LT(p3, -0.1);
+  EXPECT_LT(std::fabs(p3 - p2), std::fabs(p2 - p1) + 1e-12);
+  EXPECT_LT(std::fabs(p3 - p2), 1e-3);
+  const double c1 = mle_at(*be, "omega=0.8:0.8:1", 2000), c2 = mle_at(*be, "omega=0.8:0.8:1", 4000);
+  EXPECT_GT(c2, 0.3);
+  EXPECT_LT(std::fabs(c2 - c1), 0.1);
+}
+
 INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),
                          [](const auto& param_info) { return param_info.param.label; });

@@ -169,6 +169,25 @@ TEST(cli, convergence_check_reports_n_against_2n) {
   EXPECT_NE(meta.find("\"max_section_difference_scaled\""), std::string::npos);
 }
 
+TEST(cli, lyapunov_writes_mle_and_its_plot) {
+  const auto dir = work() / "lyap";
+  const auto r = run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 --out " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"mle.npy", "axis.npy", "max_force.npy", "flag.npy", "lyapunov.png", "meta.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "poincare.npy"));
+  EXPECT_NE(slurp(dir / "mle.npy").find("'shape': (4,)"), std::string::npos);
+  const auto meta = slurp(dir / "meta.json");
+  EXPECT_NE(meta.find("\"method\": \"twin\""), std::string::npos);
+  EXPECT_NE(meta.find("\"command\": \"lyapunov\""), std::string::npos);
+  for (const char* bad : {"--method qr", "--periods 0", "--eps 0", "--eps 2"}) {
+    const auto b = run("lyapunov --sweep omega=0.3:0.8:4 " + std::string(bad) + " --out " + (work() / "lbad").string());
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.err;
+    EXPECT_EQ(lines(b.err), 1) << bad << ": " << b.err;
+  }
+}
+
 TEST(cli, help_and_info) {
   const auto h = run("bifurcation --help");
   EXPECT_EQ(h.code, 0);

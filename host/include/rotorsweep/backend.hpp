@@ -16,6 +16,8 @@ struct advance_request {
   int first_rev = 0;   // global index of the first revolution advanced by this call
   int revs = 1;        // revolutions to advance
   int transient = 0;   // sections are recorded for global revolutions >= transient
+  bool twin = false;   // also advance the Lyapunov twins, renormalised at every section
+  double eps = 1e-9;   // twin distance in the scaled state
 };
 
 /// How to build a backend.

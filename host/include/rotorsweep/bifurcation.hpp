@@ -36,6 +36,13 @@ struct start_settings {
   std::uint64_t seed = 1;
 };
 
+/// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
+/// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.
+struct lyapunov_settings {
+  bool enabled = false;
+  double eps = 1e-9;
+};
+
 struct bifurcation_spec {
   param_set params;
   axis_spec axis;
@@ -43,6 +50,8 @@ struct bifurcation_spec {
   start_settings start;
   bool continuation = false;  // the final state of sample i seeds sample i + 1
   precision prec = precision::float64;
+  bool keep_sections = true;  // false: integrate the recorded revolutions without storing them
+  lyapunov_settings lyapunov;
 };
 
 /// Everything a sweep produced, in double whatever the precision (float values are exact).
@@ -58,6 +67,7 @@ struct bifurcation_result {
   std::vector<double> amplitude;             // [count][starts], max sqrt(x^2 + y^2), m
   std::vector<double> contact_fraction;      // [count][starts]
   std::vector<std::uint8_t> flag;            // [count][starts], 1 = non-finite or runaway
+  std::vector<double> mle;                   // [count][starts], 1/s (lyapunov runs only)
   double wall_seconds = 0;
   double lane_steps = 0;
 };

@@ -36,6 +36,8 @@ struct ensemble {
   std::vector<double> observed_steps;
   std::vector<std::uint8_t> flag;  // 1 = non-finite or runaway, lane stopped
   std::vector<T> section_data;     // [padded][sections][4]: x, y, vx, vy
+  std::vector<T> tx, ty, tvx, tvy; // Lyapunov twin states (advance_request::twin)
+  std::vector<double> log_sum;     // sum of ln(d / eps) over the renormalisations
 
   /// Allocates n lanes with `sections` recorded sections each, for N steps per revolution;
   /// everything zeroed.
@@ -46,6 +48,9 @@ struct ensemble {
   std::array<double, 4> state(std::size_t i) const;
   /// Clears the observers (max force, amplitude, contact count) of every lane.
   void reset_observers();
+  /// Starts every twin at its base state plus eps along (1, 1, 1, 1)/2 in the scaled state
+  /// and clears the log sums.
+  void seed_twins(double eps);
   /// Fills padding lanes with lane 0's coefficients and state.
   void fill_padding();
 

@@ -20,7 +20,9 @@ namespace {
 /// The ensemble's lane storage as the kernels' soa_lanes view.
 template <class T>
 inline kernels::soa_lanes<T> lanes_of(ensemble<T>& e) {
-  kernels::soa_lanes<T> d{e.x.data(), e.y.data(), e.vx.data(), e.vy.data(), {}, e.max_force_h.data(), e.max_r2.data()};
+  kernels::soa_lanes<T> d{e.x.data(),   e.y.data(),  e.vx.data(),  e.vy.data(),  {},
+                          e.max_force_h.data(), e.max_r2.data(), e.tx.data(), e.ty.data(), e.tvx.data(),
+                          e.tvy.data(), e.log_sum.data()};
   for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = e.coeffs[f].data();
   return d;
 }

@@ -39,4 +39,8 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
                                const bifurcation_result& r, const backend& be,
                                const run_context& ctx, plot_coord coord);
 
+/// Writes mle.npy, axis.npy, starts.npy, the observables, lyapunov.png and (last) meta.json.
+void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
+                            const backend& be, const run_context& ctx);
+
 }  // namespace rotorsweep

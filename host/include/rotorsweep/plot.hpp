@@ -20,6 +20,12 @@ std::string to_string(plot_coord c);
 rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis_name,
                             plot_coord coord, const std::string& title);
 
+/// y against the swept value: one point per sample and start (starts per sample in `starts`),
+/// consecutive samples of start 0 joined, a zero line when asked, frame, ticks and a legend.
+rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts,
+                      const std::string& x_name, const std::string& y_name, const std::string& title,
+                      bool zero_line);
+
 /// "Nice" tick values covering [lo, hi] (about `target` of them).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 

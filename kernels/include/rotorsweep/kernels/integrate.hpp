@@ -87,6 +87,51 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
   }
 }
 
+/// The twin method of the paper: a second state w = s + eps u integrated beside s in the same
+/// lane and renormalised to distance eps (scaled state x/delta, v/(delta w_n)) at every
+/// section; log_sum accumulates ln(d / eps). A twin that collapses onto its base (d = 0) is
+/// re-seeded along u = (1, 1, 1, 1)/2.
+template <contact_law Law, int Blades, class T, class S, class Sink>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, state4<T>& w, T& log_sum,
+                                                                step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                                const S* table, int blades, int N, int revs,
+                                                                const T& eps, Sink&& sink) {
+  using std::log;
+  using std::sqrt;
+  const int stride = trig_per_blade * blades;
+  for (int r = 0; r < revs; ++r) {
+    ob.contact = T(0);
+    const S* t = table;
+    for (int n = 0; n < N; ++n, t += 2 * stride) {
+      const T r2 = s.x * s.x + s.y * s.y;
+      T f0, fw;
+      rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
+      rk4_step<Law, Blades>(w, p, t, t + stride, t + 2 * stride, blades, fw);
+      ob.max_force_h = max(f0, ob.max_force_h);
+      ob.max_r2 = max(r2, ob.max_r2);
+      ob.contact += select(f0 > T(0), T(1), T(0));
+    }
+    const auto ok = lane_ok(s, p);
+    const T nan(NAN);
+    s.x = select(ok, s.x, nan);
+    s.y = select(ok, s.y, nan);
+    s.vx = select(ok, s.vx, nan);
+    s.vy = select(ok, s.vy, nan);
+    const T dx = (w.x - s.x) * p.inv_dl, dy = (w.y - s.y) * p.inv_dl;
+    const T dvx = (w.vx - s.vx) * p.inv_dv, dvy = (w.vy - s.vy) * p.inv_dv;
+    const T d = sqrt(dx * dx + dy * dy + dvx * dvx + dvy * dvy);
+    const auto good = d > T(0);
+    const T k = select(good, eps / d, T(0));
+    const T half = T(0.5) * eps;
+    w.x = s.x + select(good, (w.x - s.x) * k, half / p.inv_dl);
+    w.y = s.y + select(good, (w.y - s.y) * k, half / p.inv_dl);
+    w.vx = s.vx + select(good, (w.vx - s.vx) * k, half / p.inv_dv);
+    w.vy = s.vy + select(good, (w.vy - s.vy) * k, half / p.inv_dv);
+    log_sum += select(good, log(d / eps), T(0));
+    sink(r, s, ob, ok);
+  }
+}
+
 }  // namespace rotorsweep::kernels
 
 #include <type_traits>
@@ -103,13 +148,19 @@ struct soa_lanes {
   T* coeffs[coeff_count];
   T* max_force_h;
   T* max_r2;
+  // Lyapunov twins (only with Twin = true): the twin state and sum ln(d / eps).
+  T* tx;
+  T* ty;
+  T* tvx;
+  T* tvy;
+  double* log_sum;
 };
 
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and the CUDA thread's whole work).
-template <contact_law Law, int Blades, class T>
+template <contact_law Law, int Blades, bool Twin, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
-                                                  int N, int revs, const lane_outputs<T>& out) {
+                                                  int N, int revs, const lane_outputs<T>& out, T eps) {
   lane_coeffs<T> p;
   int f = 0;
 #define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
@@ -117,10 +168,22 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
 #undef ROTORSWEEP_LOAD_FIELD
   state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
   step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
-  integrate_revolutions<Law, Blades>(s, ob, p, table, blades, N, revs,
-                                     [&](int r, const state4<T>& st, const step_observers<T>& o, bool ok) {
-                                       out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
-                                     });
+  auto sink = [&](int r, const state4<T>& st, const step_observers<T>& o, bool ok) {
+    out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
+  };
+  if constexpr (Twin) {
+    state4<T> w{d.tx[i], d.ty[i], d.tvx[i], d.tvy[i]};
+    T logs(0);
+    integrate_twin_revolutions<Law, Blades>(s, w, logs, ob, p, table, blades, N, revs, eps, sink);
+    d.tx[i] = w.x;
+    d.ty[i] = w.y;
+    d.tvx[i] = w.vx;
+    d.tvy[i] = w.vy;
+    d.log_sum[i] += static_cast<double>(logs);
+  } else {
+    (void)eps;
+    integrate_revolutions<Law, Blades>(s, ob, p, table, blades, N, revs, sink);
+  }
   d.x[i] = s.x;
   d.y[i] = s.y;
   d.vx[i] = s.vx;

@@ -59,6 +59,8 @@ struct state4 {
   X(R)           /* ring radius */                                                           \
   X(R2)          /* R^2 */                                                                   \
   X(e)           /* y0 - delta, formed in double so float lanes keep it */                   \
+  X(inv_dl)      /* 1 / delta: scaled positions (Lyapunov twins) */                          \
+  X(inv_dv)      /* 1 / (delta w_n): scaled velocities */                                    \
   X(inv_pos2)    /* 1 / (runaway radius)^2 */                                                \
   X(inv_vel2)    /* 1 / (runaway speed)^2 */
 
@@ -128,6 +130,8 @@ inline lane_coeffs<double> make_coeffs(const model_params& p, int steps_per_rev)
   q.two_delta = 2.0 * delta;
   q.R = p.R;
   q.R2 = p.R * p.R;
+  q.inv_dl = 1.0 / delta;
+  q.inv_dv = 1.0 / (delta * p.omega_n());
   q.e = p.y0 - delta;
   const double rr = runaway_radius(p), vv = runaway_speed(p);
   q.inv_pos2 = 1.0 / (rr * rr);
