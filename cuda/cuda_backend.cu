@@ -36,11 +36,11 @@ struct device_lanes {
   long long lanes;
 };
 
-template <kernels::contact_law Law, int Blades, bool Twin, class T>
+template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
 __global__ void __launch_bounds__(block_size)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < d.lanes) kernels::advance_lane<Law, Blades, Twin>(d.soa, i, table, blades, N, revs, d.out, eps);
+  if (i < d.lanes) kernels::advance_lane<Law, Blades, Mode>(d.soa, i, table, blades, N, revs, d.out, eps);
 }
 
 // Device memory of one GPU for one precision, grown on demand and kept between calls.
@@ -49,12 +49,14 @@ struct gpu_buffers {
   std::size_t lanes = 0;
   int sections = -1;
   std::size_t table_n = 0;
-  T* fields = nullptr;  // x, y, vx, vy, coeffs..., max_force_h, max_r2, tx, ty, tvx, tvy: [nf][lanes]
-  double* counts = nullptr;  // contact, observed, log_sum: [3][lanes]
+  // x, y, vx, vy, coeffs..., max_force_h, max_r2, tx, ty, tvx, tvy, tangent[16]: [nf][lanes]
+  T* fields = nullptr;
+  double* counts = nullptr;  // contact, observed, log_sum, log_r[4]: [nc][lanes]
   unsigned char* flag = nullptr;
   T* sections_data = nullptr;
   T* table = nullptr;
-  static constexpr int nf = 10 + kernels::coeff_count;
+  static constexpr int nf = 26 + kernels::coeff_count;
+  static constexpr int nc = 7;
 
   void release() {
     cudaFree(fields);
@@ -75,7 +77,7 @@ struct gpu_buffers {
     if (n > lanes || s != sections) {
       release();
       ROTORSWEEP_CUDA(cudaMalloc(&fields, sizeof(T) * nf * n));
-      ROTORSWEEP_CUDA(cudaMalloc(&counts, sizeof(double) * 3 * n));
+      ROTORSWEEP_CUDA(cudaMalloc(&counts, sizeof(double) * nc * n));
       ROTORSWEEP_CUDA(cudaMalloc(&flag, n));
       ROTORSWEEP_CUDA(cudaMalloc(&sections_data, sizeof(T) * 4 * std::max(1, s) * n));
       lanes = n;
@@ -88,7 +90,7 @@ struct gpu_buffers {
       table_n = tn;
     }
   }
-  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + 3 * sizeof(double) + 1; }
+  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + nc * sizeof(double) + 1; }
 };
 
 struct gpu {
@@ -187,9 +189,18 @@ class cuda_backend final : public backend {
     for (auto& c : e.coeffs) host_fields.push_back(c.data());
     host_fields.push_back(e.max_force_h.data());
     host_fields.push_back(e.max_r2.data());
-    const std::size_t plain_fields = host_fields.size();  // the twins follow, moved only with req.twin
+    // The twins and then the tangents follow, moved only in their mode.
+    const std::size_t plain_fields = host_fields.size();
     for (auto* v : {&e.tx, &e.ty, &e.tvx, &e.tvy}) host_fields.push_back(v->data());
-    const std::size_t moved = req.twin ? host_fields.size() : plain_fields;
+    for (auto& v : e.tangent) host_fields.push_back(v.data());
+    using kernels::lyapunov_mode;
+    std::size_t moved_begin2 = 0, moved_end2 = 0;  // a second range of moved fields
+    if (req.lyapunov == lyapunov_mode::twin) moved_begin2 = plain_fields, moved_end2 = plain_fields + 4;
+    if (req.lyapunov == lyapunov_mode::variational) moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 20;
+    auto moved = [&](std::size_t f) { return f < plain_fields || (f >= moved_begin2 && f < moved_end2); };
+    // Host arrays of the double counters beyond contact/observed, in device order.
+    std::vector<double*> host_counts{e.log_sum.data()};
+    for (auto& v : e.log_r) host_counts.push_back(v.data());
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     double kernel_s = 0;
@@ -197,9 +208,9 @@ class cuda_backend final : public backend {
       const std::size_t m = std::min(chunk, end - c);
       device_lanes<T> d{};
       T* dev = buf.fields;
-      for (std::size_t f = 0; f < moved; ++f) {
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
-      }
+      for (std::size_t f = 0; f < host_fields.size(); ++f)
+        if (moved(f))
+          ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
       d.soa.x = dev;
       d.soa.y = dev + buf.lanes;
       d.soa.vx = dev + 2 * buf.lanes;
@@ -211,9 +222,15 @@ class cuda_backend final : public backend {
       d.soa.ty = dev + (7 + kernels::coeff_count) * buf.lanes;
       d.soa.tvx = dev + (8 + kernels::coeff_count) * buf.lanes;
       d.soa.tvy = dev + (9 + kernels::coeff_count) * buf.lanes;
+      for (int k = 0; k < 16; ++k) d.soa.tangent[k] = dev + (10 + kernels::coeff_count + k) * buf.lanes;
       d.soa.log_sum = buf.counts + 2 * buf.lanes;
-      if (req.twin)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(d.soa.log_sum, e.log_sum.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
+      for (int k = 0; k < 4; ++k) d.soa.log_r[k] = buf.counts + (3 + k) * buf.lanes;
+      // log_sum for twins, log_r for tangents.
+      const std::size_t cb = req.lyapunov == lyapunov_mode::twin ? 0 : 1;
+      const std::size_t ce = req.lyapunov == lyapunov_mode::twin ? 1 : req.lyapunov == lyapunov_mode::variational ? 5 : 0;
+      for (std::size_t k = cb; k < ce; ++k)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + k) * buf.lanes, host_counts[k] + c, sizeof(double) * m,
+                                        cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
@@ -224,25 +241,25 @@ class cuda_backend final : public backend {
       const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
       ROTORSWEEP_CUDA(cudaEventRecord(g.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-        if (req.twin)
-          advance_kernel<decltype(law)::value, decltype(blades)::value, true, T><<<blocks, block_size, 0, st>>>(
-              d, buf.table, e.blades, t.steps_per_rev, req.revs, static_cast<T>(req.eps));
-        else
-          advance_kernel<decltype(law)::value, decltype(blades)::value, false, T><<<blocks, block_size, 0, st>>>(
-              d, buf.table, e.blades, t.steps_per_rev, req.revs, static_cast<T>(req.eps));
+        kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
+          advance_kernel<decltype(law)::value, decltype(blades)::value, decltype(mode)::value, T>
+              <<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs,
+                                              static_cast<T>(req.eps));
+        });
       });
       ROTORSWEEP_CUDA(cudaGetLastError());
       ROTORSWEEP_CUDA(cudaEventRecord(g.stop, st));
-      for (std::size_t f = 0; f < moved; ++f) {
-        if (f >= 4 && f < 4 + kernels::coeff_count) continue;  // coefficients are read-only
+      for (std::size_t f = 0; f < host_fields.size(); ++f) {
+        if (!moved(f) || (f >= 4 && f < 4 + kernels::coeff_count)) continue;  // coefficients are read-only
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m, cudaMemcpyDeviceToHost, st));
       }
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, buf.counts, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
-      if (req.twin)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(e.log_sum.data() + c, d.soa.log_sum, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+      for (std::size_t k = cb; k < ce; ++k)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[k] + c, buf.counts + (2 + k) * buf.lanes, sizeof(double) * m,
+                                        cudaMemcpyDeviceToHost, st));
       if (k1 > k0) {
         // Only the sections this call wrote; the pitch is a lane's whole section block.
         const std::size_t pitch = sizeof(T) * 4 * S;

@@ -11,7 +11,7 @@
 
 namespace rotorsweep::simd {
 
-template <class Arch, kernels::contact_law Law, int Blades, bool Twin, class T>
+template <class Arch, kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
 void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
                      std::size_t end) {
   // One batch per lane group: interleaving two batches measured 8% slower on Zen 1 (the FP
@@ -39,7 +39,7 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
           for (std::size_t j = 0; j < W; ++j)
             out.record(static_cast<long long>(i + j), r, sx[j], sy[j], svx[j], svy[j], sc[j], sok[j] != T(0));
         };
-    if constexpr (Twin) {
+    if constexpr (Mode == kernels::lyapunov_mode::twin) {
       kernels::state4<P> w{P::load_unaligned(e.tx.data() + i), P::load_unaligned(e.ty.data() + i),
                            P::load_unaligned(e.tvx.data() + i), P::load_unaligned(e.tvy.data() + i)};
       P logs(T(0));
@@ -51,6 +51,22 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
       w.vy.store_unaligned(e.tvy.data() + i);
       logs.store_aligned(sc);
       for (std::size_t j = 0; j < W; ++j) e.log_sum[i + j] += static_cast<double>(sc[j]);
+    } else if constexpr (Mode == kernels::lyapunov_mode::variational) {
+      kernels::state4<P> y[4];
+      for (int v = 0; v < 4; ++v)
+        y[v] = {P::load_unaligned(e.tangent[4 * v].data() + i), P::load_unaligned(e.tangent[4 * v + 1].data() + i),
+                P::load_unaligned(e.tangent[4 * v + 2].data() + i), P::load_unaligned(e.tangent[4 * v + 3].data() + i)};
+      P lr[4] = {P(T(0)), P(T(0)), P(T(0)), P(T(0))};
+      kernels::integrate_variational_revolutions<Law, Blades>(s, y, lr, ob, p, t.data.data(), e.blades,
+                                                              t.steps_per_rev, req.revs, sink);
+      for (int v = 0; v < 4; ++v) {
+        y[v].x.store_unaligned(e.tangent[4 * v].data() + i);
+        y[v].y.store_unaligned(e.tangent[4 * v + 1].data() + i);
+        y[v].vx.store_unaligned(e.tangent[4 * v + 2].data() + i);
+        y[v].vy.store_unaligned(e.tangent[4 * v + 3].data() + i);
+        lr[v].store_aligned(sc);
+        for (std::size_t j = 0; j < W; ++j) e.log_r[v][i + j] += static_cast<double>(sc[j]);
+      }
     } else {
       kernels::integrate_revolutions<Law, Blades>(s, ob, p, t.data.data(), e.blades, t.steps_per_rev, req.revs, sink);
     }
@@ -70,10 +86,9 @@ void advance(ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
   // Whole batches up to the last real lane; the rest of the padding is never computed.
   detail::parallel_ranges((e.lanes + W - 1) / W * W, W, threads, [&](std::size_t b, std::size_t en) {
     kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-      if (req.twin)
-        advance_batches<Arch, decltype(law)::value, decltype(blades)::value, true>(e, t, req, b, en);
-      else
-        advance_batches<Arch, decltype(law)::value, decltype(blades)::value, false>(e, t, req, b, en);
+      kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
+        advance_batches<Arch, decltype(law)::value, decltype(blades)::value, decltype(mode)::value>(e, t, req, b, en);
+      });
     });
   });
 }

@@ -226,7 +226,10 @@ int main(int argc, char** argv) {
   add_sweep(lya, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:1000");
   lya->add_option("--periods", periods, "revolutions averaged after the transient")->capture_default_str();
   lya->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")->capture_default_str();
-  lya->add_option("--method", method, "twin (the paper's renormalised twin trajectories)")->capture_default_str();
+  lya->add_option("--method", method,
+                  "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every revolution: "
+                  "the full spectrum)")
+      ->capture_default_str();
 
   auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
   bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -324,13 +327,12 @@ int main(int argc, char** argv) {
     const bool lyapunov = lya->parsed();
     const std::string command = lyapunov ? "lyapunov" : "bifurcation";
     if (lyapunov) {
-      if (method == "variational")
-        throw rs::input_error("--method variational is not available in this version (use twin)");
-      if (method != "twin") throw rs::input_error("unknown --method '" + method + "' (known: twin)");
+      if (method != "twin" && method != "variational")
+        throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
       if (periods < 1) throw rs::input_error("--periods must be >= 1, got " + std::to_string(periods));
       spec.integ.sections = periods;
       spec.keep_sections = false;
-      spec.lyapunov = {true, eps};
+      spec.lyapunov = {true, method == "variational", eps};
     }
     spec.params = model_from(common);
     spec.axis = rs::parse_axis(sweep);

@@ -1,6 +1,7 @@
 #include "rotorsweep/bifurcation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -68,7 +69,10 @@ void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   auto run = [&](int from, int to) {
     for (int r = from; r < to;) {
       const int n = std::min(chunk, to - r);
-      be.advance(e, table, advance_request{r, n, in.transient, ly.enabled && r >= in.transient, ly.eps});
+      const auto mode = !ly.enabled || r < in.transient ? kernels::lyapunov_mode::none
+                        : ly.variational                  ? kernels::lyapunov_mode::variational
+                                                          : kernels::lyapunov_mode::twin;
+      be.advance(e, table, advance_request{r, n, in.transient, mode, ly.eps});
       r += n;
       done += lane_rev * n;
       if (progress) progress(done, total);
@@ -76,7 +80,10 @@ void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   };
   run(0, in.transient);
   e.reset_observers();
-  if (ly.enabled) e.seed_twins(ly.eps);
+  if (ly.enabled && ly.variational)
+    e.seed_tangents();
+  else if (ly.enabled)
+    e.seed_twins(ly.eps);
   run(in.transient, in.transient + in.sections);
 }
 
@@ -88,7 +95,15 @@ void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifur
   std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
   if (spec.lyapunov.enabled) {
     const double t = spec.integ.sections * 6.283185307179586 / r.samples[out / r.starts].spin();
-    r.mle[out] = e.flag[lane] ? std::nan("") : e.log_sum[lane] / t;
+    if (spec.lyapunov.variational) {
+      std::array<double, 4> l{};
+      for (int k = 0; k < 4; ++k) l[k] = e.flag[lane] ? std::nan("") : e.log_r[k][lane] / t;
+      std::sort(l.begin(), l.end(), [](double a, double b) { return a > b; });
+      std::copy(l.begin(), l.end(), r.spectrum.begin() + out * 4);
+      r.mle[out] = l[0];
+    } else {
+      r.mle[out] = e.flag[lane] ? std::nan("") : e.log_sum[lane] / t;
+    }
   }
   const bool bad = e.flag[lane] != 0;
   const double nan = std::nan("");
@@ -177,8 +192,8 @@ void check_spec(const bifurcation_spec& spec) {
   const double kept = spec.keep_sections ? in.sections : 0;
   if (spec.lyapunov.enabled && !(spec.lyapunov.eps > 0 && spec.lyapunov.eps < 1))
     throw input_error("--eps must be in (0, 1), got " + format_number(spec.lyapunov.eps));
-  const double bytes = lanes_out * (kept * 4 * 8.0 + 5 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
-                       double(lanes_of(spec)) * (elem * (10 + kernels::coeff_count + 4.0 * kept) + 48);
+  const double bytes = lanes_out * (kept * 4 * 8.0 + 9 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
+                       double(lanes_of(spec)) * (elem * (26 + kernels::coeff_count + 4.0 * kept) + 88);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +
@@ -213,6 +228,7 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   if (!spec.keep_sections) r.sections = 0;
   r.sections_data.assign(out * r.sections * 4, 0.0);
   if (spec.lyapunov.enabled) r.mle.assign(out, 0.0);
+  if (spec.lyapunov.enabled && spec.lyapunov.variational) r.spectrum.assign(out * 4, 0.0);
   r.initial_states = start_states(spec, r.samples);
   r.max_force.assign(out, 0.0);
   r.amplitude.assign(out, 0.0);

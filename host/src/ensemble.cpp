@@ -14,6 +14,8 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
   sections = sections_per_lane;
   for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2, &tx, &ty, &tvx, &tvy}) v->assign(padded, T(0));
   log_sum.assign(padded, 0.0);
+  for (auto& v : tangent) v.assign(padded, T(0));
+  for (auto& v : log_r) v.assign(padded, 0.0);
   for (auto& c : coeffs) c.assign(padded, T(0));
   force_scale.assign(padded, 1.0);
   contact_steps.assign(padded, 0.0);
@@ -65,6 +67,18 @@ void ensemble<T>::seed_twins(double eps) {
     tvy[i] = static_cast<T>(double(vy[i]) + pv);
     log_sum[i] = 0.0;
   }
+}
+
+template <class T>
+void ensemble<T>::seed_tangents() {
+  const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
+  const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
+  for (std::size_t i = 0; i < padded; ++i)
+    for (int v = 0; v < 4; ++v) {
+      for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(0);
+      tangent[4 * v + v][i] = static_cast<T>(v < 2 ? 1.0 / double(dl[i]) : 1.0 / double(dv[i]));
+      log_r[v][i] = 0.0;
+    }
 }
 
 template <class T>

@@ -88,9 +88,10 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   std::size_t flagged = 0;
   for (auto f : r.flag) flagged += f;
   if (spec.lyapunov.enabled)
-    j["lyapunov"] = {{"method", "twin"},
+    j["lyapunov"] = {{"method", spec.lyapunov.variational ? "variational" : "twin"},
                      {"eps_scaled", spec.lyapunov.eps},
-                     {"renormalised", "at every section (phase 2 pi)"},
+                     {"renormalised", spec.lyapunov.variational ? "QR (Gram-Schmidt) every revolution, scaled state"
+                                                                : "at every section (phase 2 pi)"},
                      {"averaged_revolutions", spec.integ.sections},
                      {"unit", "1/s"},
                      {"file", "mle.npy"}};
@@ -164,9 +165,12 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   write_npy(d / "mle.npy", r.mle, lane_shape_of(r), dt);
+  if (spec.lyapunov.variational) write_npy(d / "spectrum.npy", r.spectrum, with_tail(lane_shape_of(r), {4}), dt);
   write_lane_files(d, spec, r);
-  const std::string title = "largest Lyapunov exponent vs " + spec.axis.name + "  (twin, eps = " +
-                            format_number(spec.lyapunov.eps) + ", " + std::to_string(spec.integ.sections) +
+  const std::string title = "largest Lyapunov exponent vs " + spec.axis.name + "  (" +
+                            (spec.lyapunov.variational ? std::string("variational")
+                                                       : "twin, eps = " + format_number(spec.lyapunov.eps)) +
+                            ", " + std::to_string(spec.integ.sections) +
                             " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
   write_png(d / "lyapunov.png", curve_image(r.axis_values, r.mle, r.starts, spec.axis.name, "lambda_max [1/s]", title, true));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));

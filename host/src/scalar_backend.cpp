@@ -9,13 +9,13 @@ namespace rotorsweep {
 
 namespace {
 
-template <kernels::contact_law Law, int Blades, bool Twin, class T>
+template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
 void advance_lanes(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
                    std::size_t end) {
   const auto lanes = detail::lanes_of(e);
   const auto out = detail::outputs_of(e, req);
   for (std::size_t i = begin; i < end; ++i)
-    kernels::advance_lane<Law, Blades, Twin>(lanes, static_cast<long long>(i), t.data.data(), e.blades,
+    kernels::advance_lane<Law, Blades, Mode>(lanes, static_cast<long long>(i), t.data.data(), e.blades,
                                              t.steps_per_rev, req.revs, out, static_cast<T>(req.eps));
 }
 
@@ -24,10 +24,9 @@ void advance_any(ensemble<T>& e, const trig_table<T>& t, const advance_request& 
   // Padding lanes are for whole SIMD batches; one lane at a time needs none of them.
   detail::parallel_ranges(e.lanes, 1, threads, [&](std::size_t b, std::size_t en) {
     kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-      if (req.twin)
-        advance_lanes<decltype(law)::value, decltype(blades)::value, true>(e, t, req, b, en);
-      else
-        advance_lanes<decltype(law)::value, decltype(blades)::value, false>(e, t, req, b, en);
+      kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
+        advance_lanes<decltype(law)::value, decltype(blades)::value, decltype(mode)::value>(e, t, req, b, en);
+      });
     });
   });
 }

@@ -233,12 +233,17 @@ TEST_P(backend_test, padding_lanes_never_reach_outputs_for_odd_lane_counts) {
 }
 
 namespace {
-double mle_at(rs::backend& be, const std::string& axis, int periods, std::vector<std::string> sets = {}) {
+rs::bifurcation_result lyapunov_run(rs::backend& be, const std::string& axis, int periods, bool variational,
+                                    const std::vector<std::string>& sets) {
   auto spec = small_spec(axis, 512, 100, periods);
   for (const auto& a : sets) rs::apply_assignment(spec.params, a);
   spec.keep_sections = false;
   spec.lyapunov.enabled = true;
-  return rs::run_bifurcation(spec, be).mle[0];
+  spec.lyapunov.variational = variational;
+  return rs::run_bifurcation(spec, be);
+}
+double mle_at(rs::backend& be, const std::string& axis, int periods, std::vector<std::string> sets = {}) {
+  return lyapunov_run(be, axis, periods, false, sets).mle[0];
 }
 }  // namespace
 
@@ -260,6 +265,37 @@ TEST_P(backend_test, twin_exponent_negative_when_periodic_positive_when_chaotic_
   const double c1 = mle_at(*be, "omega=0.8:0.8:1", 2000), c2 = mle_at(*be, "omega=0.8:0.8:1", 4000);
   EXPECT_GT(c2, 0.3);
   EXPECT_LT(std::fabs(c2 - c1), 0.1);
+}
+
+TEST_P(backend_test, variational_spectrum_without_contact_is_minus_c_over_2m_four_times) {
+  auto be = make();
+  const auto r = lyapunov_run(*be, "omega=0.5:0.5:1", 300, true, {"y0=0"});
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.spectrum[k], -1.0, 2e-3) << k;
+  EXPECT_EQ(r.mle[0], r.spectrum[0]);
+}
+
+TEST_P(backend_test, variational_spectrum_sums_to_minus_2c_over_m_everywhere) {
+  auto be = make();
+  // Periodic, chaotic and strongly chaotic samples, two damping values.
+  for (const char* c : {"c=2", "c=1"}) {
+    const auto r = lyapunov_run(*be, "omega=0.37:0.9:3", 400, true, {c});
+    const double expect = -2.0 * (c[2] - '0');
+    for (int i = 0; i < 3; ++i) {
+      const double sum = r.spectrum[4 * i] + r.spectrum[4 * i + 1] + r.spectrum[4 * i + 2] + r.spectrum[4 * i + 3];
+      EXPECT_NEAR(sum, expect, 5e-3) << c << " sample " << i;
+      EXPECT_GE(r.spectrum[4 * i], r.spectrum[4 * i + 3]);
+    }
+  }
+}
+
+TEST_P(backend_test, twin_and_variational_agree_at_a_chaotic_point_and_are_negative_at_a_periodic_one) {
+  auto be = make();
+  const double tw = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, false, {}).mle[0];
+  const double va = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, true, {}).mle[0];
+  EXPECT_GT(tw, 0.3);
+  EXPECT_NEAR(tw, va, 0.05);
+  EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, false, {}).mle[0], -0.1);
+  EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, true, {}).mle[0], -0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),

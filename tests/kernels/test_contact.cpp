@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "rotorsweep/kernels/rhs.hpp"
+#include "rotorsweep/kernels/rk4.hpp"
 
 namespace k = rotorsweep::kernels;
 
@@ -166,6 +166,63 @@ TEST(contact, grazing_penetration_without_cancellation) {
                                              k::blade_reach<float>(0.0f, uf, float(e[0]), float(e[1]), float(e[2]), qf), qf);
   const float dltf = Df / (std::sqrt(qf.R2 + Df) + qf.R);
   EXPECT_NEAR(double(dltf), expect, 1e-6 * expect);
+}
+
+TEST(jacobian, matches_finite_differences_in_contact) {
+  for (auto law : {k::contact_law::linear, k::contact_law::exp0}) {
+    auto p = reference();
+    p.contact = law;
+    p.mu = 0.2;
+    const auto q = k::make_coeffs(p, N);
+    std::vector<double> trig(9);
+    long double e[3];
+    const int ki = 1200;
+    for (int j = 0; j < 3; ++j) {
+      k::blade_trig_entry(ki, N, j, 3, e);
+      for (int c = 0; c < 3; ++c) trig[3 * j + c] = double(e[c]);
+    }
+    auto incr = [&](const k::state4<double>& s, k::jac2<double>* A) {
+      k::state4<double> ds;
+      double f;
+      if (law == k::contact_law::linear) {
+        if (A) k::rhs<k::contact_law::linear, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
+        else k::rhs<k::contact_law::linear, 3>(s, q, trig.data(), 3, ds, f);
+      } else {
+        if (A) k::rhs<k::contact_law::exp0, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
+        else k::rhs<k::contact_law::exp0, 3>(s, q, trig.data(), 3, ds, f);
+      }
+      return ds;
+    };
+    // A state with blade 0 about 1 mm into the ring at this phase.
+    const double ph = ki * M_PI / N;
+    const k::state4<double> s{(p.R + 1e-3) * std::cos(ph) - p.L * std::cos(ph), (p.R + 1e-3) * std::sin(ph) - p.L * std::sin(ph) - p.y0,
+                              0.03, -0.02};
+    k::jac2<double> A;
+    double f;
+    k::state4<double> ds;
+    k::rhs<k::contact_law::linear, 3>(s, q, trig.data(), 3, ds, f);
+    ASSERT_GT(f, 0.0) << "the state must be in contact";
+    incr(s, &A);
+    const double h = 1e-7;
+    auto fd = [&](int which) {
+      auto sp = s, sm = s;
+      (which == 0 ? sp.x : sp.y) += h;
+      (which == 0 ? sm.x : sm.y) -= h;
+      const auto a = incr(sp, nullptr), b = incr(sm, nullptr);
+      return std::pair<double, double>{(a.vx - b.vx) / (2 * h), (a.vy - b.vy) / (2 * h)};
+    };
+    const auto [dxx, dyx] = fd(0);
+    const auto [dxy, dyy] = fd(1);
+    const double scale = std::fabs(A.xx) + std::fabs(A.yy);
+    EXPECT_NEAR(A.xx, dxx, 1e-6 * scale);
+    EXPECT_NEAR(A.xy, dxy, 1e-6 * scale);
+    EXPECT_NEAR(A.yx, dyx, 1e-6 * scale);
+    EXPECT_NEAR(A.yy, dyy, 1e-6 * scale);
+    // Velocity derivatives are constant: the trace is -2 c_h.
+    k::state4<double> sv = s;
+    sv.vx += 1e-6;
+    EXPECT_NEAR((incr(sv, nullptr).vx - incr(s, nullptr).vx) / 1e-6, -q.c_h, 1e-9);
+  }
 }
 
 TEST(trig, table_entries_exact_and_one_minus_sin) {

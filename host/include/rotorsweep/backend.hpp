@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "rotorsweep/ensemble.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
 
 namespace rotorsweep {
 
@@ -16,7 +17,9 @@ struct advance_request {
   int first_rev = 0;   // global index of the first revolution advanced by this call
   int revs = 1;        // revolutions to advance
   int transient = 0;   // sections are recorded for global revolutions >= transient
-  bool twin = false;   // also advance the Lyapunov twins, renormalised at every section
+  // Also advance the Lyapunov twins (renormalised every section) or the tangent vectors
+  // (re-orthonormalised every revolution).
+  kernels::lyapunov_mode lyapunov = kernels::lyapunov_mode::none;
   double eps = 1e-9;   // twin distance in the scaled state
 };
 

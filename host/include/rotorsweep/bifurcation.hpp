@@ -38,8 +38,11 @@ struct start_settings {
 
 /// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
 /// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.
+/// With variational, four tangent vectors ride along instead and are re-orthonormalised
+/// every revolution: the full spectrum of 4 exponents.
 struct lyapunov_settings {
   bool enabled = false;
+  bool variational = false;
   double eps = 1e-9;
 };
 
@@ -68,6 +71,7 @@ struct bifurcation_result {
   std::vector<double> contact_fraction;      // [count][starts]
   std::vector<std::uint8_t> flag;            // [count][starts], 1 = non-finite or runaway
   std::vector<double> mle;                   // [count][starts], 1/s (lyapunov runs only)
+  std::vector<double> spectrum;              // [count][starts][4], 1/s, descending (variational)
   double wall_seconds = 0;
   double lane_steps = 0;
 };

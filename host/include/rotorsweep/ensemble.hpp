@@ -38,6 +38,8 @@ struct ensemble {
   std::vector<T> section_data;     // [padded][sections][4]: x, y, vx, vy
   std::vector<T> tx, ty, tvx, tvy; // Lyapunov twin states (advance_request::twin)
   std::vector<double> log_sum;     // sum of ln(d / eps) over the renormalisations
+  std::array<std::vector<T>, 16> tangent;      // variational: vector v, component c at [4 v + c]
+  std::array<std::vector<double>, 4> log_r;    // variational: sum of ln |R_jj|
 
   /// Allocates n lanes with `sections` recorded sections each, for N steps per revolution;
   /// everything zeroed.
@@ -51,6 +53,8 @@ struct ensemble {
   /// Starts every twin at its base state plus eps along (1, 1, 1, 1)/2 in the scaled state
   /// and clears the log sums.
   void seed_twins(double eps);
+  /// Sets the four tangent vectors to the scaled-state unit vectors and clears their sums.
+  void seed_tangents();
   /// Fills padding lanes with lane 0's coefficients and state.
   void fill_padding();
 

@@ -20,10 +20,21 @@ namespace {
 /// The ensemble's lane storage as the kernels' soa_lanes view.
 template <class T>
 inline kernels::soa_lanes<T> lanes_of(ensemble<T>& e) {
-  kernels::soa_lanes<T> d{e.x.data(),   e.y.data(),  e.vx.data(),  e.vy.data(),  {},
-                          e.max_force_h.data(), e.max_r2.data(), e.tx.data(), e.ty.data(), e.tvx.data(),
-                          e.tvy.data(), e.log_sum.data()};
+  kernels::soa_lanes<T> d{};
+  d.x = e.x.data();
+  d.y = e.y.data();
+  d.vx = e.vx.data();
+  d.vy = e.vy.data();
+  d.max_force_h = e.max_force_h.data();
+  d.max_r2 = e.max_r2.data();
+  d.tx = e.tx.data();
+  d.ty = e.ty.data();
+  d.tvx = e.tvx.data();
+  d.tvy = e.tvy.data();
+  d.log_sum = e.log_sum.data();
   for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = e.coeffs[f].data();
+  for (int k = 0; k < 16; ++k) d.tangent[k] = e.tangent[k].data();
+  for (int k = 0; k < 4; ++k) d.log_r[k] = e.log_r[k].data();
   return d;
 }
 

@@ -23,4 +23,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T contact_force_h(const T& dlt, const lane_coeff
   }
 }
 
+/// dP/dDelta (times g / m) of the same law, for the variational equations.
+template <contact_law Law, class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T contact_stiffness_h(const T& dlt, const lane_coeffs<T>& p) {
+  using std::exp;
+  if constexpr (Law == contact_law::linear) {
+    (void)dlt;
+    return p.k1_h;
+  } else {
+    return p.a_h * p.b * exp(p.b * dlt) + p.cx_h * p.d * exp(p.d * dlt);
+  }
+}
+
 }  // namespace rotorsweep::kernels

@@ -132,6 +132,53 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   }
 }
 
+/// The variational method: four tangent vectors integrated with the Jacobian beside the state
+/// and re-orthonormalised every revolution (modified Gram-Schmidt, i.e. QR, in the scaled
+/// state); log_r[j] accumulates ln |R_jj|, the full spectrum once divided by the time.
+template <contact_law Law, int Blades, class T, class S, class Sink>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>& s, state4<T>* y, T* log_r,
+                                                                       step_observers<T>& ob,
+                                                                       const lane_coeffs<T>& p, const S* table,
+                                                                       int blades, int N, int revs, Sink&& sink) {
+  using std::log;
+  using std::sqrt;
+  const int stride = trig_per_blade * blades;
+  for (int r = 0; r < revs; ++r) {
+    ob.contact = T(0);
+    const S* t = table;
+    for (int n = 0; n < N; ++n, t += 2 * stride) {
+      const T r2 = s.x * s.x + s.y * s.y;
+      T f0;
+      rk4_step_tangent<Law, Blades, 4>(s, y, p, t, t + stride, t + 2 * stride, blades, f0);
+      ob.max_force_h = max(f0, ob.max_force_h);
+      ob.max_r2 = max(r2, ob.max_r2);
+      ob.contact += select(f0 > T(0), T(1), T(0));
+    }
+    const auto ok = lane_ok(s, p);
+    const T nan(NAN);
+    s.x = select(ok, s.x, nan);
+    s.y = select(ok, s.y, nan);
+    s.vx = select(ok, s.vx, nan);
+    s.vy = select(ok, s.vy, nan);
+    // Gram-Schmidt in the scaled state: (x, y) / delta, (vx, vy) / (delta w_n).
+    const T wl = p.inv_dl * p.inv_dl, wv = p.inv_dv * p.inv_dv;
+    auto dot = [&](const state4<T>& a, const state4<T>& b) {
+      return wl * (a.x * b.x + a.y * b.y) + wv * (a.vx * b.vx + a.vy * b.vy);
+    };
+    for (int j = 0; j < 4; ++j) {
+      for (int i = 0; i < j; ++i) {
+        const T c = dot(y[i], y[j]);
+        y[j] = {y[j].x - c * y[i].x, y[j].y - c * y[i].y, y[j].vx - c * y[i].vx, y[j].vy - c * y[i].vy};
+      }
+      const T norm = sqrt(dot(y[j], y[j]));
+      const T inv = T(1) / norm;
+      y[j] = {y[j].x * inv, y[j].y * inv, y[j].vx * inv, y[j].vy * inv};
+      log_r[j] += log(norm);
+    }
+    sink(r, s, ob, ok);
+  }
+}
+
 }  // namespace rotorsweep::kernels
 
 #include <type_traits>
@@ -154,11 +201,17 @@ struct soa_lanes {
   T* tvx;
   T* tvy;
   double* log_sum;
+  // Variational tangents (Mode = variational): 4 vectors x 4 components, and sum ln |R_jj|.
+  T* tangent[16];
+  double* log_r[4];
 };
+
+/// Which Lyapunov computation rides along with the state.
+enum class lyapunov_mode { none, twin, variational };
 
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and the CUDA thread's whole work).
-template <contact_law Law, int Blades, bool Twin, class T>
+template <contact_law Law, int Blades, lyapunov_mode Mode, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
                                                   int N, int revs, const lane_outputs<T>& out, T eps) {
   lane_coeffs<T> p;
@@ -171,7 +224,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
   auto sink = [&](int r, const state4<T>& st, const step_observers<T>& o, bool ok) {
     out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
   };
-  if constexpr (Twin) {
+  if constexpr (Mode == lyapunov_mode::twin) {
     state4<T> w{d.tx[i], d.ty[i], d.tvx[i], d.tvy[i]};
     T logs(0);
     integrate_twin_revolutions<Law, Blades>(s, w, logs, ob, p, table, blades, N, revs, eps, sink);
@@ -180,6 +233,20 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
     d.tvx[i] = w.vx;
     d.tvy[i] = w.vy;
     d.log_sum[i] += static_cast<double>(logs);
+  } else if constexpr (Mode == lyapunov_mode::variational) {
+    (void)eps;
+    state4<T> y[4];
+    for (int v = 0; v < 4; ++v)
+      y[v] = {d.tangent[4 * v][i], d.tangent[4 * v + 1][i], d.tangent[4 * v + 2][i], d.tangent[4 * v + 3][i]};
+    T lr[4] = {T(0), T(0), T(0), T(0)};
+    integrate_variational_revolutions<Law, Blades>(s, y, lr, ob, p, table, blades, N, revs, sink);
+    for (int v = 0; v < 4; ++v) {
+      d.tangent[4 * v][i] = y[v].x;
+      d.tangent[4 * v + 1][i] = y[v].y;
+      d.tangent[4 * v + 2][i] = y[v].vx;
+      d.tangent[4 * v + 3][i] = y[v].vy;
+      d.log_r[v][i] += static_cast<double>(lr[v]);
+    }
   } else {
     (void)eps;
     integrate_revolutions<Law, Blades>(s, ob, p, table, blades, N, revs, sink);
@@ -206,6 +273,16 @@ inline void dispatch_model(contact_law law, int blades, F&& f) {
     case contact_law::linear: with_law(std::integral_constant<contact_law, contact_law::linear>{}); break;
     case contact_law::exp: with_law(std::integral_constant<contact_law, contact_law::exp>{}); break;
     case contact_law::exp0: with_law(std::integral_constant<contact_law, contact_law::exp0>{}); break;
+  }
+}
+
+/// Calls f(mode_constant) for the runtime Lyapunov mode.
+template <class F>
+inline void dispatch_lyapunov(lyapunov_mode mode, F&& f) {
+  switch (mode) {
+    case lyapunov_mode::none: f(std::integral_constant<lyapunov_mode, lyapunov_mode::none>{}); break;
+    case lyapunov_mode::twin: f(std::integral_constant<lyapunov_mode, lyapunov_mode::twin>{}); break;
+    case lyapunov_mode::variational: f(std::integral_constant<lyapunov_mode, lyapunov_mode::variational>{}); break;
   }
 }
 

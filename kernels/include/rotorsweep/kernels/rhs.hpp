@@ -30,17 +30,28 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_key(const T& q, const T& w, const 
   return q + p.two_L * w;
 }
 
+/// The position block of the Jacobian of the half-step increment: d(increment of v)/d(x, y).
+/// The rest is constant: d(increment of x, y)/dv = hw I, d(increment of v)/dv = -c_h I (the
+/// friction sign is piecewise constant), so the trace is -2 c_h everywhere.
+template <class T>
+struct jac2 {
+  T xx, xy, yx, yy;
+};
+
 /// Half-step increment (h/2) ds/dphi at state s; trig points at this stage's
 /// [blade][cos, sin, 1 - sin]. force_h receives sum_j P_j g / m over the blades in contact.
 /// Blades > 0 fixes the blade count at compile time (unrolled); 0 takes `blades`.
-template <contact_law Law, int Blades, class T, class S>
+/// With Jac, A receives the position block of the Jacobian.
+template <contact_law Law, int Blades, class T, class S, bool Jac = false>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p,
-                                         const S* trig, int blades, state4<T>& ds, T& force_h) {
+                                         const S* trig, int blades, state4<T>& ds, T& force_h,
+                                         jac2<T>* A = nullptr) {
   const int nb = Blades > 0 ? Blades : blades;
   using std::sqrt;
   T ax = -(p.c_h * s.vx + p.k_h * s.x);
   T ay = -(p.c_h * s.vy + p.k_h * s.y);
   T fsum(0);
+  if constexpr (Jac) *A = {-p.k_h, T(0), T(0), -p.k_h};
   const T u = s.y + p.e;
   const T q = penetration_shared(s.x, u, p);
   // D is monotone in w, so one test on the farthest-reaching blade tells whether any blade
@@ -69,9 +80,18 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
       const T tvy = s.vy + p.L_omega * cj;
       const T cross = rx * tvy - ry * tvx;
       const T ms = select(cross > T(0), p.mu, select(cross < T(0), -p.mu, T(0)));
-      ax -= g * (rx - ms * ry);
-      ay -= g * (ms * rx + ry);
+      const T mrx = rx - ms * ry, mry = ms * rx + ry;
+      ax -= g * mrx;
+      ay -= g * mry;
       fsum += P;
+      if constexpr (Jac) {
+        // G = (P/rho) M r: dG/dr = (M r) grad(P/rho)^T + (P/rho) M, grad(P/rho) = (P' rho - P)/rho^3 r.
+        const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) / (rho * rho * rho), T(0));
+        A->xx -= mrx * dg * rx + g;
+        A->xy -= mrx * dg * ry - g * ms;
+        A->yx -= mry * dg * rx + g * ms;
+        A->yy -= mry * dg * ry + g;
+      }
     }
   }
   ds.x = p.hw * s.vx;
