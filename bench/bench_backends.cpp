@@ -23,14 +23,16 @@ namespace {
 constexpr int steps_per_rev = 4096;
 
 template <class T>
-void bm_backend(benchmark::State& state, rs::backend_options opts) {
+void bm_backend(benchmark::State& state, rs::backend_options opts,
+                rs::kernels::lyapunov_mode mode) {
   const auto lanes = static_cast<std::size_t>(state.range(0));
   auto be = rs::make_backend(opts);
-  const auto settled = rs::reference_ensemble<T>(lanes, steps_per_rev);
+  auto e = rs::reference_ensemble<T>(lanes, steps_per_rev);
+  e.seed_twins(1e-9);
+  e.seed_tangents();
   const auto table = rs::trig_table<T>::make(steps_per_rev, 3);
-  auto e = settled;
   for (auto _ : state) {
-    be->advance(e, table, {0, 1, 1 << 30});
+    be->advance(e, table, {0, 1, 0, mode, 1e-9});
     benchmark::DoNotOptimize(e.x.data());
   }
   state.counters["lane_steps_per_s"] = benchmark::Counter(
@@ -98,8 +100,17 @@ void register_all() {
   for (int threads : {1, 0}) {
     const std::string t = threads == 1 ? "1t" : "allt";
     for (const auto& v : rs::backend_variants(threads)) {
-      lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>, v.options));
-      lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options));
+      lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>, v.options, rs::kernels::lyapunov_mode::none));
+      lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options, rs::kernels::lyapunov_mode::none));
+    }
+    // Lyapunov costs beside the plain run of the same lanes (counter: base lane-steps/s).
+    for (const auto& v : rs::backend_variants(threads)) {
+      if (v.label == "cuda_split_chunked") continue;
+      for (auto [name, mode] : {std::pair{"twin", rs::kernels::lyapunov_mode::twin},
+                                std::pair{"variational", rs::kernels::lyapunov_mode::variational}})
+        benchmark::RegisterBenchmark(("double/" + v.label + "/" + t + "/" + name).c_str(), bm_backend<double>,
+                                     v.options, mode)
+            ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
     }
     // The baseline's rate does not depend on the lane count; 4096 lanes keep it short.
     benchmark::RegisterBenchmark(("double/odeint/" + t).c_str(), bm_odeint, threads)
