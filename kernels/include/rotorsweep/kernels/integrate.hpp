@@ -102,14 +102,20 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   for (int r = 0; r < revs; ++r) {
     ob.contact = T(0);
     const S* t = table;
+    // Base and twin do not interact within a revolution: one after the other keeps each loop
+    // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       const T r2 = s.x * s.x + s.y * s.y;
-      T f0, fw;
+      T f0;
       rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
-      rk4_step<Law, Blades>(w, p, t, t + stride, t + 2 * stride, blades, fw);
       ob.max_force_h = max(f0, ob.max_force_h);
       ob.max_r2 = max(r2, ob.max_r2);
       ob.contact += select(f0 > T(0), T(1), T(0));
+    }
+    t = table;
+    for (int n = 0; n < N; ++n, t += 2 * stride) {
+      T fw;
+      rk4_step<Law, Blades>(w, p, t, t + stride, t + 2 * stride, blades, fw);
     }
     const auto ok = lane_ok(s, p);
     const T nan(NAN);
