@@ -56,6 +56,43 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coef
   return (r2 * p.inv_pos2 + v2 * p.inv_vel2) < T(1);
 }
 
+/// The per-step observers' update at a step's start state.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0, const T& r2) {
+  // max(new, old) keeps old when new is NaN.
+  ob.max_force_h = max(f0, ob.max_force_h);
+  ob.max_r2 = max(r2, ob.max_r2);
+  ob.contact += select(f0 > T(0), T(1), T(0));
+}
+
+/// One revolution of N steps of the state alone, observers on.
+template <contact_law Law, int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                     const S* table, int blades, int N) {
+  const int stride = trig_per_blade * blades;
+  ob.contact = T(0);
+  const S* t = table;
+  for (int n = 0; n < N; ++n, t += 2 * stride) {
+    const T r2 = s.x * s.x + s.y * s.y;
+    T f0;
+    rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
+    observe(ob, f0, r2);
+  }
+}
+
+/// At a section: lanes that are non-finite or ran away become NaN (and stay so); returns
+/// the mask of good lanes.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto close_revolution(state4<T>& s, const lane_coeffs<T>& p) {
+  const auto ok = lane_ok(s, p);
+  const T nan(NAN);
+  s.x = select(ok, s.x, nan);
+  s.y = select(ok, s.y, nan);
+  s.vx = select(ok, s.vx, nan);
+  s.vy = select(ok, s.vy, nan);
+  return ok;
+}
+
 /// Blades > 0: blade count fixed at compile time; 0: taken from `blades`.
 /// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3].
 /// sink(rev, state, observers, ok) runs at each section (phase 2 pi); the observers' contact
@@ -64,25 +101,9 @@ template <contact_law Law, int Blades, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_observers<T>& ob,
                                                            const lane_coeffs<T>& p, const S* table,
                                                            int blades, int N, int revs, Sink&& sink) {
-  const int stride = trig_per_blade * blades;
   for (int r = 0; r < revs; ++r) {
-    ob.contact = T(0);
-    const S* t = table;
-    for (int n = 0; n < N; ++n, t += 2 * stride) {
-      const T r2 = s.x * s.x + s.y * s.y;
-      T f0;
-      rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
-      // max(new, old) keeps old when new is NaN.
-      ob.max_force_h = max(f0, ob.max_force_h);
-      ob.max_r2 = max(r2, ob.max_r2);
-      ob.contact += select(f0 > T(0), T(1), T(0));
-    }
-    const auto ok = lane_ok(s, p);
-    const T nan(NAN);
-    s.x = select(ok, s.x, nan);
-    s.y = select(ok, s.y, nan);
-    s.vx = select(ok, s.vx, nan);
-    s.vy = select(ok, s.vy, nan);
+    base_revolution<Law, Blades>(s, ob, p, table, blades, N);
+    const auto ok = close_revolution(s, p);
     sink(r, s, ob, ok);
   }
 }
@@ -100,29 +121,15 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   using std::sqrt;
   const int stride = trig_per_blade * blades;
   for (int r = 0; r < revs; ++r) {
-    ob.contact = T(0);
-    const S* t = table;
     // Base and twin do not interact within a revolution: one after the other keeps each loop
     // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
-    for (int n = 0; n < N; ++n, t += 2 * stride) {
-      const T r2 = s.x * s.x + s.y * s.y;
-      T f0;
-      rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
-      ob.max_force_h = max(f0, ob.max_force_h);
-      ob.max_r2 = max(r2, ob.max_r2);
-      ob.contact += select(f0 > T(0), T(1), T(0));
-    }
-    t = table;
+    base_revolution<Law, Blades>(s, ob, p, table, blades, N);
+    const S* t = table;
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       T fw;
       rk4_step<Law, Blades>(w, p, t, t + stride, t + 2 * stride, blades, fw);
     }
-    const auto ok = lane_ok(s, p);
-    const T nan(NAN);
-    s.x = select(ok, s.x, nan);
-    s.y = select(ok, s.y, nan);
-    s.vx = select(ok, s.vx, nan);
-    s.vy = select(ok, s.vy, nan);
+    const auto ok = close_revolution(s, p);
     const T dx = (w.x - s.x) * p.inv_dl, dy = (w.y - s.y) * p.inv_dl;
     const T dvx = (w.vx - s.vx) * p.inv_dv, dvy = (w.vy - s.vy) * p.inv_dv;
     const T d = sqrt(dx * dx + dy * dy + dvx * dvx + dvy * dvy);
@@ -156,16 +163,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
       const T r2 = s.x * s.x + s.y * s.y;
       T f0;
       rk4_step_tangent<Law, Blades, 4>(s, y, p, t, t + stride, t + 2 * stride, blades, f0);
-      ob.max_force_h = max(f0, ob.max_force_h);
-      ob.max_r2 = max(r2, ob.max_r2);
-      ob.contact += select(f0 > T(0), T(1), T(0));
+      observe(ob, f0, r2);
     }
-    const auto ok = lane_ok(s, p);
-    const T nan(NAN);
-    s.x = select(ok, s.x, nan);
-    s.y = select(ok, s.y, nan);
-    s.vx = select(ok, s.vx, nan);
-    s.vy = select(ok, s.vy, nan);
+    const auto ok = close_revolution(s, p);
     // Gram-Schmidt in the scaled state: (x, y) / delta, (vx, vy) / (delta w_n).
     const T wl = p.inv_dl * p.inv_dl, wv = p.inv_dv * p.inv_dv;
     auto dot = [&](const state4<T>& a, const state4<T>& b) {
