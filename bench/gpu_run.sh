@@ -16,7 +16,7 @@ tail -4 "$out/ctest.log"
 compute-sanitizer --tool memcheck --error-exitcode 3 ./tests/rotorsweep_tests \
   --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*multi_start*cuda*:*continuation*cuda*' \
   > "$out/memcheck.log" 2>&1; echo "memcheck rc=$?"; tail -3 "$out/memcheck.log"
-./rotorsweep bench --backends cuda --lanes 65536,1048576,4194304 --revs ${REVS:-10} --json "$out/bench_cuda.json" \
+./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} --json "$out/bench_cuda.json" \
   2>&1 | tee "$out/bench_cuda.txt"
 # CPU rows of the same machine, for the CPU-versus-GPU comparison.
-./rotorsweep bench --backends simd,scalar --lanes 16384 --json "$out/bench_cpu.json" 2>&1 | tee "$out/bench_cpu.txt"
+./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 | tee "$out/bench_cpu.txt"
