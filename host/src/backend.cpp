@@ -2,7 +2,6 @@
 
 #include <thread>
 
-
 namespace rotorsweep {
 
 int resolve_threads(int threads) {

@@ -105,12 +105,22 @@ void draw_axes(rgb_image& img, const frame& f, const std::string& x_name, const 
   img.text(f.left, 14, title, black, 2);
 }
 
-// Finite range of v, padded by 4 %, never empty.
-std::pair<double, double> padded_range(const std::vector<double>& v) {
+// Finite values seen: their extent and count.
+struct extent {
   double lo = INFINITY, hi = -INFINITY;
-  for (double a : v)
-    if (std::isfinite(a)) lo = std::min(lo, a), hi = std::max(hi, a);
-  if (!(hi >= lo)) return {-1, 1};
+  std::size_t finite = 0;
+  void add(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+    ++finite;
+  }
+};
+
+// The plotted range: the extent (or -1..1 with nothing finite), widened if it is a point,
+// padded by 4 %.
+std::pair<double, double> display_range(const extent& e) {
+  double lo = e.finite ? e.lo : -1, hi = e.finite ? e.hi : 1;
   if (!(hi > lo)) {
     const double pad = std::max(std::fabs(lo) * 1e-6, 1e-12);
     lo -= pad;
@@ -120,16 +130,24 @@ std::pair<double, double> padded_range(const std::vector<double>& v) {
   return {lo - p, hi + p};
 }
 
+// The swept axis, ascending, never empty.
+std::pair<double, double> axis_range(const std::vector<double>& x) {
+  double lo = x.front(), hi = x.back();
+  if (lo > hi) std::swap(lo, hi);
+  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+  return {lo, hi};
+}
+
 }  // namespace
 
 rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts, const std::string& x_name,
                       const std::string& y_name, const std::string& title, bool zero_line) {
   const int W = 1200, H = 720;
   rgb_image img(W, H, rgb{255, 255, 255});
-  double xlo = x.front(), xhi = x.back();
-  if (xlo > xhi) std::swap(xlo, xhi);
-  if (!(xhi > xlo)) xlo -= 0.5, xhi += 0.5;
-  auto [ylo, yhi] = padded_range(y);
+  const auto [xlo, xhi] = axis_range(x);
+  extent ye;
+  for (double v : y) ye.add(v);
+  auto [ylo, yhi] = display_range(ye);
   if (zero_line) ylo = std::min(ylo, 0.0), yhi = std::max(yhi, 0.0);
   const frame f{110, W - 30, 46, H - 110, xlo, xhi, ylo, yhi};
   draw_grid(img, f);
@@ -164,12 +182,9 @@ rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y
   const int ly = H - 44;
   img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
   img.hline(0, W - 1, ly - 6, grey);
-  double vmin = INFINITY, vmax = -INFINITY;
-  for (double v : y)
-    if (std::isfinite(v)) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
   const std::string l1 = x_name + ": " + label(x.front()) + " .. " + label(x.back()) + " (" + std::to_string(x.size()) +
                          " samples x " + std::to_string(starts) + " starts)    " + y_name + ": " +
-                         (finite ? label(vmin) + " .. " + label(vmax) : std::string("none finite")) +
+                         (finite ? label(ye.lo) + " .. " + label(ye.hi) : std::string("none finite")) +
                          (nan ? "    " + std::to_string(nan) + " flagged/NaN" : "");
   img.text(12, ly + 6, l1, black, 2);
   return img;
@@ -183,26 +198,11 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
   rgb_image img(W, H, rgb{255, 255, 255});
 
   const std::size_t per_sample = static_cast<std::size_t>(r.starts) * r.sections;
-  double vlo = INFINITY, vhi = -INFINITY;
-  std::size_t finite = 0;
-  for (std::size_t i = 0; i < std::size_t(r.count) * per_sample; ++i) {
-    const double v = coord_value(&r.sections_data[i * 4], coord);
-    if (!std::isfinite(v)) continue;
-    vlo = std::min(vlo, v);
-    vhi = std::max(vhi, v);
-    ++finite;
-  }
-  if (finite == 0) vlo = -1, vhi = 1;
-  if (!(vhi > vlo)) {
-    const double pad = std::max(std::fabs(vlo) * 1e-6, 1e-12);
-    vlo -= pad;
-    vhi += pad;
-  }
-  const double vpad = 0.04 * (vhi - vlo);
-  const double ylo = vlo - vpad, yhi = vhi + vpad;
-  double xlo = r.axis_values.front(), xhi = r.axis_values.back();
-  if (xlo > xhi) std::swap(xlo, xhi);
-  if (!(xhi > xlo)) xlo -= 0.5, xhi += 0.5;
+  extent ve;
+  for (std::size_t i = 0; i < std::size_t(r.count) * per_sample; ++i) ve.add(coord_value(&r.sections_data[i * 4], coord));
+  const auto [ylo, yhi] = display_range(ve);
+  const auto [xlo, xhi] = axis_range(r.axis_values);
+  const std::size_t finite = ve.finite;
 
   // Density: count points per pixel, shade by log(1 + count).
   std::vector<std::uint32_t> cnt(std::size_t(pw) * ph, 0);
@@ -239,8 +239,8 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
   img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
   img.hline(0, W - 1, ly - 6, grey);
   const std::string l1 = axis_name + ": " + label(r.axis_values.front()) + " .. " + label(r.axis_values.back()) +
-                         " (" + std::to_string(r.count) + " samples)    " + to_string(coord) + ": " + label(vlo) +
-                         " .. " + label(vhi) + " " + coord_unit(coord);
+                         " (" + std::to_string(r.count) + " samples)    " + to_string(coord) + ": " + label(ve.finite ? ve.lo : -1) +
+                         " .. " + label(ve.finite ? ve.hi : 1) + " " + coord_unit(coord);
   img.text(12, ly + 4, l1, black, 2);
   const std::string l2 = std::to_string(finite) + " points (" + std::to_string(r.count) + " x " +
                          std::to_string(r.starts) + " starts x " + std::to_string(r.sections) +
