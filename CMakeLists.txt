@@ -65,7 +65,9 @@ add_library(rotorsweep_host STATIC
   host/src/plot.cpp
   host/src/meta.cpp
   host/src/config_file.cpp
-  host/src/analysis.cpp)
+  host/src/analysis.cpp
+  host/src/map.cpp
+  host/src/colormap.cpp)
 target_include_directories(rotorsweep_host
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -116,6 +116,12 @@ class cuda_backend final : public backend {
       cudaDeviceProp prop{};
       ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
       names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
+      preferred_lanes_ += 2 * 2048 * static_cast<std::size_t>(prop.multiProcessorCount);
+      const std::string arch = std::to_string(prop.major * 10 + prop.minor);
+      if (arch_.empty() || arch_ == arch)
+        arch_ = arch;
+      else
+        arch_ = "mixed";
     }
   }
   ~cuda_backend() override {
@@ -132,6 +138,12 @@ class cuda_backend final : public backend {
   std::string instruction_set() const override { return names_; }
   int threads() const override { return static_cast<int>(gpus_.size()); }
   double last_kernel_seconds() const override { return kernel_seconds_; }
+  // Every SM holds up to 2048 threads; twice that per GPU leaves no SM idle at the tail.
+  std::size_t preferred_lanes() const override { return preferred_lanes_; }
+  // About half a second of kernel time per call at the expected rates: transfers amortised.
+  double lane_steps_per_call() const override { return 2.5e10 * double(gpus_.size()); }
+  // The same binary gives the same bytes on any sm_90 card and any GPU count.
+  std::string result_identity() const override { return "cuda/sm_" + arch_; }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }
@@ -276,6 +288,8 @@ class cuda_backend final : public backend {
 
   std::vector<std::unique_ptr<gpu>> gpus_;
   std::string names_;
+  std::string arch_;
+  std::size_t preferred_lanes_ = 0;
   std::size_t max_chunk_;
   double kernel_seconds_ = 0;
 };

@@ -1,6 +1,8 @@
 // The rotorsweep command-line interface (DESIGN 4).
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "rotorsweep/config_file.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/map.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/plot.hpp"
@@ -140,6 +143,50 @@ double max_scaled_difference(const rs::bifurcation_result& a, const rs::bifurcat
   return worst;
 }
 
+// Ctrl-C (or SIGTERM) asks a map to stop after saving its finished tiles; a second one
+// kills at once (the handler puts the default back).
+std::atomic<bool> stop_requested{false};
+extern "C" void on_stop_signal(int sig) {
+  stop_requested.store(true);
+  std::signal(sig, SIG_DFL);
+}
+
+std::string map_progress_text(const rs::map_progress& p) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "map: tiles %d/%d  %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s", p.tiles_done,
+                p.tiles_total, p.lane_steps_total > 0 ? 100.0 * p.lane_steps_done / p.lane_steps_total : 100.0,
+                human(p.lane_steps_done).c_str(), human(p.lane_steps_total).c_str(),
+                human(p.lane_steps_per_second).c_str(), clock_text(p.eta_seconds).c_str());
+  return buf;
+}
+
+// On a terminal a refreshing line; otherwise one line per saved batch of tiles.
+class map_progress_printer {
+ public:
+  map_progress_printer() : tty_(::isatty(STDERR_FILENO) != 0) {}
+  void operator()(const rs::map_progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!tty_) {
+      if (p.batch_finished) std::fprintf(stderr, "%s: %s\n", prog, map_progress_text(p).c_str());
+      return;
+    }
+    if (!p.batch_finished && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    std::fprintf(stderr, "\r%s   ", map_progress_text(p).c_str());
+    open_ = true;
+    std::fflush(stderr);
+  }
+  void end_line() {
+    if (open_) std::fputc('\n', stderr);
+    open_ = false;
+  }
+
+ private:
+  bool tty_;
+  bool open_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
 int run_info() {
   std::printf("rotorsweep %s\n", rs::version().c_str());
   std::printf("model: Jeffcott rotor with rigid blades rubbing an outer ring (Thiery & Aidanpaa 2012)\n");
@@ -180,6 +227,7 @@ int main(int argc, char** argv) {
       "  rotorsweep bifurcation --sweep omega=0.1:1.0:1000 --out fig2c\n"
       "  rotorsweep bifurcation --sweep omega=0.7:0.8:400 --continuation --set y0=0.01000002 --out zoom\n"
       "  rotorsweep lyapunov --sweep omega=0.1:1.0:500 --periods 2000 --out fig2d\n"
+      "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --steps-per-rev 1024 --out omy0\n"
       "  rotorsweep info\n"
       "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
 
@@ -230,6 +278,52 @@ int main(int argc, char** argv) {
                   "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every revolution: "
                   "the full spectrum)")
       ->capture_default_str();
+
+  rs::map_spec mspec;
+  mspec.integ.sections = 1000;
+  std::string map_x, map_y, map_observables = "mle,period", map_continuation;
+  bool map_resume = false, map_log = false;
+  auto* map = app.add_subcommand("map", "2-D parameter map of per-pixel observables (resumable)");
+  map->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  map->add_option("--x", map_x, "NAME=FROM:TO:NX across, e.g. omega=0.1:1.0:256")->required();
+  map->add_option("--y", map_y, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();
+  map->add_option("--observables", map_observables,
+                  "comma-separated: mle, period, amplitude, max_force, contact_fraction, flag (one integration)")
+      ->capture_default_str();
+  map->add_option("--continuation", map_continuation, "x: each row is a chain along x (the paper's method)");
+  map->add_option("--transient", mspec.integ.transient, "revolutions before recording")->capture_default_str();
+  map->add_option("--sections,--periods", mspec.integ.sections,
+                  "revolutions recorded after the transient: the averaging length of mle and the observers")
+      ->capture_default_str();
+  map->add_option("--steps-per-rev", mspec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+  map->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+  map->add_option("--starts", mspec.start.starts, "initial states per pixel (K): the first is --initial, the rest "
+                                                  "are drawn from --start-box; attractors.npy counts distinct ones")
+      ->capture_default_str();
+  map->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
+                                      "delta*w_n,delta*w_n)");
+  map->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
+  map->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")->capture_default_str();
+  map->add_option("--method", method, "mle by twin (the paper's) | variational (also spectrum.npy)")
+      ->capture_default_str();
+  map->add_option("--period-tol", mspec.period.tol, "period detection tolerance in the scaled state")
+      ->capture_default_str();
+  map->add_option("--period-max", mspec.period.max_period, "largest period detected (0 = not periodic)")
+      ->capture_default_str();
+  map->add_option("--period-window", mspec.period_window,
+                  "last sections used for periods and attractors (0 = min(sections, 4 x period-max))")
+      ->capture_default_str();
+  map->add_option("--attractor-tol", mspec.attractor_tol, "scaled distance below which two starts share an orbit")
+      ->capture_default_str();
+  map->add_option("--tile-rows", mspec.tile_rows, "grid rows per saved tile (0 = about 4096 pixel-starts)")
+      ->capture_default_str();
+  long long map_batch = 0;
+  map->add_option("--batch-lanes", map_batch, "lanes per backend call (0 = what the backend prefers: ~4096 on the "
+                                              "CPU, ~2 x 2048 per SM on a GPU); results do not depend on it")
+      ->capture_default_str();
+  map->add_flag("--resume", map_resume, "continue the map in --out, skipping its saved tiles (settings must match)");
+  map->add_flag("--log", map_log, "log colour scale for amplitude, max_force and contact_fraction images");
+  add_common(map, common, true);
 
   auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
   bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -320,6 +414,78 @@ int main(int argc, char** argv) {
       std::printf("reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 revolutions\n%s",
                   bench_steps, bench_revs, rs::format_table(rows).c_str());
       if (!bench_json.empty()) rs::write_file_atomic(bench_json, rs::table_json(rows, bench_steps, bench_revs));
+      return 0;
+    }
+
+    if (map->parsed()) {
+      if (map_batch < 0) throw rs::input_error("--batch-lanes must be >= 0 (0 = automatic)");
+      mspec.params = model_from(common);
+      mspec.x = rs::parse_axis(map_x);
+      mspec.y = rs::parse_axis(map_y);
+      mspec.observables = rs::parse_map_observables(map_observables);
+      if (!map_continuation.empty() && map_continuation != "x")
+        throw rs::input_error("--continuation: only x is supported (each row is a chain along x), got '" +
+                              map_continuation + "'");
+      mspec.continuation_x = map_continuation == "x";
+      mspec.prec = rs::parse_precision(common.precision);
+      if (method != "twin" && method != "variational")
+        throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
+      mspec.lyapunov = {mspec.observes(rs::map_observable::mle), method == "variational", eps};
+      if (!initial.empty()) mspec.start.initial = parse4(initial, "--initial");
+      if (!box.empty()) mspec.start.box = parse4(box, "--start-box");
+      if (seed < 0) throw rs::input_error("--seed must be >= 0");
+      mspec.start.seed = static_cast<std::uint64_t>(seed);
+      rs::check_map_spec(mspec);
+      auto opts = rs::backend_named(common.backend, common.threads);
+      opts.simd_arch = common.simd_arch;
+      opts.gpus = common.gpus;
+      auto be = rs::make_backend(opts);
+      rs::ensure_writable_dir(common.out);
+      if (rs::check_map_dir(mspec, *be, common.out, map_resume) == rs::map_dir_state::complete && map_resume) {
+        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog, common.out.c_str());
+        return 0;
+      }
+
+      map_progress_printer printer;
+      rs::map_run_options ro;
+      ro.resume = map_resume;
+      ro.batch_lanes = static_cast<std::size_t>(map_batch);
+      ro.stop = &stop_requested;
+      ro.progress = std::ref(printer);
+      ro.log = [&](const std::string& m) {
+        printer.end_line();
+        std::fprintf(stderr, "%s: %s\n", prog, m.c_str());
+      };
+      const double total = rs::map_lane_steps(mspec);
+      std::fprintf(stderr, "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
+                   prog, mspec.x.name.c_str(), mspec.y.name.c_str(), static_cast<long long>(mspec.x.count),
+                   static_cast<long long>(mspec.y.count), mspec.start.starts, mspec.start.starts > 1 ? "s" : "",
+                   mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
+                   be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
+      std::signal(SIGINT, on_stop_signal);
+      std::signal(SIGTERM, on_stop_signal);
+      auto outcome = rs::run_map(mspec, *be, common.out, ro);
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
+      printer.end_line();
+      if (outcome.status == rs::map_status::already_complete) {
+        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog, common.out.c_str());
+        return 0;
+      }
+      if (outcome.status == rs::map_status::interrupted) {
+        std::fprintf(stderr, "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
+                     "continue\n", prog, outcome.tiles_done, outcome.tiles_total, common.out.c_str());
+        return 130;
+      }
+      rs::map_context ctx{joined_command_line(argc, argv), common.preset, map_log};
+      rs::write_map_outputs(common.out, mspec, outcome, *be, ctx);
+      rs::finish_map_dir(common.out);
+      std::size_t flagged = 0;
+      for (auto f : outcome.result.flag) flagged += f;
+      std::fprintf(stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
+                   prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
+                   outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
+                   flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common.out.c_str());
       return 0;
     }
 

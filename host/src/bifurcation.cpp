@@ -41,8 +41,9 @@ std::uint64_t splitmix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-// Uniform in [0, 1), a pure function of (seed, sample, start, component).
-double draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int comp) {
+}  // namespace
+
+double start_draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int comp) {
   std::uint64_t h = splitmix64(seed);
   h = splitmix64(h ^ sample);
   h = splitmix64(h ^ start);
@@ -50,10 +51,22 @@ double draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int c
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
-std::array<double, 4> default_box(const model_params& p) {
+std::array<double, 4> default_start_box(const model_params& p) {
   const double d = p.R - p.L;
   return {d, d, d * p.omega_n(), d * p.omega_n()};
 }
+
+std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box, std::uint64_t sample,
+                                  int k) {
+  std::array<double, 4> out{};
+  for (int c = 0; c < 4; ++c) {
+    const double u = k == 0 ? 0.5 : start_draw(s.seed, sample, static_cast<std::uint64_t>(k), c);
+    out[c] = s.initial[c] + box[c] * (2.0 * u - 1.0);
+  }
+  return out;
+}
+
+namespace {
 
 std::size_t lanes_of(const bifurcation_spec& s) {
   return s.continuation ? static_cast<std::size_t>(s.start.starts)
@@ -74,7 +87,7 @@ void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
                                                           : kernels::lyapunov_mode::twin;
       be.advance(e, table, advance_request{r, n, in.transient, mode, ly.eps});
       r += n;
-      done += lane_rev * n;
+      done += lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1);
       if (progress) progress(done, total);
     }
   };
@@ -168,8 +181,10 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
 }  // namespace
 
 double planned_lane_steps(const bifurcation_spec& s) {
+  // A twin is a trajectory of its own; tangent vectors are not counted.
+  const double twin = s.lyapunov.enabled && !s.lyapunov.variational ? 2.0 : 1.0;
   return double(s.axis.count) * s.start.starts * s.integ.steps_per_rev *
-         (double(s.integ.transient) + s.integ.sections);
+         (double(s.integ.transient) + twin * s.integ.sections);
 }
 
 void check_spec(const bifurcation_spec& spec) {
@@ -205,14 +220,13 @@ void check_spec(const bifurcation_spec& spec) {
 std::vector<double> start_states(const bifurcation_spec& spec, const std::vector<model_params>& samples) {
   const int K = spec.start.starts;
   const auto count = static_cast<std::size_t>(spec.axis.count);
-  const auto box = spec.start.box.value_or(default_box(samples[0]));
+  const auto box = spec.start.box.value_or(default_start_box(samples[0]));
   std::vector<double> out(count * K * 4);
   for (std::size_t i = 0; i < count; ++i)
-    for (int k = 0; k < K; ++k)
-      for (int c = 0; c < 4; ++c) {
-        const double u = k == 0 ? 0.5 : draw(spec.start.seed, spec.continuation ? 0 : i, k, c);
-        out[(i * K + k) * 4 + c] = spec.start.initial[c] + box[c] * (2.0 * u - 1.0);
-      }
+    for (int k = 0; k < K; ++k) {
+      const auto st = start_state(spec.start, box, spec.continuation ? 0 : i, k);
+      std::copy(st.begin(), st.end(), out.begin() + (i * K + k) * 4);
+    }
   return out;
 }
 

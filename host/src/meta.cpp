@@ -4,6 +4,7 @@
 #include <ctime>
 #include <nlohmann/json.hpp>
 
+#include "rotorsweep/colormap.hpp"
 #include "rotorsweep/version.hpp"
 
 namespace rotorsweep {
@@ -174,6 +175,174 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
                             " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
   write_png(d / "lyapunov.png", curve_image(r.axis_values, r.mle, r.starts, spec.axis.name, "lambda_max [1/s]", title, true));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
+}
+
+}  // namespace rotorsweep
+
+namespace rotorsweep {
+
+std::string map_meta_json(const map_spec& spec, const map_outcome& o, const backend& be, const map_context& ctx) {
+  nlohmann::ordered_json j;
+  j["rotorsweep_version"] = version();
+  j["command"] = "map";
+  j["command_line"] = ctx.command_line;
+  j["created_utc"] = utc_now();
+  j["preset"] = ctx.preset;
+  // The parameters of pixel (0, 0): both swept ones at their first values.
+  param_set first = spec.params;
+  set_param(first, spec.y.name, spec.y.from);
+  set_param(first, spec.x.name, spec.x.from);
+  j["parameters"] = params_json(resolve(first));
+  auto axis = [](const axis_spec& a, const char* file) {
+    return nlohmann::ordered_json{{"name", a.name}, {"from", a.from}, {"to", a.to}, {"count", a.count}, {"file", file}};
+  };
+  j["grid"] = {{"x", axis(spec.x, "x.npy")},
+               {"y", axis(spec.y, "y.npy")},
+               {"layout", "[NY, NX] (row i = y[i], column j = x[j]); [NY, NX, K] with K starts"}};
+  j["integrator"] = {{"method", "rk4, phase as independent variable"},
+                     {"steps_per_rev", spec.integ.steps_per_rev},
+                     {"transient_revolutions", spec.integ.transient},
+                     {"recorded_revolutions", spec.integ.sections},
+                     {"mode", spec.continuation_x ? "continuation along x" : "independent"}};
+  const auto& box = spec.start.box;
+  j["starts"] = {{"count", spec.start.starts},
+                 {"initial", spec.start.initial},
+                 {"box", box ? nlohmann::ordered_json(*box)
+                             : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n of pixel (0, 0)")},
+                 {"seed", spec.start.seed}};
+  if (spec.start.starts > 1) {
+    j["starts"]["file"] = "starts.npy";
+    j["attractors"] = {{"file", "attractors.npy"},
+                       {"tolerance_scaled", spec.attractor_tol},
+                       {"meaning", "distinct attractors among the unflagged starts of a pixel: periodic starts match "
+                                   "by period and section, others by section bounding box (10 %)"}};
+  }
+  j["backend"] = {{"name", be.name()},
+                  {"instruction_set", be.instruction_set()},
+                  {"threads", be.threads()},
+                  {"precision", to_string(spec.prec)},
+                  {"result_identity", be.result_identity()}};
+  nlohmann::ordered_json obs = nlohmann::ordered_json::array();
+  for (auto v : spec.observables) obs.push_back(to_string(v) + ".npy");
+  j["observables"] = obs;
+  if (spec.observes(map_observable::mle))
+    j["lyapunov"] = {{"method", spec.lyapunov.variational ? "variational" : "twin"},
+                     {"eps_scaled", spec.lyapunov.eps},
+                     {"averaged_revolutions", spec.integ.sections},
+                     {"unit", "1/s"}};
+  if (spec.keeps_sections())
+    j["periods"] = {{"tolerance_scaled", spec.period.tol},
+                    {"max_period", spec.period.max_period},
+                    {"window_sections", spec.window()},
+                    {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the last window sections; 0 = not periodic"}};
+  std::size_t flagged = 0;
+  for (auto f : o.result.flag) flagged += f;
+  j["outputs"] = {{"flagged_lanes", flagged}, {"colour_scale", ctx.log_scale ? "log (magnitudes)" : "linear"}};
+  j["tiles"] = {{"count", o.tiles_total}, {"rows_per_tile", spec.rows_per_tile()}, {"resumed", o.tiles_resumed}};
+  j["timing"] = {{"wall_seconds", o.wall_seconds},
+                 {"lane_steps", map_lane_steps(spec)},
+                 {"lane_steps_this_process", o.lane_steps_run},
+                 {"lane_steps_per_second", o.wall_seconds > 0 ? o.lane_steps_run / o.wall_seconds : 0.0},
+                 {"estimated_seconds", o.estimate_seconds}};
+  return j.dump(2) + "\n";
+}
+
+void write_map_outputs(const std::string& dir, const map_spec& spec, const map_outcome& o, const backend& be,
+                       const map_context& ctx) {
+  const std::filesystem::path d(dir);
+  const auto& r = o.result;
+  const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
+  const int K = r.starts;
+  std::vector<std::int64_t> shape{r.ny, r.nx};
+  if (K > 1) shape.push_back(K);
+  auto with4 = [&] {
+    auto s = shape;
+    s.push_back(4);
+    return s;
+  };
+  write_npy(d / "x.npy", r.x_values, {r.nx});
+  write_npy(d / "y.npy", r.y_values, {r.ny});
+  const std::size_t pixels = static_cast<std::size_t>(r.nx * r.ny);
+  auto start0 = [&](const auto& v) {
+    std::vector<double> out(pixels);
+    for (std::size_t i = 0; i < pixels; ++i) out[i] = static_cast<double>(v[i * K]);
+    return out;
+  };
+  std::vector<std::uint8_t> flag0(pixels);
+  for (std::size_t i = 0; i < pixels; ++i) flag0[i] = r.flag[i * K];
+  const std::string grid = spec.x.name + " x " + spec.y.name;
+  const std::string of_k = K > 1 ? " (start 0 of " + std::to_string(K) + ")" : "";
+  auto image = [&](std::vector<double> values, const std::string& value_label,
+                   const std::string& title, map_scale scale) {
+    map_image_spec m;
+    m.values = std::move(values);
+    m.flagged = flag0;
+    m.x = spec.x;
+    m.y = spec.y;
+    m.x_label = spec.x.name;
+    m.y_label = spec.y.name;
+    m.value_label = value_label;
+    m.title = title + of_k;
+    m.scale = scale;
+    return m;
+  };
+  const map_scale mag = ctx.log_scale ? map_scale::log : map_scale::linear;
+  for (auto obs : spec.observables) {
+    const std::string name = to_string(obs);
+    map_image_spec m;
+    switch (obs) {
+      case map_observable::mle:
+        write_npy(d / "mle.npy", r.mle, shape, dt);
+        if (spec.lyapunov.variational) write_npy(d / "spectrum.npy", r.spectrum, with4(), dt);
+        m = image(start0(r.mle), "lambda_max [1/s]",
+                  "largest Lyapunov exponent over " + grid + " (" +
+                      (spec.lyapunov.variational ? "variational" : "twin") + ", " +
+                      std::to_string(spec.integ.sections) + " rev)",
+                  map_scale::diverging);
+        break;
+      case map_observable::period:
+        write_npy(d / "period.npy", r.period, shape);
+        m = image(start0(r.period), "period [rev]", "period of the Poincare sections over " + grid,
+                  map_scale::categorical);
+        m.zero_label = "not periodic";
+        m.always_zero_entry = true;
+        break;
+      case map_observable::amplitude:
+        write_npy(d / "amplitude.npy", r.amplitude, shape, dt);
+        m = image(start0(r.amplitude), "max amplitude [m]", "max amplitude sqrt(x^2+y^2) over " + grid, mag);
+        break;
+      case map_observable::max_force:
+        write_npy(d / "max_force.npy", r.max_force, shape, dt);
+        m = image(start0(r.max_force), "max contact force [N]", "max contact force over " + grid, mag);
+        break;
+      case map_observable::contact_fraction:
+        write_npy(d / "contact_fraction.npy", r.contact_fraction, shape);
+        m = image(start0(r.contact_fraction), "fraction of steps in contact",
+                  "contact fraction over " + grid, mag);
+        break;
+      case map_observable::flag:
+        write_npy(d / "flag.npy", r.flag, shape);
+        m = image(start0(r.flag), "flag", "non-finite or runaway lanes over " + grid, map_scale::categorical);
+        m.zero_colour = rgb{200, 200, 200};
+        m.zero_label = "finite";
+        m.always_zero_entry = true;
+        break;
+    }
+    write_png(d / (name + ".png"), map_image(m));
+  }
+  if (K > 1) {
+    write_npy(d / "starts.npy", r.initial_states, with4());
+    std::vector<double> a(r.attractors.begin(), r.attractors.end());
+    auto m = image(a, "attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid,
+                   map_scale::categorical);
+    m.title = "distinct attractors among " + std::to_string(K) + " starts over " + grid;
+    m.flagged.clear();
+    m.zero_colour = nan_colour;
+    m.zero_label = "every start flagged";
+    write_npy(d / "attractors.npy", r.attractors, {r.ny, r.nx});
+    write_png(d / "attractors.png", map_image(m));
+  }
+  write_file_atomic(d / "meta.json", map_meta_json(spec, o, be, ctx));
 }
 
 }  // namespace rotorsweep

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rotorsweep/colormap.hpp"
 #include "rotorsweep/error.hpp"
 
 namespace rotorsweep {
@@ -52,6 +53,18 @@ std::string label(double v) {
   return buf;
 }
 
+// A tick label with enough digits to tell ticks `step` apart (0.01000002 next to 0.01000004).
+std::string tick_label(double v, double step) {
+  int digits = 6;
+  if (step > 0 && std::isfinite(step) && v != 0)
+    digits = std::clamp(static_cast<int>(std::ceil(std::log10(std::fabs(v) / step))) + 1, 3, 15);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+double tick_step(const std::vector<double>& t) { return t.size() > 1 ? t[1] - t[0] : 0.0; }
+
 double coord_value(const double* s, plot_coord c) {
   switch (c) {
     case plot_coord::x: return s[0];
@@ -88,21 +101,33 @@ void draw_axes(rgb_image& img, const frame& f, const std::string& x_name, const 
   img.hline(f.left - 1, f.right + 1, f.bottom + 1, black);
   img.vline(f.left - 1, f.top - 1, f.bottom + 1, black);
   img.vline(f.right + 1, f.top - 1, f.bottom + 1, black);
-  for (double v : nice_ticks(f.xlo, f.xhi, 8)) {
+  // x labels at double size unless they would crowd: then fewer ticks, then single size.
+  std::vector<double> xt;
+  int xscale = 2;
+  for (int target : {8, 5, 3, 2}) {
+    xt = nice_ticks(f.xlo, f.xhi, target);
+    int width = 0;
+    for (double v : xt) width += rgb_image::text_width(tick_label(v, tick_step(xt)), 2) + 12;
+    if (width <= f.right - f.left) break;
+    if (target == 2) xscale = 1;
+  }
+  const auto yt = nice_ticks(f.ylo, f.yhi, 6);
+  for (double v : xt) {
     const int x = f.px(v);
     img.vline(x, f.bottom + 1, f.bottom + 6, black);
-    const auto s = label(v);
-    img.text(x - rgb_image::text_width(s, 2) / 2, f.bottom + 12, s, black, 2);
+    const auto s = tick_label(v, tick_step(xt));
+    img.text(x - rgb_image::text_width(s, xscale) / 2, f.bottom + 12, s, black, xscale);
   }
-  for (double v : nice_ticks(f.ylo, f.yhi, 6)) {
+  for (double v : yt) {
     const int y = f.py(v);
     img.hline(f.left - 6, f.left - 1, y, black);
-    const auto s = label(v);
+    const auto s = tick_label(v, tick_step(yt));
     img.text(f.left - 10 - rgb_image::text_width(s, 1), y - 3, s, black, 1);
   }
   img.text((f.left + f.right) / 2 - rgb_image::text_width(x_name, 2) / 2, f.bottom + 38, x_name, black, 2);
   img.text_vertical(14, (f.top + f.bottom) / 2 + rgb_image::text_width(y_name, 2) / 2, y_name, black, 2);
-  img.text(f.left, 14, title, black, 2);
+  const int tscale = f.left + rgb_image::text_width(title, 2) < img.width() - 8 ? 2 : 1;
+  img.text(f.left, 14, title, black, tscale);
 }
 
 // Finite values seen: their extent and count.
@@ -255,6 +280,190 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
               rgb{std::uint8_t(std::lround(30 * (1 - s))), std::uint8_t(std::lround(90 * (1 - s))),
                   std::uint8_t(std::lround(240 * (1 - s)))});
   }
+  return img;
+}
+
+namespace {
+
+// Plot size for n cells: whole blocks of at least ~600 px for small grids, one pixel per cell
+// up to 1024, nearest-neighbour sampled beyond.
+int plot_size(std::int64_t n) {
+  if (n >= 600) return static_cast<int>(std::min<std::int64_t>(n, 1024));
+  return static_cast<int>(n * std::max<std::int64_t>(1, 600 / n));
+}
+
+// The plotted value range [lo, hi] of the axis, cells centred on their values.
+std::pair<double, double> cell_range(const axis_spec& a) {
+  double lo = std::min(a.from, a.to), hi = std::max(a.from, a.to);
+  if (a.count > 1) {
+    const double half = 0.5 * (hi - lo) / double(a.count - 1);
+    return {lo - half, hi + half};
+  }
+  const double pad = std::max(std::fabs(lo) * 1e-3, 1e-12);
+  return {lo - pad, hi + pad};
+}
+
+// Index of the cell whose value is nearest v.
+std::int64_t cell_of(const axis_spec& a, double v) {
+  if (a.count == 1 || a.to == a.from) return 0;
+  const double u = (v - a.from) / (a.to - a.from) * double(a.count - 1);
+  return std::clamp<std::int64_t>(std::llround(u), 0, a.count - 1);
+}
+
+}  // namespace
+
+rgb_image map_image(const map_image_spec& m) {
+  const int pw = plot_size(m.x.count), ph = plot_size(m.y.count);
+  const bool categorical = m.scale == map_scale::categorical;
+  const int left = 120, top = 46, bar_gap = 28, bar_w = 26;
+  const int legend_w = categorical ? 200 : 150;
+  const int W = left + pw + bar_gap + bar_w + legend_w, H = top + ph + 116;
+  rgb_image img(W, H, rgb{255, 255, 255});
+  const auto [xlo, xhi] = cell_range(m.x);
+  const auto [ylo, yhi] = cell_range(m.y);
+  const frame f{left, left + pw - 1, top, top + ph - 1, xlo, xhi, ylo, yhi};
+  const std::size_t n = static_cast<std::size_t>(m.x.count * m.y.count);
+  auto bad = [&](std::size_t i) { return (!m.flagged.empty() && m.flagged[i]) || !std::isfinite(m.values[i]); };
+
+  // The colour scale.
+  extent e;
+  std::size_t nan = 0;
+  double pos_lo = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (bad(i)) {
+      ++nan;
+      continue;
+    }
+    e.add(m.values[i]);
+    if (m.values[i] > 0) pos_lo = std::min(pos_lo, m.values[i]);
+  }
+  double lo = e.finite ? e.lo : 0, hi = e.finite ? e.hi : 1;
+  const bool log = m.scale == map_scale::log && std::isfinite(pos_lo) && e.hi > pos_lo;
+  if (m.scale == map_scale::diverging) {
+    const double a = std::max({std::fabs(lo), std::fabs(hi), 1e-300});
+    lo = -a, hi = a;
+  } else if (log) {
+    lo = pos_lo;
+  } else if (!(hi > lo)) {
+    const double pad = std::max(std::fabs(lo) * 1e-6, 1e-12);
+    lo -= pad, hi += pad;
+  }
+  auto unit_of = [&](double v) {  // position on the colour bar, 0..1
+    if (log) return (std::log10(std::max(v, lo)) - std::log10(lo)) / (std::log10(hi) - std::log10(lo));
+    return (v - lo) / (hi - lo);
+  };
+  // Categories present (categorical maps): value 0 is "none", the rest by value.
+  std::vector<int> present;
+  bool zero_present = false;
+  auto colour_of = [&](std::size_t i) -> rgb {
+    if (bad(i)) return nan_colour;
+    const double v = m.values[i];
+    switch (m.scale) {
+      case map_scale::categorical: {
+        const int c = static_cast<int>(std::lround(v));
+        return c == 0 ? m.zero_colour : category_colour(c);
+      }
+      case map_scale::diverging: return cool_warm(v / hi);
+      default: return viridis(unit_of(v));
+    }
+  };
+  if (categorical) {
+    std::vector<char> seen;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (bad(i)) continue;
+      const int c = static_cast<int>(std::lround(m.values[i]));
+      if (c == 0) {
+        zero_present = true;
+        continue;
+      }
+      if (c > 0 && std::size_t(c) >= seen.size()) seen.resize(std::size_t(c) + 1, 0);
+      if (c > 0) seen[std::size_t(c)] = 1;
+    }
+    for (std::size_t c = 1; c < seen.size(); ++c)
+      if (seen[c]) present.push_back(static_cast<int>(c));
+  }
+
+  // The raster: y grows upwards, so the top row of the plot is the last grid row.
+  for (int py = 0; py < ph; ++py) {
+    const double yv = yhi - (py + 0.5) / ph * (yhi - ylo);
+    const std::int64_t row = cell_of(m.y, yv);
+    for (int px = 0; px < pw; ++px) {
+      const double xv = xlo + (px + 0.5) / pw * (xhi - xlo);
+      const std::size_t i = static_cast<std::size_t>(row * m.x.count + cell_of(m.x, xv));
+      img.set(left + px, top + py, colour_of(i));
+    }
+  }
+  draw_axes(img, f, m.x_label, m.y_label, m.title);
+
+  // Colour bar or category legend, right of the plot.
+  const int bx = left + pw + bar_gap;
+  if (!categorical) {
+    for (int py = 0; py < ph; ++py) {
+      const double u = 1.0 - (py + 0.5) / ph;
+      rgb c;
+      if (m.scale == map_scale::diverging)
+        c = cool_warm(2 * u - 1);
+      else
+        c = viridis(u);
+      img.hline(bx, bx + bar_w - 1, top + py, c);
+    }
+    img.hline(bx - 1, bx + bar_w, top - 1, black);
+    img.hline(bx - 1, bx + bar_w, top + ph, black);
+    img.vline(bx - 1, top - 1, top + ph, black);
+    img.vline(bx + bar_w, top - 1, top + ph, black);
+    std::vector<double> ticks;
+    if (log) {
+      for (double d = std::ceil(std::log10(lo)); d <= std::floor(std::log10(hi)) + 1e-9; d += 1) ticks.push_back(std::pow(10.0, d));
+      if (ticks.size() < 2) ticks = {lo, hi};
+    } else {
+      ticks = nice_ticks(lo, hi, 6);
+    }
+    const double step = log ? 0 : tick_step(ticks);
+    for (double v : ticks) {
+      const double u = unit_of(v);
+      if (!(u >= -1e-9 && u <= 1 + 1e-9)) continue;
+      const int y = top + static_cast<int>(std::lround((1.0 - u) * (ph - 1)));
+      img.hline(bx + bar_w, bx + bar_w + 4, y, black);
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.3g", v);
+      img.text(bx + bar_w + 8, y - 3, log ? std::string(buf) : tick_label(v, step), black, 1);
+    }
+    img.text_vertical(bx + bar_w + legend_w - 22, top + ph / 2 + rgb_image::text_width(m.value_label, 2) / 2,
+                      m.value_label, black, 2);
+  } else {
+    int y = top;
+    img.text(bx, y, m.value_label, black, 1);
+    y += 16;
+    auto entry = [&](rgb c, const std::string& text) {
+      if (y + 12 > top + ph) return;
+      img.fill_rect(bx, y, bx + 14, y + 10, c);
+      img.text(bx + 20, y + 2, text, black, 1);
+      y += 15;
+    };
+    const std::size_t shown = std::min<std::size_t>(present.size(), std::size_t(std::max(1, (ph - 60) / 15)));
+    for (std::size_t k = 0; k < shown; ++k) entry(category_colour(present[k]), std::to_string(present[k]));
+    if (shown < present.size()) entry(rgb{255, 255, 255}, "... " + std::to_string(present.size() - shown) + " more");
+    if (zero_present || m.always_zero_entry) entry(m.zero_colour, m.zero_label);
+  }
+  // Legend strip: ranges, the scale, what magenta means.
+  const int ly = H - 44;
+  img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
+  img.hline(0, W - 1, ly - 6, grey);
+  std::string l1 = m.x_label + ": " + format_number(m.x.from) + " .. " + format_number(m.x.to) + " (" +
+                   std::to_string(m.x.count) + ")   " + m.y_label + ": " + format_number(m.y.from) + " .. " +
+                   format_number(m.y.to) + " (" +
+                   std::to_string(m.y.count) + ")";
+  std::string l2;
+  if (!categorical)
+    l2 = std::string(m.scale == map_scale::diverging ? "diverging, 0 at the centre, " : log ? "log scale, " : "") +
+         "range " + (e.finite ? label(e.lo) + " .. " + label(e.hi) : std::string("none finite")) +
+         (log && e.lo <= 0 ? " (values <= " + label(lo) + " at the bottom)" : "");
+  else
+    l2 = std::to_string(present.size()) + " categories";
+  l2 += "    " + std::to_string(nan) + " NaN/flagged pixels (magenta)";
+  const int lscale = rgb_image::text_width(l1, 2) < W - 24 ? 2 : 1;
+  img.text(12, ly + 2, l1, black, lscale);
+  img.text(12, ly + 26, l2, grey, 1);
   return img;
 }
 

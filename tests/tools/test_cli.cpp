@@ -8,7 +8,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <chrono>
+#include <csignal>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -202,4 +205,190 @@ TEST(cli, help_and_info) {
   EXPECT_NE(i.out.find("instruction set"), std::string::npos);
   const auto none = run("");
   EXPECT_EQ(none.code, 2);
+}
+
+namespace {
+
+// Runs the CLI and sends `sig` after `delay_s` if it is still running. Returns the exit code
+// (128 + signal when a signal ended it) and whether the signal was sent.
+std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int sig, std::string* err_text = nullptr) {
+  const auto err = work() / "signal_stderr.txt";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string cmd = "exec " + std::string(ROTORSWEEP_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  bool sent = false;
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (!sent && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= delay_s) {
+      ::kill(pid, sig);
+      sent = true;
+    }
+    ::usleep(2000);
+  }
+  if (err_text) *err_text = slurp(err);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return {code, sent};
+}
+
+int saved_tiles(const fs::path& dir) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "tiles", ec)) n += e.path().extension() == ".bin";
+  return n;
+}
+
+// Every file of `a` except meta.json (its times and command line differ) is in `b`, byte for
+// byte, and `b` holds nothing else.
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(a)) {
+    const auto name = e.path().filename().string();
+    if (name == "meta.json") continue;
+    ASSERT_TRUE(fs::exists(b / name)) << name;
+    EXPECT_TRUE(slurp(e.path()) == slurp(b / name)) << name << " differs";
+    ++compared;
+  }
+  for (const auto& e : fs::directory_iterator(b))
+    EXPECT_TRUE(fs::exists(a / e.path().filename())) << "extra " << e.path();
+  EXPECT_GE(compared, 10);
+}
+
+const std::string map_job =
+    "map --x omega=0.3:0.9:32 --y y0=0.0100000048:0.0100002:16 --steps-per-rev 256 --transient 20 "
+    "--sections 150 --observables mle,period,amplitude,max_force --starts 2 --tile-rows 1 --batch-lanes 64 "
+    "--threads 1";
+
+}  // namespace
+
+TEST(cli, map_writes_every_output) {
+  const auto dir = work() / "map_ok";
+  fs::remove_all(dir);
+  const auto r = run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 --sections 20 "
+                     "--observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 --log --out " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"x.npy", "y.npy", "mle.npy", "period.npy", "amplitude.npy", "max_force.npy",
+                        "contact_fraction.npy", "flag.npy", "attractors.npy", "starts.npy", "mle.png", "period.png",
+                        "amplitude.png", "max_force.png", "contact_fraction.png", "flag.png", "attractors.png",
+                        "meta.json", "map_job.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "tiles")) << "tiles are removed once the map is assembled";
+  EXPECT_NE(slurp(dir / "mle.npy").find("'shape': (4, 6, 2)"), std::string::npos);
+  EXPECT_NE(slurp(dir / "period.npy").find("'descr': '<i4'"), std::string::npos);
+  EXPECT_NE(slurp(dir / "attractors.npy").find("'shape': (4, 6)"), std::string::npos);
+  EXPECT_NE(slurp(dir / "starts.npy").find("'shape': (4, 6, 2, 4)"), std::string::npos);
+  EXPECT_NE(slurp(dir / "x.npy").find("'shape': (6,)"), std::string::npos);
+  const auto meta = slurp(dir / "meta.json");
+  for (const char* key : {"\"command\": \"map\"", "\"k1_over_k\"", "\"lane_steps_per_second\"", "\"tiles\"",
+                          "\"window_sections\": 20", "\"colour_scale\": \"log (magnitudes)\""})
+    EXPECT_NE(meta.find(key), std::string::npos) << key;
+  EXPECT_NE(slurp(dir / "map_job.json").find("\"complete\": true"), std::string::npos);
+  EXPECT_NE(r.err.find("calibration:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("map done"), std::string::npos) << r.err;
+  // Resuming a finished map does nothing and says so.
+  const auto again = run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 "
+                         "--sections 20 --observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 "
+                         "--log --resume --out " + dir.string());
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.err.find("nothing to do"), std::string::npos) << again.err;
+}
+
+TEST(cli, map_bad_input_gets_one_line_and_exit_2) {
+  const std::string grid = "--x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3 --steps-per-rev 64 --transient 1 --sections 4";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"same parameter twice", "map --x omega=0.3:0.9:4 --y omega=0.1:0.2:3"},
+      {"unknown observable", "map " + grid + " --observables mle,chaos"},
+      {"continuation along y", "map " + grid + " --continuation y"},
+      {"bad axis", "map --x omega=0.3:0.9 --y y0=0.01:0.0100002:3"},
+      {"invalid pixels", "map --x omega=0.3:0.9:4 --y R=0.05:0.2:3"},
+      {"no starts", "map " + grid + " --starts 0"},
+      {"bad batch", "map " + grid + " --batch-lanes -1"},
+      {"bad method", "map " + grid + " --method qr"},
+      {"bad eps", "map " + grid + " --eps 0"},
+      {"bad period window", "map " + grid + " --period-window -3"},
+      {"missing --y", "map --x omega=0.3:0.9:4"},
+  };
+  for (const auto& [what, args] : cases) {
+    const auto dir = work() / ("map-bad-" + std::to_string(&what - &cases[0].first));
+    const auto r = run(args + " --out " + dir.string());
+    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << what << ": created the output folder before failing";
+  }
+}
+
+// The contract: a run killed with SIGKILL at any moment and resumed gives the same
+// bytes as an uninterrupted run. Kills land at spread moments (during calibration, inside
+// batches, between tile writes) of successive resumed runs until one completes.
+TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
+  const auto ref = work() / "map_ref", dir = work() / "map_killed";
+  fs::remove_all(ref);
+  fs::remove_all(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto whole = run(map_job + " --out " + ref.string());
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const double T = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double fractions[] = {0.08, 0.3, 0.23, 0.41, 0.17, 0.35, 0.29};
+  int kills = 0, partial = 0;
+  bool done = false;
+  for (double f : fractions) {
+    const auto [code, sent] = run_and_signal(map_job + " --resume --out " + dir.string(), f * T, SIGKILL);
+    if (!sent || code == 0) {
+      done = code == 0;
+      if (done) break;
+      continue;
+    }
+    EXPECT_EQ(code, 128 + SIGKILL);
+    ++kills;
+    const int tiles = saved_tiles(dir);
+    partial += tiles > 0 && tiles < 16;
+    // Nothing that looks finished: no output file, only map_job.json and tiles.
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const auto name = e.path().filename().string();
+      EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
+                  fs::exists(ref / name))
+          << name;
+    }
+  }
+  if (!done) {
+    const auto last = run(map_job + " --resume --out " + dir.string());
+    ASSERT_EQ(last.code, 0) << last.err;
+  }
+  EXPECT_GE(kills, 2);
+  EXPECT_GE(partial, 1) << "no kill landed between tiles; the map ran " << T << " s";
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
+  expect_same_outputs(ref, dir);
+}
+
+TEST(cli, map_ctrl_c_saves_finished_tiles_and_resumes) {
+  const auto ref = work() / "map_ref_int", dir = work() / "map_int";
+  fs::remove_all(ref);
+  fs::remove_all(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run(map_job + " --out " + ref.string()).code, 0);
+  const double T = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::string err;
+  const auto [code, sent] = run_and_signal(map_job + " --out " + dir.string(), 0.5 * T, SIGINT, &err);
+  if (sent && code != 0) {
+    EXPECT_EQ(code, 130) << err;
+    EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
+    EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+    EXPECT_GT(saved_tiles(dir), 0);
+    // Without --resume the folder is protected.
+    const auto refused = run(map_job + " --out " + dir.string());
+    EXPECT_EQ(refused.code, 2) << refused.err;
+    EXPECT_EQ(lines(refused.err), 1) << refused.err;
+    const auto resumed = run(map_job + " --resume --out " + dir.string());
+    ASSERT_EQ(resumed.code, 0) << resumed.err;
+    EXPECT_NE(resumed.err.find("resuming:"), std::string::npos) << resumed.err;
+  } else {
+    ASSERT_EQ(code, 0) << err;  // finished before the signal: nothing to interrupt
+  }
+  expect_same_outputs(ref, dir);
 }

@@ -58,6 +58,15 @@ class backend {
   /// Seconds the last advance() spent in device kernels alone (transfers excluded); 0 for
   /// backends without a device.
   virtual double last_kernel_seconds() const { return 0; }
+  /// Lanes one advance() call should carry to keep every core or GPU busy (a scheduling
+  /// hint for drivers that batch work, such as maps).
+  virtual std::size_t preferred_lanes() const { return 2048 * static_cast<std::size_t>(threads()); }
+  /// Lane-steps one advance() call should carry: long enough to amortise the call's fixed
+  /// cost (transfers on a GPU), short enough for progress and a prompt stop.
+  virtual double lane_steps_per_call() const { return 2e8; }
+  /// What makes results of this backend differ from another's by roundoff: the backend and
+  /// its instruction set, never its thread or GPU count (results do not depend on those).
+  virtual std::string result_identity() const { return name() + "/" + instruction_set(); }
 };
 
 /// Builds the backend named in opts; input_error for an unknown or unavailable one.

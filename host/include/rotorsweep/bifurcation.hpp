@@ -36,6 +36,15 @@ struct start_settings {
   std::uint64_t seed = 1;
 };
 
+/// Uniform in [0, 1): a pure function of (seed, sample, start, component).
+double start_draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int component);
+/// delta, delta, delta w_n, delta w_n of p.
+std::array<double, 4> default_start_box(const model_params& p);
+/// Start k of `sample`: k = 0 is s.initial, the others initial + box * (2 u - 1) with u from
+/// start_draw (the same for any thread count or backend).
+std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box, std::uint64_t sample,
+                                  int k);
+
 /// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
 /// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.
 /// With variational, four tangent vectors ride along instead and are re-orthonormalised
@@ -83,7 +92,7 @@ using progress_fn = std::function<void(double done, double total)>;
 /// input_error on the first problem. run_bifurcation calls it first.
 void check_spec(const bifurcation_spec& spec);
 
-/// Total lane-steps the spec will integrate.
+/// Total lane-steps the spec will integrate; a Lyapunov twin counts as a lane of its own.
 double planned_lane_steps(const bifurcation_spec& spec);
 
 /// The start states of a sweep: [count][starts][4] (continuation: only sample 0's are used).

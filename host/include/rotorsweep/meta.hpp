@@ -6,6 +6,7 @@
 
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/map.hpp"
 
 namespace rotorsweep {
 
@@ -42,5 +43,20 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
 /// Writes mle.npy, axis.npy, starts.npy, the observables, lyapunov.png and (last) meta.json.
 void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
                             const backend& be, const run_context& ctx);
+
+/// Facts about a map run the CLI knows.
+struct map_context {
+  std::string command_line;
+  std::string preset;
+  bool log_scale = false;  // --log: magnitudes on a log colour scale
+};
+
+/// meta.json text for a finished map.
+std::string map_meta_json(const map_spec& spec, const map_outcome& outcome, const backend& be, const map_context& ctx);
+
+/// Writes x.npy, y.npy, one <observable>.npy and .png each, attractors.npy/.png and
+/// starts.npy (K > 1), spectrum.npy (variational mle) and (last) meta.json, each atomically.
+void write_map_outputs(const std::string& dir, const map_spec& spec, const map_outcome& outcome, const backend& be,
+                       const map_context& ctx);
 
 }  // namespace rotorsweep

@@ -7,6 +7,7 @@
 
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/image.hpp"
+#include "rotorsweep/sweep.hpp"
 
 namespace rotorsweep {
 
@@ -25,6 +26,28 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
 rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts,
                       const std::string& x_name, const std::string& y_name, const std::string& title,
                       bool zero_line);
+
+/// How a map's values become colours.
+enum class map_scale {
+  linear,       // viridis from the smallest to the largest finite value
+  log,          // viridis on log10 from the smallest positive value (smaller ones at the bottom)
+  diverging,    // cool-warm, symmetric about 0 (Lyapunov exponents)
+  categorical,  // one colour per integer value >= 1, zero_colour for 0 (periods, counts)
+};
+
+/// A map image: values [NY][NX] (row 0 = y.from, drawn at the bottom), a colour bar or a
+/// category legend, the axes with their names and ranges, NaN and flagged pixels magenta.
+struct map_image_spec {
+  std::vector<double> values;
+  std::vector<std::uint8_t> flagged;  // empty or [NY][NX]
+  axis_spec x, y;
+  std::string x_label, y_label, value_label, title;
+  map_scale scale = map_scale::linear;
+  rgb zero_colour{25, 25, 25};
+  std::string zero_label = "none";
+  bool always_zero_entry = false;
+};
+rgb_image map_image(const map_image_spec& spec);
 
 /// "Nice" tick values covering [lo, hi] (about `target` of them).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);

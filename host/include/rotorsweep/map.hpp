@@ -1,0 +1,133 @@
+/// \file
+/// Dense 2-D parameter maps (DESIGN 4 `map`): any two parameters, per-pixel observables that
+/// share one integration, K starts per pixel with a count of distinct attractors, and tiles
+/// persisted as they finish so that a killed run resumes where it stopped.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rotorsweep/analysis.hpp"
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+
+namespace rotorsweep {
+
+/// What a map can show per pixel.
+enum class map_observable { mle, period, amplitude, max_force, contact_fraction, flag };
+
+std::string to_string(map_observable o);
+/// Parses a comma-separated list ("mle,period"); input_error on an unknown or repeated name.
+std::vector<map_observable> parse_map_observables(std::string_view list);
+
+/// A map job. The grid is NY rows (y values) by NX columns (x values); row 0 is y.from.
+struct map_spec {
+  param_set params;
+  axis_spec x, y;
+  integrator_settings integ;  // sections = revolutions recorded after the transient (the
+                              // averaging length of mle and of every observer)
+  start_settings start;       // K = start.starts initial states per pixel
+  bool continuation_x = false;  // each row is a chain along x (the paper's method)
+  precision prec = precision::float64;
+  lyapunov_settings lyapunov;   // method and eps; enabled when mle is observed
+  period_settings period;
+  int period_window = 0;  // M: last sections kept for periods and attractors (0 = automatic)
+  double attractor_tol = 1e-3;  // scaled state: starts on the same periodic orbit
+  std::vector<map_observable> observables;
+  int tile_rows = 0;  // rows per tile (0 = automatic)
+
+  bool observes(map_observable o) const;
+  /// M after defaults: min(sections, max(2 max_period, 4 max_period)).
+  int window() const;
+  /// Whether sections must be kept (periods or attractors asked for).
+  bool keeps_sections() const;
+  int rows_per_tile() const;
+  int tile_count() const;
+};
+
+/// Checks everything (grid, every pixel's parameters, settings, memory); input_error on the
+/// first problem.
+void check_map_spec(const map_spec& spec);
+
+/// Lane-steps the whole map integrates; a Lyapunov twin counts as a lane of its own.
+double map_lane_steps(const map_spec& spec);
+
+/// Per-pixel results, [NY][NX][K] (attractors [NY][NX]); double whatever the precision.
+struct map_result {
+  std::int64_t nx = 0, ny = 0;
+  int starts = 1;
+  std::vector<double> x_values, y_values;
+  std::vector<double> mle;                 // 1/s; empty unless observed
+  std::vector<double> spectrum;            // [..][4], variational mle only
+  std::vector<std::int32_t> period;        // 0 = not periodic; empty unless kept
+  std::vector<double> amplitude, max_force, contact_fraction;
+  std::vector<std::uint8_t> flag;
+  std::vector<std::int32_t> attractors;    // [NY][NX]; K > 1 only
+  std::vector<double> initial_states;      // [..][4]; K > 1 only
+};
+
+/// Progress of a running map.
+struct map_progress {
+  int tiles_done = 0, tiles_total = 0;
+  double lane_steps_done = 0, lane_steps_total = 0;
+  double lane_steps_per_second = 0;  // of this process's integration so far
+  double eta_seconds = -1;
+  bool batch_finished = false;  // true right after tiles were saved
+};
+
+/// How run_map treats the output folder and reports.
+struct map_run_options {
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): stop after saving tiles
+  std::function<void(const map_progress&)> progress;
+  std::function<void(const std::string&)> log;  // one-line notes (resume, calibration)
+  bool calibrate = true;
+  std::size_t batch_lanes = 0;  // lanes per backend call (0 = the backend's preferred_lanes())
+};
+
+enum class map_status { complete, already_complete, interrupted };
+
+struct map_outcome {
+  map_status status = map_status::complete;
+  map_result result;  // filled when complete
+  int tiles_done = 0, tiles_total = 0, tiles_resumed = 0;
+  double wall_seconds = 0;    // this process's integration
+  double lane_steps_run = 0;  // integrated by this process
+  double estimate_seconds = -1, calibration_rate = 0;
+};
+
+/// The job's identity as canonical JSON: every setting that changes a result byte, plus
+/// the backend's result_identity(). Resume compares it with the folder's map_job.json.
+std::string map_job_json(const map_spec& spec, const backend& be);
+
+/// What an output folder holds.
+enum class map_dir_state { empty, unfinished, complete };
+
+/// Checks the folder against the job: with resume, a map started with other settings is an
+/// input_error naming the first difference; without it, an unfinished map (saved tiles) is
+/// an input_error too, so that a forgotten --resume never throws work away.
+map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir, bool resume);
+
+/// Runs (or, with resume, continues) the map whose tiles live in dir/tiles and whose
+/// identity is dir/map_job.json. Input problems (a mismatching job, an unfinished map in
+/// dir without resume) throw input_error before any work. Finished tiles are written
+/// atomically as they complete; with every tile present the result is assembled from the
+/// tile files, so a resumed run gives the same bytes as an uninterrupted one.
+map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir, const map_run_options& opts);
+
+/// After the outputs are written: marks the job complete and removes the tiles.
+void finish_map_dir(const std::string& dir);
+
+/// Counts distinct attractors among K starts from their kept sections ([K][M][4]), periods
+/// and flags: flagged starts are not counted; periodic starts are the same attractor when
+/// they share the period and one's last section lies within tol (scaled) of one of the
+/// other's last p sections; non-periodic ones when their scaled section bounding boxes
+/// agree within 10 % of their extent.
+int count_attractors(const double* sections, int M, const std::int32_t* periods, const std::uint8_t* flags, int K,
+                     const model_params& p, double tol);
+
+}  // namespace rotorsweep
