@@ -231,13 +231,22 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
 
   // Density: count points per pixel, shade by log(1 + count).
   std::vector<std::uint32_t> cnt(std::size_t(pw) * ph, 0);
+  // With fewer samples than pixel columns each sample fills the columns nearest to it, so
+  // the diagram has no empty stripes between samples.
+  const double cell = r.count > 1 ? double(pw - 1) / double(r.count - 1) : 1.0;
   for (std::int64_t i = 0; i < r.count; ++i) {
-    const int px = static_cast<int>(std::lround((r.axis_values[i] - xlo) / (xhi - xlo) * (pw - 1)));
+    const double pos = (r.axis_values[i] - xlo) / (xhi - xlo) * (pw - 1);
+    int c0 = static_cast<int>(std::lround(pos)), c1 = c0;
+    if (cell > 1.0) {
+      c0 = std::max(0, static_cast<int>(std::ceil(pos - 0.5 * cell)));
+      c1 = std::min(pw - 1, std::max(c0, static_cast<int>(std::ceil(pos + 0.5 * cell)) - 1));
+    }
     for (std::size_t k = 0; k < per_sample; ++k) {
       const double v = coord_value(&r.sections_data[(i * per_sample + k) * 4], coord);
       if (!std::isfinite(v)) continue;
       const int py = static_cast<int>(std::lround((yhi - v) / (yhi - ylo) * (ph - 1)));
-      if (px >= 0 && px < pw && py >= 0 && py < ph) ++cnt[std::size_t(py) * pw + px];
+      if (py < 0 || py >= ph) continue;
+      for (int px = std::max(c0, 0); px <= std::min(c1, pw - 1); ++px) ++cnt[std::size_t(py) * pw + px];
     }
   }
   const std::uint32_t cmax = std::max<std::uint32_t>(1, *std::max_element(cnt.begin(), cnt.end()));
