@@ -6,6 +6,7 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <atomic>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -55,6 +56,9 @@ struct gpu_buffers {
   unsigned char* flag = nullptr;
   T* sections_data = nullptr;
   T* table = nullptr;
+  // The coefficients on the device: whose (the ensemble's coeff_version tag) and which lanes.
+  std::uint64_t coeff_tag = 0;
+  std::size_t coeff_first = 0, coeff_lanes = 0;
   static constexpr int nf = 26 + kernels::coeff_count;
   static constexpr int nc = 7;
 
@@ -72,6 +76,7 @@ struct gpu_buffers {
     lanes = 0;
     sections = -1;
     table_n = 0;
+    coeff_tag = 0;
   }
   void ensure(std::size_t n, int s, std::size_t tn) {
     if (n > lanes || s != sections) {
@@ -159,6 +164,9 @@ class cuda_backend final : public backend {
     const std::size_t warps = (n + 31) / 32;
     std::vector<std::exception_ptr> errors(G);
     std::vector<double> kernel_s(G, 0.0);
+    static std::atomic<std::uint64_t> next_tag{1};
+    if (e.coeff_version == 0) e.coeff_version = next_tag.fetch_add(1);
+    tag_ = e.coeff_version;
     std::vector<std::thread> pool;
     for (std::size_t g = 0; g < G; ++g) {
       const std::size_t b = std::min(n, warps * g / G * 32), en = std::min(n, warps * (g + 1) / G * 32);
@@ -216,12 +224,17 @@ class cuda_backend final : public backend {
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     double kernel_s = 0;
+    // Coefficients stay on the device between calls while the ensemble keeps the tag this
+    // GPU gave it and the same lanes are in the buffer (a single chunk).
+    const bool single = end - begin <= chunk;
+    const bool coeffs_there = single && e.coeff_version != 0 && buf.coeff_tag == e.coeff_version &&
+                              buf.coeff_first == begin && buf.coeff_lanes == end - begin;
     for (std::size_t c = begin; c < end; c += chunk) {
       const std::size_t m = std::min(chunk, end - c);
       device_lanes<T> d{};
       T* dev = buf.fields;
       for (std::size_t f = 0; f < host_fields.size(); ++f)
-        if (moved(f))
+        if (moved(f) && !(coeffs_there && f >= 4 && f < 4 + kernels::coeff_count))
           ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
       d.soa.x = dev;
       d.soa.y = dev + buf.lanes;
@@ -283,6 +296,13 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, g.start, g.stop));
       kernel_s += ms * 1e-3;
     }
+    if (single) {
+      buf.coeff_first = begin;
+      buf.coeff_lanes = end - begin;
+      buf.coeff_tag = tag_;
+    } else {
+      buf.coeff_tag = 0;
+    }
     return kernel_s;
   }
 
@@ -292,6 +312,7 @@ class cuda_backend final : public backend {
   std::size_t preferred_lanes_ = 0;
   std::size_t max_chunk_;
   double kernel_seconds_ = 0;
+  std::uint64_t tag_ = 0;
 };
 
 }  // namespace

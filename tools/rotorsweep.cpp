@@ -143,6 +143,15 @@ double max_scaled_difference(const rs::bifurcation_result& a, const rs::bifurcat
   return worst;
 }
 
+// The twin's offset (1e-9 of delta) is below float's resolution of the state; say so once.
+void warn_float_twin(rs::precision p, bool twin) {
+  if (p == rs::precision::float32 && twin)
+    std::fprintf(stderr,
+                 "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
+                 "(about 3 %% of chaotic samples change sign); --method variational is as exact in float as in double\n",
+                 prog);
+}
+
 // Ctrl-C (or SIGTERM) asks a map to stop after saving its finished tiles; a second one
 // kills at once (the handler puts the default back).
 std::atomic<bool> stop_requested{false};
@@ -308,7 +317,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   map->add_option("--period-tol", mspec.period.tol, "period detection tolerance in the scaled state")
       ->capture_default_str();
-  map->add_option("--period-max", mspec.period.max_period, "largest period detected (0 = not periodic)")
+  map->add_option("--period-max", mspec.period.max_period, "largest period detected (period.npy: 0 = not periodic)")
       ->capture_default_str();
   map->add_option("--period-window", mspec.period_window,
                   "last sections used for periods and attractors (0 = min(sections, 4 x period-max))")
@@ -462,6 +471,7 @@ int main(int argc, char** argv) {
                    static_cast<long long>(mspec.y.count), mspec.start.starts, mspec.start.starts > 1 ? "s" : "",
                    mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
                    be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
+      warn_float_twin(mspec.prec, mspec.lyapunov.enabled && !mspec.lyapunov.variational);
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
       auto outcome = rs::run_map(mspec, *be, common.out, ro);
@@ -517,6 +527,7 @@ int main(int argc, char** argv) {
     auto be = rs::make_backend(opts);
     rs::ensure_writable_dir(common.out);
 
+    warn_float_twin(spec.prec, spec.lyapunov.enabled && !spec.lyapunov.variational);
     progress_line progress;
     auto result = rs::run_bifurcation(spec, *be, std::ref(progress));
     rs::run_context ctx{command, joined_command_line(argc, argv), common.preset, rs::to_string(coord)};

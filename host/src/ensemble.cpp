@@ -8,6 +8,7 @@ namespace rotorsweep {
 
 template <class T>
 void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_revolution) {
+  coeff_version = 0;
   steps_per_rev = steps_per_revolution;
   lanes = n;
   padded = (n + lane_padding - 1) / lane_padding * lane_padding;
@@ -26,6 +27,7 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
 
 template <class T>
 void ensemble<T>::set_params(std::size_t i, const kernels::model_params& p) {
+  coeff_version = 0;
   const auto q = kernels::make_coeffs(p, steps_per_rev);
   int f = 0;
 #define ROTORSWEEP_STORE_FIELD(name) coeffs[f++][i] = static_cast<T>(q.name);
@@ -83,6 +85,7 @@ void ensemble<T>::seed_tangents() {
 
 template <class T>
 void ensemble<T>::fill_padding() {
+  coeff_version = 0;
   for (std::size_t i = lanes; i < padded; ++i) {
     for (auto& c : coeffs) c[i] = c[0];
     force_scale[i] = force_scale[0];

@@ -40,6 +40,9 @@ struct ensemble {
   std::vector<double> log_sum;     // sum of ln(d / eps) over the renormalisations
   std::array<std::vector<T>, 16> tangent;      // variational: vector v, component c at [4 v + c]
   std::array<std::vector<double>, 4> log_r;    // variational: sum of ln |R_jj|
+  // 0 whenever the coefficients may have changed; a device backend that has copied them sets
+  // its own nonzero tag here and may skip the copy while the tag is unchanged.
+  std::uint64_t coeff_version = 0;
 
   /// Allocates n lanes with `sections` recorded sections each, for N steps per revolution;
   /// everything zeroed.
@@ -58,7 +61,10 @@ struct ensemble {
   /// Fills padding lanes with lane 0's coefficients and state.
   void fill_padding();
 
-  std::span<T> coeff(kernels::coeff c) { return coeffs[static_cast<int>(c)]; }
+  std::span<T> coeff(kernels::coeff c) {
+    coeff_version = 0;
+    return coeffs[static_cast<int>(c)];
+  }
 };
 
 /// cos, sin, 1 - sin of every blade at the 2N + 1 stage phases k*pi/N of one revolution.
