@@ -423,16 +423,19 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
       }
       return false;
     }
+    // Not periodic: the two section clouds have the same centre and spread in every
+    // component (means within 0.35 of the larger standard deviation, deviations within a
+    // factor 1.4): robust to the sampling of a chaotic attractor by M points.
     for (int c = 0; c < 4; ++c) {
-      double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-      for (int i = 0; i < M; ++i)
-        for (int w = 0; w < 2; ++w) {
-          const double v = at(w ? b : a, i, c);
-          lo[w] = std::min(lo[w], v);
-          hi[w] = std::max(hi[w], v);
-        }
-      const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], tol});
-      if (!(std::fabs(lo[0] - lo[1]) <= 0.1 * extent && std::fabs(hi[0] - hi[1]) <= 0.1 * extent)) return false;
+      double mean[2] = {0, 0}, sd[2] = {0, 0};
+      for (int w = 0; w < 2; ++w) {
+        for (int i = 0; i < M; ++i) mean[w] += at(w ? b : a, i, c);
+        mean[w] /= M;
+        for (int i = 0; i < M; ++i) sd[w] += (at(w ? b : a, i, c) - mean[w]) * (at(w ? b : a, i, c) - mean[w]);
+        sd[w] = std::sqrt(sd[w] / M);
+      }
+      const double big = std::max({sd[0], sd[1], tol}), small = std::max(std::min(sd[0], sd[1]), tol);
+      if (!(std::fabs(mean[0] - mean[1]) <= 0.35 * big && big <= 1.4 * small)) return false;
     }
     return true;
   };

@@ -215,7 +215,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
     j["attractors"] = {{"file", "attractors.npy"},
                        {"tolerance_scaled", spec.attractor_tol},
                        {"meaning", "distinct attractors among the unflagged starts of a pixel: periodic starts match "
-                                   "by period and section, others by section bounding box (10 %)"}};
+                                   "by period and section, others by the centre and spread of their section clouds"}};
   }
   j["backend"] = {{"name", be.name()},
                   {"instruction_set", be.instruction_set()},

@@ -125,8 +125,8 @@ void finish_map_dir(const std::string& dir);
 /// Counts distinct attractors among K starts from their kept sections ([K][M][4]), periods
 /// and flags: flagged starts are not counted; periodic starts are the same attractor when
 /// they share the period and one's last section lies within tol (scaled) of one of the
-/// other's last p sections; non-periodic ones when their scaled section bounding boxes
-/// agree within 10 % of their extent.
+/// other's last p sections; non-periodic ones when their scaled section clouds have the same
+/// centre and spread (means within 0.35 standard deviations, deviations within 1.4x).
 int count_attractors(const double* sections, int M, const std::int32_t* periods, const std::uint8_t* flags, int K,
                      const model_params& p, double tol);
 
