@@ -27,6 +27,29 @@ def check(d, count, starts, sections, dtype):
     assert meta["integrator"]["sections"] == sections
 
 
+def check_map(d, nx, ny, starts, dtype):
+    meta = json.load(open(f"{d}/meta.json"))
+    x, y = np.load(f"{d}/x.npy"), np.load(f"{d}/y.npy")
+    assert x.shape == (nx,) and y.shape == (ny,) and x.dtype == np.float64
+    assert np.isclose(x[0], meta["grid"]["x"]["from"]) and np.isclose(y[-1], meta["grid"]["y"]["to"])
+    shape = (ny, nx, starts)
+    for name in ("mle", "amplitude", "max_force"):
+        v = np.load(f"{d}/{name}.npy")
+        assert v.shape == shape and v.dtype == dtype, (name, v.shape, v.dtype)
+        assert np.isfinite(v).all(), name
+    p = np.load(f"{d}/period.npy")
+    assert p.dtype == np.int32 and p.shape == shape and (p >= 0).all()
+    f = np.load(f"{d}/flag.npy")
+    assert f.dtype == np.uint8 and f.shape == shape
+    c = np.load(f"{d}/contact_fraction.npy")
+    assert c.dtype == np.float64 and ((0 <= c) & (c <= 1)).all()
+    a = np.load(f"{d}/attractors.npy")
+    assert a.dtype == np.int32 and a.shape == (ny, nx) and ((1 <= a) & (a <= starts)).all()
+    assert np.load(f"{d}/starts.npy").shape == shape + (4,)
+    assert meta["command"] == "map"
+
+
 check(sys.argv[1], 5, 1, 4, np.float64)
 check(sys.argv[2], 3, 2, 4, np.float32)
-print("numpy loaded every file: 2 passed, 0 failed")
+check_map(sys.argv[3], 5, 3, 2, np.float32)
+print("numpy loaded every file: 3 passed, 0 failed")
