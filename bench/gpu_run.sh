@@ -14,6 +14,8 @@ cd /work/main/build-cuda
 ./rotorsweep info | tee "$out/info.txt"
 timeout ${CTEST_S:-240} ctest --output-on-failure -j8 > "$out/ctest.log" 2>&1; echo "ctest rc=$?"
 grep -E "tests passed|Failed|\*\*\*" "$out/ctest.log" | tail -15
+timeout ${BENCH_S:-150} ./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} \
+  --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.txt"
 if [ "${MAP:-1}" = 1 ]; then
   for p in ${MAP_PRECISIONS:-double}; do
     timeout ${MAP_S:-200} ./rotorsweep map --x omega=0.1:1.0:${MAP_N:-1024} --y y0=0.0100000048:0.0100002:${MAP_N:-1024} \
@@ -25,16 +27,14 @@ fi
 # Issue 7 on one GPU: the same map with one lane range and with two ranges on GPU 0 must
 # give the same bytes.
 small="--x omega=0.3:0.9:64 --y y0=0.0100000048:0.0100002:64 --observables mle,period,amplitude --steps-per-rev 512 --transient 20 --sections 200"
-timeout 120 ./rotorsweep map $small --gpus 0 --out "$out/split1" > "$out/split1.txt" 2>&1
-timeout 120 ./rotorsweep map $small --gpus 0,0 --out "$out/split2" > "$out/split2.txt" 2>&1
+timeout 60 ./rotorsweep map $small --gpus 0 --out "$out/split1" > "$out/split1.txt" 2>&1
+timeout 60 ./rotorsweep map $small --gpus 0,0 --out "$out/split2" > "$out/split2.txt" 2>&1
 same=1; for f in "$out"/split1/*.npy "$out"/split1/*.png; do cmp -s "$f" "$out/split2/$(basename "$f")" || same=0; done
 echo "map --gpus 0 vs --gpus 0,0 byte-identical: $same"; tail -1 "$out/split2.txt"
-timeout ${BENCH_S:-150} ./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} \
-  --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.txt"
 if [ "${MEMCHECK:-1}" = 1 ]; then
   timeout ${MEMCHECK_S:-150} compute-sanitizer --tool memcheck --error-exitcode 3 ./tests/rotorsweep_tests \
     --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*map_backend_test*cuda*' \
     > "$out/memcheck.log" 2>&1; echo "memcheck rc=$?"; tail -3 "$out/memcheck.log"
 fi
-timeout 60 ./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 \
+timeout 40 ./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 \
   | tee "$out/bench_cpu.txt"
