@@ -36,5 +36,7 @@ if [ "${MEMCHECK:-1}" = 1 ]; then
     --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*map_backend_test*cuda*' \
     > "$out/memcheck.log" 2>&1; echo "memcheck rc=$?"; tail -3 "$out/memcheck.log"
 fi
-timeout 40 ./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 \
-  | tee "$out/bench_cpu.txt"
+if [ "${CPU:-1}" = 1 ]; then
+  timeout 40 ./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 \
+    | tee "$out/bench_cpu.txt"
+fi
