@@ -23,8 +23,8 @@ namespace {
 
 void check(cudaError_t e, const char* what, const char* file, int line) {
   if (e != cudaSuccess)
-    throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e) + " (" + file +
-                             ":" + std::to_string(line) + ")");
+    throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e) + " (" +
+                             file + ":" + std::to_string(line) + ")");
 }
 #define ROTORSWEEP_CUDA(call) check((call), #call, __FILE__, __LINE__)
 
@@ -95,7 +95,9 @@ struct gpu_buffers {
       table_n = tn;
     }
   }
-  static std::size_t bytes_per_lane(int s) { return sizeof(T) * (nf + 4 * std::max(1, s)) + nc * sizeof(double) + 1; }
+  static std::size_t bytes_per_lane(int s) {
+    return sizeof(T) * (nf + 4 * std::max(1, s)) + nc * sizeof(double) + 1;
+  }
 };
 
 struct gpu {
@@ -187,8 +189,8 @@ class cuda_backend final : public backend {
 
   // Returns the seconds spent in kernels.
   template <class T>
-  double run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
-                 std::size_t end) {
+  double run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
+                   std::size_t begin, std::size_t end) {
     ROTORSWEEP_CUDA(cudaSetDevice(g.device));
     auto& buf = g.buffers(static_cast<T*>(nullptr));
     const int S = e.sections;
@@ -197,13 +199,15 @@ class cuda_backend final : public backend {
     if (buf.lanes < chunk || buf.sections != S) {
       std::size_t free_b = 0, total_b = 0;
       ROTORSWEEP_CUDA(cudaMemGetInfo(&free_b, &total_b));
-      const std::size_t fit = static_cast<std::size_t>(0.8 * double(free_b + buf.lanes * buf.bytes_per_lane(buf.sections))) /
-                              buf.bytes_per_lane(S);
+      const std::size_t fit =
+          static_cast<std::size_t>(0.8 * double(free_b + buf.lanes * buf.bytes_per_lane(buf.sections))) /
+          buf.bytes_per_lane(S);
       chunk = std::max<std::size_t>(32, std::min(chunk, fit / 32 * 32));
     }
     buf.ensure(std::max(buf.lanes, chunk), S, t.data.size());
     cudaStream_t st = g.stream;
-    ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(), cudaMemcpyHostToDevice, st));
+    ROTORSWEEP_CUDA(
+        cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(), cudaMemcpyHostToDevice, st));
     // Host arrays of the fields, in the device layout's order.
     std::vector<T*> host_fields{e.x.data(), e.y.data(), e.vx.data(), e.vy.data()};
     for (auto& c : e.coeffs) host_fields.push_back(c.data());
@@ -216,7 +220,8 @@ class cuda_backend final : public backend {
     using kernels::lyapunov_mode;
     std::size_t moved_begin2 = 0, moved_end2 = 0;  // a second range of moved fields
     if (req.lyapunov == lyapunov_mode::twin) moved_begin2 = plain_fields, moved_end2 = plain_fields + 4;
-    if (req.lyapunov == lyapunov_mode::variational) moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 20;
+    if (req.lyapunov == lyapunov_mode::variational)
+      moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 20;
     auto moved = [&](std::size_t f) { return f < plain_fields || (f >= moved_begin2 && f < moved_end2); };
     // Host arrays of the double counters beyond contact/observed, in device order.
     std::vector<double*> host_counts{e.log_sum.data()};
@@ -235,7 +240,8 @@ class cuda_backend final : public backend {
       T* dev = buf.fields;
       for (std::size_t f = 0; f < host_fields.size(); ++f)
         if (moved(f) && !(coeffs_there && f >= 4 && f < 4 + kernels::coeff_count))
-          ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m, cudaMemcpyHostToDevice, st));
+          ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m,
+                                          cudaMemcpyHostToDevice, st));
       d.soa.x = dev;
       d.soa.y = dev + buf.lanes;
       d.soa.vx = dev + 2 * buf.lanes;
@@ -252,16 +258,19 @@ class cuda_backend final : public backend {
       for (int k = 0; k < 4; ++k) d.soa.log_r[k] = buf.counts + (3 + k) * buf.lanes;
       // log_sum for twins, log_r for tangents.
       const std::size_t cb = req.lyapunov == lyapunov_mode::twin ? 0 : 1;
-      const std::size_t ce = req.lyapunov == lyapunov_mode::twin ? 1 : req.lyapunov == lyapunov_mode::variational ? 5 : 0;
+      const std::size_t ce = req.lyapunov == lyapunov_mode::twin          ? 1
+                             : req.lyapunov == lyapunov_mode::variational ? 5
+                                                                          : 0;
       for (std::size_t k = cb; k < ce; ++k)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + k) * buf.lanes, host_counts[k] + c, sizeof(double) * m,
-                                        cudaMemcpyHostToDevice, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st));
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + k) * buf.lanes, host_counts[k] + c,
+                                        sizeof(double) * m, cudaMemcpyHostToDevice, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m,
+                                      cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.flag, e.flag.data() + c, m, cudaMemcpyHostToDevice, st));
-      d.out = {buf.sections_data, buf.counts, buf.counts + buf.lanes, buf.flag, S, t.steps_per_rev, req.first_rev,
-               req.transient};
+      d.out = {buf.sections_data, buf.counts,    buf.counts + buf.lanes, buf.flag, S,
+               t.steps_per_rev,   req.first_rev, req.transient};
       d.lanes = static_cast<long long>(m);
       const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
       ROTORSWEEP_CUDA(cudaEventRecord(g.start, st));
@@ -276,20 +285,23 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaEventRecord(g.stop, st));
       for (std::size_t f = 0; f < host_fields.size(); ++f) {
         if (!moved(f) || (f >= 4 && f < 4 + kernels::coeff_count)) continue;  // coefficients are read-only
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m, cudaMemcpyDeviceToHost, st));
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m,
+                                        cudaMemcpyDeviceToHost, st));
       }
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, buf.counts, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, buf.counts, sizeof(double) * m,
+                                      cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
       for (std::size_t k = cb; k < ce; ++k)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[k] + c, buf.counts + (2 + k) * buf.lanes, sizeof(double) * m,
-                                        cudaMemcpyDeviceToHost, st));
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[k] + c, buf.counts + (2 + k) * buf.lanes,
+                                        sizeof(double) * m, cudaMemcpyDeviceToHost, st));
       if (k1 > k0) {
         // Only the sections this call wrote; the pitch is a lane's whole section block.
         const std::size_t pitch = sizeof(T) * 4 * S;
-        ROTORSWEEP_CUDA(cudaMemcpy2DAsync(e.section_data.data() + (c * S + k0) * 4, pitch, buf.sections_data + k0 * 4,
-                                          pitch, sizeof(T) * 4 * (k1 - k0), m, cudaMemcpyDeviceToHost, st));
+        ROTORSWEEP_CUDA(cudaMemcpy2DAsync(e.section_data.data() + (c * S + k0) * 4, pitch,
+                                          buf.sections_data + k0 * 4, pitch, sizeof(T) * 4 * (k1 - k0), m,
+                                          cudaMemcpyDeviceToHost, st));
       }
       ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
       float ms = 0;
@@ -329,7 +341,8 @@ std::vector<gpu_info> cuda_devices() {
   for (int i = 0; i < n; ++i) {
     cudaDeviceProp p{};
     if (cudaGetDeviceProperties(&p, i) != cudaSuccess) continue;
-    out.push_back({i, p.name, double(p.totalGlobalMem) / 1073741824.0, p.multiProcessorCount, p.major, p.minor});
+    out.push_back(
+        {i, p.name, double(p.totalGlobalMem) / 1073741824.0, p.multiProcessorCount, p.major, p.minor});
   }
   return out;
 }

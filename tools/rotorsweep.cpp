@@ -1,15 +1,16 @@
 // The rotorsweep command-line interface (DESIGN 4).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
-#include <csignal>
-#include <filesystem>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "rotorsweep/backend.hpp"
@@ -88,8 +89,10 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
       ->capture_default_str();
   sc->add_option("--precision", c.precision, "double | float")->capture_default_str();
   sc->add_option("--threads", c.threads, "CPU threads (0 = all cores)")->capture_default_str();
-  sc->add_option("--simd-arch", c.simd_arch, "force the SIMD instruction set: sse4.2 | avx2 | avx512f | neon64");
-  sc->add_option("--gpus", c.gpus, "CUDA devices to use, e.g. 0,1 (default: all); lanes are split across them")
+  sc->add_option("--simd-arch", c.simd_arch,
+                 "force the SIMD instruction set: sse4.2 | avx2 | avx512f | neon64");
+  sc->add_option("--gpus", c.gpus,
+                 "CUDA devices to use, e.g. 0,1 (default: all); lanes are split across them")
       ->delimiter(',')
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
@@ -106,10 +109,12 @@ std::array<double, 4> parse4(const std::string& text, const char* what) {
   std::string item;
   int n = 0;
   while (std::getline(ss, item, ',')) {
-    if (n == 4) throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+    if (n == 4)
+      throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
     v[n++] = rs::parse_double(item, what);
   }
-  if (n != 4) throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+  if (n != 4)
+    throw rs::input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
   return v;
 }
 
@@ -146,10 +151,12 @@ double max_scaled_difference(const rs::bifurcation_result& a, const rs::bifurcat
 // The twin's offset (1e-9 of delta) is below float's resolution of the state; say so once.
 void warn_float_twin(rs::precision p, bool twin) {
   if (p == rs::precision::float32 && twin)
-    std::fprintf(stderr,
-                 "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
-                 "(about 3 %% of chaotic samples change sign); --method variational is as exact in float as in double\n",
-                 prog);
+    std::fprintf(
+        stderr,
+        "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
+        "(about 3 %% of chaotic samples change sign); --method variational is as exact in float as in "
+        "double\n",
+        prog);
 }
 
 // Ctrl-C (or SIGTERM) asks a map to stop after saving its finished tiles; a second one
@@ -162,8 +169,9 @@ extern "C" void on_stop_signal(int sig) {
 
 std::string map_progress_text(const rs::map_progress& p) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "map: tiles %d/%d  %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s", p.tiles_done,
-                p.tiles_total, p.lane_steps_total > 0 ? 100.0 * p.lane_steps_done / p.lane_steps_total : 100.0,
+  std::snprintf(buf, sizeof buf, "map: tiles %d/%d  %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s",
+                p.tiles_done, p.tiles_total,
+                p.lane_steps_total > 0 ? 100.0 * p.lane_steps_done / p.lane_steps_total : 100.0,
                 human(p.lane_steps_done).c_str(), human(p.lane_steps_total).c_str(),
                 human(p.lane_steps_per_second).c_str(), clock_text(p.eta_seconds).c_str());
   return buf;
@@ -207,8 +215,9 @@ int run_info() {
               be->instruction_set().c_str(), be->threads());
   std::printf("SIMD instruction sets compiled in (best first):\n");
   for (const auto& a : rs::simd_archs())
-    std::printf("  %-8s %-26s %2zu doubles / %2zu floats per batch  %s\n", a.name.c_str(), a.description.c_str(),
-                a.width_double, a.width_float, a.supported ? "supported by this CPU" : "not supported by this CPU");
+    std::printf("  %-8s %-26s %2zu doubles / %2zu floats per batch  %s\n", a.name.c_str(),
+                a.description.c_str(), a.width_double, a.width_float,
+                a.supported ? "supported by this CPU" : "not supported by this CPU");
   std::printf("precisions: double, float\n");
   const auto gpus = rs::cuda_devices();
   if (!rs::cuda_built())
@@ -217,8 +226,8 @@ int run_info() {
     std::printf("GPUs: none found (CUDA backend built, no usable device or driver)\n");
   else
     for (const auto& g : gpus)
-      std::printf("GPU %d: %s, %.1f GiB, %d SMs, compute capability %d.%d\n", g.index, g.name.c_str(), g.memory_gib,
-                  g.sm_count, g.major, g.minor);
+      std::printf("GPU %d: %s, %.1f GiB, %d SMs, compute capability %d.%d\n", g.index, g.name.c_str(),
+                  g.memory_gib, g.sm_count, g.major, g.minor);
   return 0;
 }
 
@@ -227,7 +236,8 @@ int run_info() {
 int main(int argc, char** argv) {
   CLI::App app{
       "rotorsweep: massive parameter sweeps of a Jeffcott rotor whose rigid blades rub an outer ring\n"
-      "(Thiery & Aidanpaa 2012). Every lane is an independent rotor; RK4 in phase; Poincare sections at 2 pi."};
+      "(Thiery & Aidanpaa 2012). Every lane is an independent rotor; RK4 in phase; Poincare sections at 2 "
+      "pi."};
   app.name("rotorsweep");
   app.require_subcommand(1);
   app.set_version_flag("--version", rs::version());
@@ -236,7 +246,8 @@ int main(int argc, char** argv) {
       "  rotorsweep bifurcation --sweep omega=0.1:1.0:1000 --out fig2c\n"
       "  rotorsweep bifurcation --sweep omega=0.7:0.8:400 --continuation --set y0=0.01000002 --out zoom\n"
       "  rotorsweep lyapunov --sweep omega=0.1:1.0:500 --periods 2000 --out fig2d\n"
-      "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --steps-per-rev 1024 --out omy0\n"
+      "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --steps-per-rev 1024 --out "
+      "omy0\n"
       "  rotorsweep info\n"
       "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
 
@@ -254,22 +265,29 @@ int main(int argc, char** argv) {
     sc->add_option("--sweep", sweep, sweep_help)->required();
     sc->add_flag("--continuation", spec.continuation,
                  "seed each sample with the final state of the previous one (the paper's method)");
-    sc->add_option("--transient", spec.integ.transient, "revolutions before recording")->capture_default_str();
-    sc->add_option("--steps-per-rev", spec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+    sc->add_option("--transient", spec.integ.transient, "revolutions before recording")
+        ->capture_default_str();
+    sc->add_option("--steps-per-rev", spec.integ.steps_per_rev, "RK4 steps per revolution (N)")
+        ->capture_default_str();
     sc->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
-    sc->add_option("--starts", spec.start.starts, "initial states per sample: the first is --initial, the rest "
-                                                  "are drawn from --start-box")->capture_default_str();
-    sc->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
-                                       "delta*w_n,delta*w_n)");
+    sc->add_option("--starts", spec.start.starts,
+                   "initial states per sample: the first is --initial, the rest "
+                   "are drawn from --start-box")
+        ->capture_default_str();
+    sc->add_option("--start-box", box,
+                   "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
+                   "delta*w_n,delta*w_n)");
     sc->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
     add_common(sc, common, true);
   };
 
   auto* bif = app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
   add_sweep(bif, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:5000");
-  bif->add_option("--sections", spec.integ.sections, "recorded Poincare sections (phase 2 pi)")->capture_default_str();
+  bif->add_option("--sections", spec.integ.sections, "recorded Poincare sections (phase 2 pi)")
+      ->capture_default_str();
   bif->add_option("--plot", plot, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
-  bif->add_option("--period-tol", period_tol, "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
+  bif->add_option("--period-tol", period_tol,
+                  "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
       ->capture_default_str();
   bif->add_option("--period-max", period_max, "largest period detected (period.npy: 0 = not periodic)")
       ->capture_default_str();
@@ -282,10 +300,12 @@ int main(int argc, char** argv) {
   auto* lya = app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter");
   add_sweep(lya, "NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:1000");
   lya->add_option("--periods", periods, "revolutions averaged after the transient")->capture_default_str();
-  lya->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")->capture_default_str();
-  lya->add_option("--method", method,
-                  "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every revolution: "
-                  "the full spectrum)")
+  lya->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")
+      ->capture_default_str();
+  lya->add_option(
+         "--method", method,
+         "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every revolution: "
+         "the full spectrum)")
       ->capture_default_str();
 
   rs::map_spec mspec;
@@ -296,50 +316,63 @@ int main(int argc, char** argv) {
   map->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   map->add_option("--x", map_x, "NAME=FROM:TO:NX across, e.g. omega=0.1:1.0:256")->required();
   map->add_option("--y", map_y, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();
-  map->add_option("--observables", map_observables,
-                  "comma-separated: mle, period, amplitude, max_force, contact_fraction, flag (one integration)")
+  map->add_option(
+         "--observables", map_observables,
+         "comma-separated: mle, period, amplitude, max_force, contact_fraction, flag (one integration)")
       ->capture_default_str();
   map->add_option("--continuation", map_continuation, "x: each row is a chain along x (the paper's method)");
-  map->add_option("--transient", mspec.integ.transient, "revolutions before recording")->capture_default_str();
+  map->add_option("--transient", mspec.integ.transient, "revolutions before recording")
+      ->capture_default_str();
   map->add_option("--sections,--periods", mspec.integ.sections,
                   "revolutions recorded after the transient: the averaging length of mle and the observers")
       ->capture_default_str();
-  map->add_option("--steps-per-rev", mspec.integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
-  map->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
-  map->add_option("--starts", mspec.start.starts, "initial states per pixel (K): the first is --initial, the rest "
-                                                  "are drawn from --start-box; attractors.npy counts distinct ones")
+  map->add_option("--steps-per-rev", mspec.integ.steps_per_rev, "RK4 steps per revolution (N)")
       ->capture_default_str();
-  map->add_option("--start-box", box, "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
-                                      "delta*w_n,delta*w_n)");
+  map->add_option("--initial", initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+  map->add_option("--starts", mspec.start.starts,
+                  "initial states per pixel (K): the first is --initial, the rest "
+                  "are drawn from --start-box; attractors.npy counts distinct ones")
+      ->capture_default_str();
+  map->add_option("--start-box", box,
+                  "half widths dx,dy,dvx,dvy of the start box (default delta,delta,"
+                  "delta*w_n,delta*w_n)");
   map->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
-  map->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")->capture_default_str();
+  map->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")
+      ->capture_default_str();
   map->add_option("--method", method, "mle by twin (the paper's) | variational (also spectrum.npy)")
       ->capture_default_str();
   map->add_option("--period-tol", mspec.period.tol, "period detection tolerance in the scaled state")
       ->capture_default_str();
-  map->add_option("--period-max", mspec.period.max_period, "largest period detected (period.npy: 0 = not periodic)")
+  map->add_option("--period-max", mspec.period.max_period,
+                  "largest period detected (period.npy: 0 = not periodic)")
       ->capture_default_str();
   map->add_option("--period-window", mspec.period_window,
                   "last sections used for periods and attractors (0 = min(sections, 4 x period-max))")
       ->capture_default_str();
-  map->add_option("--attractor-tol", mspec.attractor_tol, "scaled distance below which two starts share an orbit")
+  map->add_option("--attractor-tol", mspec.attractor_tol,
+                  "scaled distance below which two starts share an orbit")
       ->capture_default_str();
   map->add_option("--tile-rows", mspec.tile_rows, "grid rows per saved tile (0 = about 4096 pixel-starts)")
       ->capture_default_str();
   long long map_batch = 0;
-  map->add_option("--batch-lanes", map_batch, "lanes per backend call (0 = what the backend prefers: ~4096 on the "
-                                              "CPU, ~2 x 2048 per SM on a GPU); results do not depend on it")
+  map->add_option("--batch-lanes", map_batch,
+                  "lanes per backend call (0 = what the backend prefers: ~4096 on the "
+                  "CPU, ~2 x 2048 per SM on a GPU); results do not depend on it")
       ->capture_default_str();
-  map->add_flag("--resume", map_resume, "continue the map in --out, skipping its saved tiles (settings must match)");
+  map->add_flag("--resume", map_resume,
+                "continue the map in --out, skipping its saved tiles (settings must match)");
   map->add_flag("--log", map_log, "log colour scale for amplitude, max_force and contact_fraction images");
   add_common(map, common, true);
 
-  auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
+  auto* bench =
+      app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
   bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::vector<std::size_t> bench_lanes{4096};
   int bench_steps = 4096, bench_revs = 1;
   std::string bench_precision = "both", bench_json;
-  bench->add_option("--lanes", bench_lanes, "lane counts (comma-separated)")->delimiter(',')->capture_default_str()
+  bench->add_option("--lanes", bench_lanes, "lane counts (comma-separated)")
+      ->delimiter(',')
+      ->capture_default_str()
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   bench->add_option("--steps-per-rev", bench_steps, "RK4 steps per revolution")->capture_default_str();
   bench->add_option("--revs", bench_revs, "timed revolutions per row")->capture_default_str();
@@ -409,20 +442,25 @@ int main(int argc, char** argv) {
         precs = {rs::precision::float64, rs::precision::float32};
       else
         precs = {rs::parse_precision(bench_precision)};
-      if (bench_steps < 4 || bench_steps > (1 << 24)) throw rs::input_error("--steps-per-rev must be in 4..16777216");
+      if (bench_steps < 4 || bench_steps > (1 << 24))
+        throw rs::input_error("--steps-per-rev must be in 4..16777216");
       if (bench_revs < 1) throw rs::input_error("--revs must be >= 1");
       for (auto l : bench_lanes)
         if (l < 1 || double(l) * (6 + 4 * 8) * 8 > 0.5 * rs::available_memory_bytes())
-          throw rs::input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
+          throw rs::input_error("--lanes " + std::to_string(l) +
+                                " is out of range for this machine's memory");
       if (!bench_json.empty()) rs::ensure_writable_dir(std::filesystem::absolute(bench_json).parent_path());
       for (const auto& b : bench_backends)
         if (b != "scalar" && b != "simd" && b != "cuda")
           throw rs::input_error("--backends: unknown backend '" + b + "' (known: scalar, simd, cuda)");
-      const auto rows =
-          rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs, ::isatty(STDERR_FILENO), bench_backends);
-      std::printf("reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 revolutions\n%s",
-                  bench_steps, bench_revs, rs::format_table(rows).c_str());
-      if (!bench_json.empty()) rs::write_file_atomic(bench_json, rs::table_json(rows, bench_steps, bench_revs));
+      const auto rows = rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs,
+                                             ::isatty(STDERR_FILENO), bench_backends);
+      std::printf(
+          "reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 "
+          "revolutions\n%s",
+          bench_steps, bench_revs, rs::format_table(rows).c_str());
+      if (!bench_json.empty())
+        rs::write_file_atomic(bench_json, rs::table_json(rows, bench_steps, bench_revs));
       return 0;
     }
 
@@ -450,8 +488,10 @@ int main(int argc, char** argv) {
       opts.gpus = common.gpus;
       auto be = rs::make_backend(opts);
       rs::ensure_writable_dir(common.out);
-      if (rs::check_map_dir(mspec, *be, common.out, map_resume) == rs::map_dir_state::complete && map_resume) {
-        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog, common.out.c_str());
+      if (rs::check_map_dir(mspec, *be, common.out, map_resume) == rs::map_dir_state::complete &&
+          map_resume) {
+        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
+                     common.out.c_str());
         return 0;
       }
 
@@ -466,11 +506,13 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s: %s\n", prog, m.c_str());
       };
       const double total = rs::map_lane_steps(mspec);
-      std::fprintf(stderr, "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
-                   prog, mspec.x.name.c_str(), mspec.y.name.c_str(), static_cast<long long>(mspec.x.count),
-                   static_cast<long long>(mspec.y.count), mspec.start.starts, mspec.start.starts > 1 ? "s" : "",
-                   mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
-                   be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
+      std::fprintf(
+          stderr,
+          "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
+          prog, mspec.x.name.c_str(), mspec.y.name.c_str(), static_cast<long long>(mspec.x.count),
+          static_cast<long long>(mspec.y.count), mspec.start.starts, mspec.start.starts > 1 ? "s" : "",
+          mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
+          be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
       warn_float_twin(mspec.prec, mspec.lyapunov.enabled && !mspec.lyapunov.variational);
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
@@ -479,12 +521,15 @@ int main(int argc, char** argv) {
       std::signal(SIGTERM, SIG_DFL);
       printer.end_line();
       if (outcome.status == rs::map_status::already_complete) {
-        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog, common.out.c_str());
+        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
+                     common.out.c_str());
         return 0;
       }
       if (outcome.status == rs::map_status::interrupted) {
-        std::fprintf(stderr, "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
-                     "continue\n", prog, outcome.tiles_done, outcome.tiles_total, common.out.c_str());
+        std::fprintf(stderr,
+                     "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
+                     "continue\n",
+                     prog, outcome.tiles_done, outcome.tiles_total, common.out.c_str());
         return 130;
       }
       rs::map_context ctx{joined_command_line(argc, argv), common.preset, map_log};
@@ -492,10 +537,11 @@ int main(int argc, char** argv) {
       rs::finish_map_dir(common.out);
       std::size_t flagged = 0;
       for (auto f : outcome.result.flag) flagged += f;
-      std::fprintf(stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
-                   prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
-                   outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
-                   flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common.out.c_str());
+      std::fprintf(
+          stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
+          prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
+          outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
+          flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common.out.c_str());
       return 0;
     }
 
@@ -518,7 +564,8 @@ int main(int argc, char** argv) {
     if (seed < 0) throw rs::input_error("--seed must be >= 0");
     spec.start.seed = static_cast<std::uint64_t>(seed);
     const auto coord = rs::parse_plot_coord(plot);
-    if (!(period_tol > 0) || !std::isfinite(period_tol)) throw rs::input_error("--period-tol must be a positive number");
+    if (!(period_tol > 0) || !std::isfinite(period_tol))
+      throw rs::input_error("--period-tol must be a positive number");
     if (period_max < 1) throw rs::input_error("--period-max must be >= 1");
     rs::check_spec(spec);
     auto opts = rs::backend_named(common.backend, common.threads);
@@ -552,11 +599,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
                  "%d threads)%s -> %s\n",
-                 prog, command.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count), result.starts,
-                 human(result.lane_steps).c_str(), result.wall_seconds,
+                 prog, command.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count),
+                 result.starts, human(result.lane_steps).c_str(), result.wall_seconds,
                  human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
                  rs::to_string(spec.prec).c_str(), be->threads(),
-                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common.out.c_str());
+                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "",
+                 common.out.c_str());
     return 0;
   } catch (const rs::input_error& e) {
     std::fprintf(stderr, "%s: error: %s\n", prog, e.what());

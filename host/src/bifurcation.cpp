@@ -1,12 +1,13 @@
 #include "rotorsweep/bifurcation.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 #include "rotorsweep/error.hpp"
 
@@ -56,8 +57,8 @@ std::array<double, 4> default_start_box(const model_params& p) {
   return {d, d, d * p.omega_n(), d * p.omega_n()};
 }
 
-std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box, std::uint64_t sample,
-                                  int k) {
+std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box,
+                                  std::uint64_t sample, int k) {
   std::array<double, 4> out{};
   for (int c = 0; c < 4; ++c) {
     const double u = k == 0 ? 0.5 : start_draw(s.seed, sample, static_cast<std::uint64_t>(k), c);
@@ -77,14 +78,14 @@ template <class T>
 void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
               const lyapunov_settings& ly, double& done, double total, const progress_fn& progress) {
   const double lane_rev = double(e.lanes) * in.steps_per_rev;
-  const int chunk = static_cast<int>(std::clamp(std::floor(2e8 / (double(e.padded) * in.steps_per_rev)),
-                                                1.0, 1e6));
+  const int chunk =
+      static_cast<int>(std::clamp(std::floor(2e8 / (double(e.padded) * in.steps_per_rev)), 1.0, 1e6));
   auto run = [&](int from, int to) {
     for (int r = from; r < to;) {
       const int n = std::min(chunk, to - r);
       const auto mode = !ly.enabled || r < in.transient ? kernels::lyapunov_mode::none
-                        : ly.variational                  ? kernels::lyapunov_mode::variational
-                                                          : kernels::lyapunov_mode::twin;
+                        : ly.variational                ? kernels::lyapunov_mode::variational
+                                                        : kernels::lyapunov_mode::twin;
       be.advance(e, table, advance_request{r, n, in.transient, mode, ly.eps});
       r += n;
       done += lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1);
@@ -194,7 +195,8 @@ void check_spec(const bifurcation_spec& spec) {
   if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
   if (in.sections < 1) throw input_error("--sections must be >= 1, got " + std::to_string(in.sections));
   if (double(in.transient) + in.sections > 2e9) throw input_error("--transient + --sections is too large");
-  if (spec.start.starts < 1) throw input_error("--starts must be >= 1, got " + std::to_string(spec.start.starts));
+  if (spec.start.starts < 1)
+    throw input_error("--starts must be >= 1, got " + std::to_string(spec.start.starts));
   if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
   for (double v : spec.start.initial)
     if (!std::isfinite(v)) throw input_error("--initial must be four finite numbers");

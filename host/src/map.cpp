@@ -47,7 +47,8 @@ std::vector<map_observable> parse_map_observables(std::string_view list) {
     const auto comma = std::min(list.find(',', pos), list.size());
     const std::string item(list.substr(pos, comma - pos));
     pos = comma + 1;
-    if (item.empty()) throw input_error("--observables: empty name in '" + std::string(list) + "' (known: " + known + ")");
+    if (item.empty())
+      throw input_error("--observables: empty name in '" + std::string(list) + "' (known: " + known + ")");
     bool found = false;
     for (const auto& [v, n] : observable_names)
       if (item == n) {
@@ -102,7 +103,8 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
   try {
     return sample_params(ps, s.x);
   } catch (const input_error& e) {
-    throw input_error(std::string(e.what()) + ", " + s.y.name + " = " + format_number(yv[static_cast<std::size_t>(r)]));
+    throw input_error(std::string(e.what()) + ", " + s.y.name + " = " +
+                      format_number(yv[static_cast<std::size_t>(r)]));
   }
 }
 
@@ -116,7 +118,8 @@ double bytes_per_lane(const map_spec& s) {
 void check_map_spec(const map_spec& s) {
   const auto& in = s.integ;
   if (s.x.name == s.y.name) throw input_error("--x and --y sweep the same parameter '" + s.x.name + "'");
-  if (s.x.count > (1 << 20) || s.y.count > (1 << 20)) throw input_error("--x/--y: at most 1048576 values per axis");
+  if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
+    throw input_error("--x/--y: at most 1048576 values per axis");
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
     throw input_error("--steps-per-rev must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
   if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
@@ -132,7 +135,8 @@ void check_map_spec(const map_spec& s) {
       if (!std::isfinite(v) || v < 0) throw input_error("--start-box must be four finite numbers >= 0");
   if (s.observes(map_observable::mle) && !(s.lyapunov.eps > 0 && s.lyapunov.eps < 1))
     throw input_error("--eps must be in (0, 1), got " + format_number(s.lyapunov.eps));
-  if (!(s.period.tol > 0) || !std::isfinite(s.period.tol)) throw input_error("--period-tol must be a positive number");
+  if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))
+    throw input_error("--period-tol must be a positive number");
   if (s.period.max_period < 1) throw input_error("--period-max must be >= 1");
   if (s.period_window < 0) throw input_error("--period-window must be >= 0 (0 = automatic)");
   if (!(s.attractor_tol > 0) || !std::isfinite(s.attractor_tol))
@@ -142,12 +146,14 @@ void check_map_spec(const map_spec& s) {
   const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;
   const double out_bytes = pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.variational ? 32 : 0) +
                                      (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
-  const double tile_lanes = double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
+  const double tile_lanes =
+      double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
   const double bytes = out_bytes * 2 + tile_lanes * (bytes_per_lane(s) + 80);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
-    throw input_error("the map needs about " + format_number(bytes / 1073741824.0) + " GiB of memory, more than the " +
-                      format_number(avail / 1073741824.0) + " GiB available: use a smaller grid or fewer starts");
+    throw input_error("the map needs about " + format_number(bytes / 1073741824.0) +
+                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
+                      " GiB available: use a smaller grid or fewer starts");
   // Every pixel valid: every row resolves with every x value (the first failure is named).
   for (std::int64_t r = 0; r < s.y.count; ++r) row_params(s, r);
 }
@@ -213,9 +219,11 @@ std::string map_job_json(const map_spec& s, const backend& be) {
   for (auto o : s.observables) obs.push_back(to_string(o));
   j["observables"] = obs;
   if (s.observes(map_observable::mle))
-    j["lyapunov"] = {{"method", s.lyapunov.variational ? "variational" : "twin"}, {"eps", number_text(s.lyapunov.eps)}};
+    j["lyapunov"] = {{"method", s.lyapunov.variational ? "variational" : "twin"},
+                     {"eps", number_text(s.lyapunov.eps)}};
   if (s.keeps_sections())
-    j["periods"] = {{"tol", number_text(s.period.tol)}, {"max_period", s.period.max_period}, {"window", s.window()}};
+    j["periods"] = {
+        {"tol", number_text(s.period.tol)}, {"max_period", s.period.max_period}, {"window", s.window()}};
   if (s.start.starts > 1) j["attractor_tol"] = number_text(s.attractor_tol);
   j["tile_rows"] = s.rows_per_tile();
   j["backend"] = be.result_identity();
@@ -255,7 +263,9 @@ struct layout {
         period(spec.keeps_sections()),
         attractors(spec.start.starts > 1) {}
   int row0(int t) const { return t * rows_per_tile; }
-  int rows(int t) const { return static_cast<int>(std::min<std::int64_t>(rows_per_tile, s.y.count - row0(t))); }
+  int rows(int t) const {
+    return static_cast<int>(std::min<std::int64_t>(rows_per_tile, s.y.count - row0(t)));
+  }
   std::size_t pixels(int t) const { return std::size_t(rows(t)) * std::size_t(s.x.count); }
   std::size_t lanes(int t) const { return pixels(t) * s.start.starts; }
 
@@ -338,8 +348,8 @@ bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t) 
   std::ifstream in(p, std::ios::binary);
   tile_header h{};
   in.read(reinterpret_cast<char*>(&h), sizeof h);
-  return in && std::memcmp(h.magic, tile_magic, 8) == 0 && h.job == job && h.tile == t && h.row0 == L.row0(t) &&
-         h.rows == L.rows(t) && h.nx == L.s.x.count && h.starts == L.s.start.starts;
+  return in && std::memcmp(h.magic, tile_magic, 8) == 0 && h.job == job && h.tile == t &&
+         h.row0 == L.row0(t) && h.rows == L.rows(t) && h.nx == L.s.x.count && h.starts == L.s.start.starts;
 }
 
 tile_data read_tile(const fs::path& dir, const layout& L, int t) {
@@ -359,11 +369,13 @@ tile_data read_tile(const fs::path& dir, const layout& L, int t) {
 }
 
 // The first key where two job descriptions differ, as "a.b: was X, now Y".
-std::string first_difference(const nlohmann::ordered_json& was, const nlohmann::ordered_json& now, const std::string& at = "") {
+std::string first_difference(const nlohmann::ordered_json& was, const nlohmann::ordered_json& now,
+                             const std::string& at = "") {
   if (was.is_object() && now.is_object()) {
     for (auto it = now.begin(); it != now.end(); ++it) {
       const std::string key = at.empty() ? it.key() : at + "." + it.key();
-      if (!was.contains(it.key())) return key + ": not set when the map was started, now " + it.value().dump();
+      if (!was.contains(it.key()))
+        return key + ": not set when the map was started, now " + it.value().dump();
       auto d = first_difference(was[it.key()], it.value(), key);
       if (!d.empty()) return d;
     }
@@ -431,7 +443,8 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
       for (int w = 0; w < 2; ++w) {
         for (int i = 0; i < M; ++i) mean[w] += at(w ? b : a, i, c);
         mean[w] /= M;
-        for (int i = 0; i < M; ++i) sd[w] += (at(w ? b : a, i, c) - mean[w]) * (at(w ? b : a, i, c) - mean[w]);
+        for (int i = 0; i < M; ++i)
+          sd[w] += (at(w ? b : a, i, c) - mean[w]) * (at(w ? b : a, i, c) - mean[w]);
         sd[w] = std::sqrt(sd[w] / M);
       }
       const double big = std::max({sd[0], sd[1], tol}), small = std::max(std::min(sd[0], sd[1]), tol);
@@ -464,9 +477,9 @@ struct runner {
   const layout& L;
   backend& be;
   const map_run_options& opts;
-  double total = 0, done = 0;       // lane-steps of the whole map, and done (resumed included)
-  double run_steps = 0;             // integrated by this process
-  double estimate_rate = 0;         // from the calibration
+  double total = 0, done = 0;  // lane-steps of the whole map, and done (resumed included)
+  double run_steps = 0;        // integrated by this process
+  double estimate_rate = 0;    // from the calibration
   clock_type::time_point t0 = clock_type::now();
   int tiles_done = 0;
   std::array<double, 4> box{};
@@ -556,13 +569,14 @@ struct runner {
   }
 
   template <class T>
-  void attractors_of(const ensemble<T>& e, std::size_t lane0, tile_data& d, std::size_t pixel, const model_params& p) {
+  void attractors_of(const ensemble<T>& e, std::size_t lane0, tile_data& d, std::size_t pixel,
+                     const model_params& p) {
     const int K = s.start.starts, M = s.window();
     std::vector<double> sec(std::size_t(K) * M * 4);
     const T* src = e.section_data.data() + lane0 * std::size_t(e.sections) * 4;
     std::copy(src, src + sec.size(), sec.begin());
-    d.attractors[pixel] = count_attractors(sec.data(), M, d.period.data() + pixel * K, d.flag.data() + pixel * K, K, p,
-                                           s.attractor_tol);
+    d.attractors[pixel] = count_attractors(sec.data(), M, d.period.data() + pixel * K,
+                                           d.flag.data() + pixel * K, K, p, s.attractor_tol);
   }
 
   template <class T>
@@ -576,7 +590,8 @@ struct runner {
 
   // Independent pixels: one lane per pixel and start. False when stopped.
   template <class T>
-  bool run_independent(const std::vector<int>& tiles, const trig_table<T>& table, std::vector<tile_data>& out) {
+  bool run_independent(const std::vector<int>& tiles, const trig_table<T>& table,
+                       std::vector<tile_data>& out) {
     const auto NX = static_cast<std::size_t>(s.x.count);
     const int K = s.start.starts;
     std::size_t lanes = 0;
@@ -622,7 +637,8 @@ struct runner {
   // Continuation along x: one chain per row and start, through the columns in order; a
   // chain that ran away restarts from its start state at the next column.
   template <class T>
-  bool run_continuation(const std::vector<int>& tiles, const trig_table<T>& table, std::vector<tile_data>& out) {
+  bool run_continuation(const std::vector<int>& tiles, const trig_table<T>& table,
+                        std::vector<tile_data>& out) {
     const auto NX = static_cast<std::size_t>(s.x.count);
     const int K = s.start.starts;
     std::vector<std::vector<model_params>> rows;
@@ -635,7 +651,9 @@ struct runner {
     const std::size_t chains = rows.size() * K;
     auto e = make_ensemble<T>(chains, rows.front().front());
     for (std::size_t i = 0; i < tiles.size(); ++i) L.allocate(out[i], tiles[i]);
-    auto start_of = [&](std::size_t row, int k) { return start_state(s.start, box, std::uint64_t(row_index[row]) * NX, k); };
+    auto start_of = [&](std::size_t row, int k) {
+      return start_state(s.start, box, std::uint64_t(row_index[row]) * NX, k);
+    };
     for (std::size_t c = 0; c < NX; ++c) {
       std::vector<std::array<double, 4>> initial(chains);
       for (std::size_t row = 0; row < rows.size(); ++row)
@@ -679,8 +697,9 @@ struct runner {
   double calibrate(double& rate) {
     const auto NX = static_cast<std::size_t>(s.x.count), NY = static_cast<std::size_t>(s.y.count);
     const std::size_t pixels = NX * NY;
-    std::size_t lanes = s.continuation_x ? std::min<std::size_t>(NY * s.start.starts, be.preferred_lanes())
-                                         : std::min<std::size_t>(pixels * s.start.starts, be.preferred_lanes());
+    std::size_t lanes = s.continuation_x
+                            ? std::min<std::size_t>(NY * s.start.starts, be.preferred_lanes())
+                            : std::min<std::size_t>(pixels * s.start.starts, be.preferred_lanes());
     lanes = std::max<std::size_t>(1, std::min<std::size_t>(lanes, 1 << 22));
     const auto first = row_params(s, 0).front();
     ensemble<T> e;
@@ -698,8 +717,10 @@ struct runner {
     }
     e.fill_padding();
     const auto table = trig_table<T>::make(s.integ.steps_per_rev, first.blades);
-    const int revs = std::max(1, int(std::lround(std::min(4.0, 2e8 / (double(lanes) * s.integ.steps_per_rev)))));
-    be.advance(e, table, advance_request{0, 1, 1 << 30, kernels::lyapunov_mode::none, s.lyapunov.eps});  // warm-up
+    const int revs =
+        std::max(1, int(std::lround(std::min(4.0, 2e8 / (double(lanes) * s.integ.steps_per_rev)))));
+    be.advance(e, table,
+               advance_request{0, 1, 1 << 30, kernels::lyapunov_mode::none, s.lyapunov.eps});  // warm-up
     auto timed = [&](kernels::lyapunov_mode m) {
       const auto a = clock_type::now();
       be.advance(e, table, advance_request{1, revs, 1 << 30, m, s.lyapunov.eps});
@@ -709,7 +730,8 @@ struct runner {
     const double plain = timed(kernels::lyapunov_mode::none);
     double recorded = plain;
     if (L.mle) {
-      const auto m = s.lyapunov.variational ? kernels::lyapunov_mode::variational : kernels::lyapunov_mode::twin;
+      const auto m =
+          s.lyapunov.variational ? kernels::lyapunov_mode::variational : kernels::lyapunov_mode::twin;
       if (s.lyapunov.variational)
         e.seed_tangents();
       else
@@ -728,7 +750,8 @@ struct runner {
 
 }  // namespace
 
-map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text, bool resume) {
+map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text,
+                            bool resume) {
   const fs::path dir(dir_text);
   const std::string job = map_job_json(spec, be);
   if (!fs::exists(dir / "map_job.json")) return map_dir_state::empty;
@@ -752,7 +775,8 @@ map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::
   return complete ? map_dir_state::complete : map_dir_state::unfinished;
 }
 
-map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text, const map_run_options& opts) {
+map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text,
+                    const map_run_options& opts) {
   check_map_spec(spec);
   const fs::path dir(dir_text);
   ensure_writable_dir(dir);
@@ -803,8 +827,9 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
       const double left = run.total - run.done;
       const long sec = std::lround(outcome.estimate_seconds);
       char buf[200];
-      std::snprintf(buf, sizeof buf, "calibration: %.3g lane-steps/s -> %.3g lane-steps to go, about %ld:%02ld:%02ld",
-                    rate, left, sec / 3600, (sec / 60) % 60, sec % 60);
+      std::snprintf(buf, sizeof buf,
+                    "calibration: %.3g lane-steps/s -> %.3g lane-steps to go, about %ld:%02ld:%02ld", rate,
+                    left, sec / 3600, (sec / 60) % 60, sec % 60);
       opts.log(buf);
     }
   }
@@ -812,7 +837,8 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   run.report(false);
 
   // Batches of consecutive unfinished tiles, about preferred_lanes() lanes each.
-  const std::size_t want = std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
+  const std::size_t want =
+      std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
   int t = 0;
   while (t < L.tiles) {
     if (finished[t]) {
@@ -873,7 +899,8 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
     r.initial_states.assign(n * 4, 0.0);
   }
   for (int tt = 0; tt < L.tiles; ++tt) {
-    if (!tile_valid(dir, L, job_hash, tt)) throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
+    if (!tile_valid(dir, L, job_hash, tt))
+      throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
     const auto d = read_tile(dir, L, tt);
     const std::size_t o = std::size_t(d.row0) * NX * K;
     auto place = [&](const auto& src, auto& dst, std::size_t per) {

@@ -37,8 +37,8 @@ std::string utc_now() {
 
 }  // namespace
 
-std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcation_result& r, const backend& be,
-                                  const run_context& ctx) {
+std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcation_result& r,
+                                  const backend& be, const run_context& ctx) {
   nlohmann::ordered_json j;
   j["rotorsweep_version"] = version();
   j["command"] = ctx.command;
@@ -72,14 +72,14 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
                      {"section_phase", "2 pi"},
                      {"mode", spec.continuation ? "continuation" : "independent"}};
   if (ctx.convergence_max_diff >= 0)
-    j["integrator"]["convergence_check"] = {
-        {"compared_with_steps_per_rev", 2 * spec.integ.steps_per_rev},
-        {"max_section_difference_scaled", ctx.convergence_max_diff},
-        {"scale", "x, y by delta; vx, vy by delta * omega_n"}};
+    j["integrator"]["convergence_check"] = {{"compared_with_steps_per_rev", 2 * spec.integ.steps_per_rev},
+                                            {"max_section_difference_scaled", ctx.convergence_max_diff},
+                                            {"scale", "x, y by delta; vx, vy by delta * omega_n"}};
   const auto& box = spec.start.box;
   j["starts"] = {{"count", spec.start.starts},
                  {"initial", spec.start.initial},
-                 {"box", box ? nlohmann::ordered_json(*box) : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n")},
+                 {"box", box ? nlohmann::ordered_json(*box)
+                             : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n")},
                  {"seed", spec.start.seed},
                  {"file", "starts.npy"}};
   j["backend"] = {{"name", be.name()},
@@ -89,18 +89,20 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   std::size_t flagged = 0;
   for (auto f : r.flag) flagged += f;
   if (spec.lyapunov.enabled)
-    j["lyapunov"] = {{"method", spec.lyapunov.variational ? "variational" : "twin"},
-                     {"eps_scaled", spec.lyapunov.eps},
-                     {"renormalised", spec.lyapunov.variational ? "QR (Gram-Schmidt) every revolution, scaled state"
-                                                                : "at every section (phase 2 pi)"},
-                     {"averaged_revolutions", spec.integ.sections},
-                     {"unit", "1/s"},
-                     {"file", "mle.npy"}};
+    j["lyapunov"] = {
+        {"method", spec.lyapunov.variational ? "variational" : "twin"},
+        {"eps_scaled", spec.lyapunov.eps},
+        {"renormalised", spec.lyapunov.variational ? "QR (Gram-Schmidt) every revolution, scaled state"
+                                                   : "at every section (phase 2 pi)"},
+        {"averaged_revolutions", spec.integ.sections},
+        {"unit", "1/s"},
+        {"file", "mle.npy"}};
   else
-    j["periods"] = {{"file", "period.npy"},
-                  {"tolerance_scaled", ctx.period_tol},
-                  {"max_period", ctx.period_max},
-                  {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the recorded sections; 0 = not periodic"}};
+    j["periods"] = {
+        {"file", "period.npy"},
+        {"tolerance_scaled", ctx.period_tol},
+        {"max_period", ctx.period_max},
+        {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the recorded sections; 0 = not periodic"}};
   j["outputs"] = {{"poincare", spec.keep_sections ? "poincare.npy" : "not stored"},
                   {"plot", ctx.plot},
                   {"flagged_lanes", flagged}};
@@ -129,7 +131,8 @@ std::vector<std::int64_t> with_tail(std::vector<std::int64_t> s, std::initialize
   return s;
 }
 // axis, starts and the per-lane observables: what every sweep writes.
-void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec, const bifurcation_result& r) {
+void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec,
+                      const bifurcation_result& r) {
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   const auto lane_shape = lane_shape_of(r);
   write_npy(d / "axis.npy", r.axis_values, {r.count});
@@ -141,23 +144,25 @@ void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& sp
 }
 }  // namespace
 
-void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
-                               const backend& be, const run_context& ctx, plot_coord coord) {
+void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec,
+                               const bifurcation_result& r, const backend& be, const run_context& ctx,
+                               plot_coord coord) {
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   const auto lane_shape = lane_shape_of(r);
   write_npy(d / "poincare.npy", r.sections_data, with_tail(lane_shape, {r.sections, 4}), dt);
   write_lane_files(d, spec, r);
-  const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, {ctx.period_tol, ctx.period_max});
+  const auto periods =
+      detect_periods(r.sections_data, r.sections, r.samples, r.starts, {ctx.period_tol, ctx.period_max});
   write_npy(d / "period.npy", periods, lane_shape);
   const std::string title = "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
-                            to_string(r.samples.front().contact) + " contact, N = " +
-                            std::to_string(spec.integ.steps_per_rev) + ", " +
+                            to_string(r.samples.front().contact) +
+                            " contact, N = " + std::to_string(spec.integ.steps_per_rev) + ", " +
                             (spec.continuation ? "continuation" : "independent") + ")";
   write_png(d / "bifurcation.png", bifurcation_image(r, spec.axis.name, coord, title));
-  write_png(d / "max_force.png", curve_image(r.axis_values, r.max_force, r.starts, spec.axis.name,
-                                             "max contact force [N]", "maximum contact force vs " + spec.axis.name,
-                                             false));
+  write_png(d / "max_force.png",
+            curve_image(r.axis_values, r.max_force, r.starts, spec.axis.name, "max contact force [N]",
+                        "maximum contact force vs " + spec.axis.name, false));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
 }
 
@@ -166,14 +171,16 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   write_npy(d / "mle.npy", r.mle, lane_shape_of(r), dt);
-  if (spec.lyapunov.variational) write_npy(d / "spectrum.npy", r.spectrum, with_tail(lane_shape_of(r), {4}), dt);
+  if (spec.lyapunov.variational)
+    write_npy(d / "spectrum.npy", r.spectrum, with_tail(lane_shape_of(r), {4}), dt);
   write_lane_files(d, spec, r);
   const std::string title = "largest Lyapunov exponent vs " + spec.axis.name + "  (" +
                             (spec.lyapunov.variational ? std::string("variational")
                                                        : "twin, eps = " + format_number(spec.lyapunov.eps)) +
                             ", " + std::to_string(spec.integ.sections) +
                             " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
-  write_png(d / "lyapunov.png", curve_image(r.axis_values, r.mle, r.starts, spec.axis.name, "lambda_max [1/s]", title, true));
+  write_png(d / "lyapunov.png",
+            curve_image(r.axis_values, r.mle, r.starts, spec.axis.name, "lambda_max [1/s]", title, true));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
 }
 
@@ -181,7 +188,8 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
 
 namespace rotorsweep {
 
-std::string map_meta_json(const map_spec& spec, const map_outcome& o, const backend& be, const map_context& ctx) {
+std::string map_meta_json(const map_spec& spec, const map_outcome& o, const backend& be,
+                          const map_context& ctx) {
   nlohmann::ordered_json j;
   j["rotorsweep_version"] = version();
   j["command"] = "map";
@@ -194,7 +202,8 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
   set_param(first, spec.x.name, spec.x.from);
   j["parameters"] = params_json(resolve(first));
   auto axis = [](const axis_spec& a, const char* file) {
-    return nlohmann::ordered_json{{"name", a.name}, {"from", a.from}, {"to", a.to}, {"count", a.count}, {"file", file}};
+    return nlohmann::ordered_json{
+        {"name", a.name}, {"from", a.from}, {"to", a.to}, {"count", a.count}, {"file", file}};
   };
   j["grid"] = {{"x", axis(spec.x, "x.npy")},
                {"y", axis(spec.y, "y.npy")},
@@ -205,17 +214,19 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                      {"recorded_revolutions", spec.integ.sections},
                      {"mode", spec.continuation_x ? "continuation along x" : "independent"}};
   const auto& box = spec.start.box;
-  j["starts"] = {{"count", spec.start.starts},
-                 {"initial", spec.start.initial},
-                 {"box", box ? nlohmann::ordered_json(*box)
-                             : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n of pixel (0, 0)")},
-                 {"seed", spec.start.seed}};
+  j["starts"] = {
+      {"count", spec.start.starts},
+      {"initial", spec.start.initial},
+      {"box", box ? nlohmann::ordered_json(*box)
+                  : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n of pixel (0, 0)")},
+      {"seed", spec.start.seed}};
   if (spec.start.starts > 1) {
     j["starts"]["file"] = "starts.npy";
     j["attractors"] = {{"file", "attractors.npy"},
                        {"tolerance_scaled", spec.attractor_tol},
-                       {"meaning", "distinct attractors among the unflagged starts of a pixel: periodic starts match "
-                                   "by period and section, others by the centre and spread of their section clouds"}};
+                       {"meaning",
+                        "distinct attractors among the unflagged starts of a pixel: periodic starts match "
+                        "by period and section, others by the centre and spread of their section clouds"}};
   }
   j["backend"] = {{"name", be.name()},
                   {"instruction_set", be.instruction_set()},
@@ -231,14 +242,17 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                      {"averaged_revolutions", spec.integ.sections},
                      {"unit", "1/s"}};
   if (spec.keeps_sections())
-    j["periods"] = {{"tolerance_scaled", spec.period.tol},
-                    {"max_period", spec.period.max_period},
-                    {"window_sections", spec.window()},
-                    {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the last window sections; 0 = not periodic"}};
+    j["periods"] = {
+        {"tolerance_scaled", spec.period.tol},
+        {"max_period", spec.period.max_period},
+        {"window_sections", spec.window()},
+        {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the last window sections; 0 = not periodic"}};
   std::size_t flagged = 0;
   for (auto f : o.result.flag) flagged += f;
-  j["outputs"] = {{"flagged_lanes", flagged}, {"colour_scale", ctx.log_scale ? "log (magnitudes)" : "linear"}};
-  j["tiles"] = {{"count", o.tiles_total}, {"rows_per_tile", spec.rows_per_tile()}, {"resumed", o.tiles_resumed}};
+  j["outputs"] = {{"flagged_lanes", flagged},
+                  {"colour_scale", ctx.log_scale ? "log (magnitudes)" : "linear"}};
+  j["tiles"] = {
+      {"count", o.tiles_total}, {"rows_per_tile", spec.rows_per_tile()}, {"resumed", o.tiles_resumed}};
   j["timing"] = {{"wall_seconds", o.wall_seconds},
                  {"lane_steps", map_lane_steps(spec)},
                  {"lane_steps_this_process", o.lane_steps_run},
@@ -272,8 +286,8 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
   for (std::size_t i = 0; i < pixels; ++i) flag0[i] = r.flag[i * K];
   const std::string grid = spec.x.name + " x " + spec.y.name;
   const std::string of_k = K > 1 ? " (start 0 of " + std::to_string(K) + ")" : "";
-  auto image = [&](std::vector<double> values, const std::string& value_label,
-                   const std::string& title, map_scale scale) {
+  auto image = [&](std::vector<double> values, const std::string& value_label, const std::string& title,
+                   map_scale scale) {
     map_image_spec m;
     m.values = std::move(values);
     m.flagged = flag0;
@@ -317,8 +331,8 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
         break;
       case map_observable::contact_fraction:
         write_npy(d / "contact_fraction.npy", r.contact_fraction, shape);
-        m = image(start0(r.contact_fraction), "fraction of steps in contact",
-                  "contact fraction over " + grid, mag);
+        m = image(start0(r.contact_fraction), "fraction of steps in contact", "contact fraction over " + grid,
+                  mag);
         break;
       case map_observable::flag:
         write_npy(d / "flag.npy", r.flag, shape);

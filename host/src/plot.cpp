@@ -20,11 +20,16 @@ plot_coord parse_plot_coord(std::string_view t) {
 
 std::string to_string(plot_coord c) {
   switch (c) {
-    case plot_coord::x: return "x";
-    case plot_coord::y: return "y";
-    case plot_coord::vx: return "vx";
-    case plot_coord::vy: return "vy";
-    case plot_coord::r: return "r";
+    case plot_coord::x:
+      return "x";
+    case plot_coord::y:
+      return "y";
+    case plot_coord::vx:
+      return "vx";
+    case plot_coord::vy:
+      return "vy";
+    case plot_coord::r:
+      return "r";
   }
   return "?";
 }
@@ -67,18 +72,21 @@ double tick_step(const std::vector<double>& t) { return t.size() > 1 ? t[1] - t[
 
 double coord_value(const double* s, plot_coord c) {
   switch (c) {
-    case plot_coord::x: return s[0];
-    case plot_coord::y: return s[1];
-    case plot_coord::vx: return s[2];
-    case plot_coord::vy: return s[3];
-    case plot_coord::r: return std::sqrt(s[0] * s[0] + s[1] * s[1]);
+    case plot_coord::x:
+      return s[0];
+    case plot_coord::y:
+      return s[1];
+    case plot_coord::vx:
+      return s[2];
+    case plot_coord::vy:
+      return s[3];
+    case plot_coord::r:
+      return std::sqrt(s[0] * s[0] + s[1] * s[1]);
   }
   return 0;
 }
 
-const char* coord_unit(plot_coord c) {
-  return (c == plot_coord::vx || c == plot_coord::vy) ? "m/s" : "m";
-}
+const char* coord_unit(plot_coord c) { return (c == plot_coord::vx || c == plot_coord::vy) ? "m/s" : "m"; }
 
 struct frame {
   int left, right, top, bottom;
@@ -165,8 +173,9 @@ std::pair<double, double> axis_range(const std::vector<double>& x) {
 
 }  // namespace
 
-rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts, const std::string& x_name,
-                      const std::string& y_name, const std::string& title, bool zero_line) {
+rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts,
+                      const std::string& x_name, const std::string& y_name, const std::string& title,
+                      bool zero_line) {
   const int W = 1200, H = 720;
   rgb_image img(W, H, rgb{255, 255, 255});
   const auto [xlo, xhi] = axis_range(x);
@@ -177,7 +186,8 @@ rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y
   const frame f{110, W - 30, 46, H - 110, xlo, xhi, ylo, yhi};
   draw_grid(img, f);
   if (zero_line) {
-    for (int px = f.left; px <= f.right; px += 8) img.hline(px, std::min(px + 4, f.right), f.py(0.0), rgb{200, 30, 30});
+    for (int px = f.left; px <= f.right; px += 8)
+      img.hline(px, std::min(px + 4, f.right), f.py(0.0), rgb{200, 30, 30});
   }
   const rgb ink{20, 70, 200};
   int prev_x = -1, prev_y = -1;
@@ -197,7 +207,8 @@ rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y
         if (prev_x >= 0) {  // join consecutive samples of start 0
           const int steps = std::max(std::abs(px - prev_x), std::abs(py - prev_y));
           for (int t = 0; t <= steps; ++t)
-            img.set(prev_x + (px - prev_x) * t / std::max(steps, 1), prev_y + (py - prev_y) * t / std::max(steps, 1), ink);
+            img.set(prev_x + (px - prev_x) * t / std::max(steps, 1),
+                    prev_y + (py - prev_y) * t / std::max(steps, 1), ink);
         }
         prev_x = px;
         prev_y = py;
@@ -207,8 +218,9 @@ rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y
   const int ly = H - 44;
   img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
   img.hline(0, W - 1, ly - 6, grey);
-  const std::string l1 = x_name + ": " + label(x.front()) + " .. " + label(x.back()) + " (" + std::to_string(x.size()) +
-                         " samples x " + std::to_string(starts) + " starts)    " + y_name + ": " +
+  const std::string l1 = x_name + ": " + label(x.front()) + " .. " + label(x.back()) + " (" +
+                         std::to_string(x.size()) + " samples x " + std::to_string(starts) + " starts)    " +
+                         y_name + ": " +
                          (finite ? label(ye.lo) + " .. " + label(ye.hi) : std::string("none finite")) +
                          (nan ? "    " + std::to_string(nan) + " flagged/NaN" : "");
   img.text(12, ly + 6, l1, black, 2);
@@ -224,7 +236,8 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
 
   const std::size_t per_sample = static_cast<std::size_t>(r.starts) * r.sections;
   extent ve;
-  for (std::size_t i = 0; i < std::size_t(r.count) * per_sample; ++i) ve.add(coord_value(&r.sections_data[i * 4], coord));
+  for (std::size_t i = 0; i < std::size_t(r.count) * per_sample; ++i)
+    ve.add(coord_value(&r.sections_data[i * 4], coord));
   const auto [ylo, yhi] = display_range(ve);
   const auto [xlo, xhi] = axis_range(r.axis_values);
   const std::size_t finite = ve.finite;
@@ -272,9 +285,10 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
   const int ly = H - 66;
   img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});
   img.hline(0, W - 1, ly - 6, grey);
-  const std::string l1 = axis_name + ": " + label(r.axis_values.front()) + " .. " + label(r.axis_values.back()) +
-                         " (" + std::to_string(r.count) + " samples)    " + to_string(coord) + ": " + label(ve.finite ? ve.lo : -1) +
-                         " .. " + label(ve.finite ? ve.hi : 1) + " " + coord_unit(coord);
+  const std::string l1 = axis_name + ": " + label(r.axis_values.front()) + " .. " +
+                         label(r.axis_values.back()) + " (" + std::to_string(r.count) + " samples)    " +
+                         to_string(coord) + ": " + label(ve.finite ? ve.lo : -1) + " .. " +
+                         label(ve.finite ? ve.hi : 1) + " " + coord_unit(coord);
   img.text(12, ly + 4, l1, black, 2);
   const std::string l2 = std::to_string(finite) + " points (" + std::to_string(r.count) + " x " +
                          std::to_string(r.starts) + " starts x " + std::to_string(r.sections) +
@@ -332,7 +346,9 @@ rgb_image map_image(const map_image_spec& m) {
   const auto [ylo, yhi] = cell_range(m.y);
   const frame f{left, left + pw - 1, top, top + ph - 1, xlo, xhi, ylo, yhi};
   const std::size_t n = static_cast<std::size_t>(m.x.count * m.y.count);
-  auto bad = [&](std::size_t i) { return (!m.flagged.empty() && m.flagged[i]) || !std::isfinite(m.values[i]); };
+  auto bad = [&](std::size_t i) {
+    return (!m.flagged.empty() && m.flagged[i]) || !std::isfinite(m.values[i]);
+  };
 
   // The colour scale.
   extent e;
@@ -372,8 +388,10 @@ rgb_image map_image(const map_image_spec& m) {
         const int c = static_cast<int>(std::lround(v));
         return c == 0 ? m.zero_colour : category_colour(c);
       }
-      case map_scale::diverging: return cool_warm(v / hi);
-      default: return viridis(unit_of(v));
+      case map_scale::diverging:
+        return cool_warm(v / hi);
+      default:
+        return viridis(unit_of(v));
     }
   };
   if (categorical) {
@@ -422,7 +440,8 @@ rgb_image map_image(const map_image_spec& m) {
     img.vline(bx + bar_w, top - 1, top + ph, black);
     std::vector<double> ticks;
     if (log) {
-      for (double d = std::ceil(std::log10(lo)); d <= std::floor(std::log10(hi)) + 1e-9; d += 1) ticks.push_back(std::pow(10.0, d));
+      for (double d = std::ceil(std::log10(lo)); d <= std::floor(std::log10(hi)) + 1e-9; d += 1)
+        ticks.push_back(std::pow(10.0, d));
       if (ticks.size() < 2) ticks = {lo, hi};
     } else {
       ticks = nice_ticks(lo, hi, 6);
@@ -451,7 +470,8 @@ rgb_image map_image(const map_image_spec& m) {
     };
     const std::size_t shown = std::min<std::size_t>(present.size(), std::size_t(std::max(1, (ph - 60) / 15)));
     for (std::size_t k = 0; k < shown; ++k) entry(category_colour(present[k]), std::to_string(present[k]));
-    if (shown < present.size()) entry(rgb{255, 255, 255}, "... " + std::to_string(present.size() - shown) + " more");
+    if (shown < present.size())
+      entry(rgb{255, 255, 255}, "... " + std::to_string(present.size() - shown) + " more");
     if (zero_present || m.always_zero_entry) entry(m.zero_colour, m.zero_label);
   }
   // Legend strip: ranges, the scale, what magenta means.
@@ -460,11 +480,12 @@ rgb_image map_image(const map_image_spec& m) {
   img.hline(0, W - 1, ly - 6, grey);
   std::string l1 = m.x_label + ": " + format_number(m.x.from) + " .. " + format_number(m.x.to) + " (" +
                    std::to_string(m.x.count) + ")   " + m.y_label + ": " + format_number(m.y.from) + " .. " +
-                   format_number(m.y.to) + " (" +
-                   std::to_string(m.y.count) + ")";
+                   format_number(m.y.to) + " (" + std::to_string(m.y.count) + ")";
   std::string l2;
   if (!categorical)
-    l2 = std::string(m.scale == map_scale::diverging ? "diverging, 0 at the centre, " : log ? "log scale, " : "") +
+    l2 = std::string(m.scale == map_scale::diverging ? "diverging, 0 at the centre, "
+                     : log                           ? "log scale, "
+                                                     : "") +
          "range " + (e.finite ? label(e.lo) + " .. " + label(e.hi) : std::string("none finite")) +
          (log && e.lo <= 0 ? " (values <= " + label(lo) + " at the bottom)" : "");
   else

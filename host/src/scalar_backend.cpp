@@ -38,12 +38,10 @@ class scalar_backend final : public backend {
   std::string instruction_set() const override { return "none"; }
   int threads() const override { return threads_; }
   std::size_t preferred_lanes() const override { return 256 * static_cast<std::size_t>(threads_); }
-  void advance(ensemble<double>& e, const trig_table<double>& t,
-               const advance_request& req) override {
+  void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     advance_any(e, t, req, threads_);
   }
-  void advance(ensemble<float>& e, const trig_table<float>& t,
-               const advance_request& req) override {
+  void advance(ensemble<float>& e, const trig_table<float>& t, const advance_request& req) override {
     advance_any(e, t, req, threads_);
   }
 

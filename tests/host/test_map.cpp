@@ -1,12 +1,12 @@
 // Maps: pixels against the one-parameter drivers run by hand, continuation rows, stop and
 // resume, the folder checks, attractor counting, colour maps and the image layout.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <unistd.h>
 
 #include "rotorsweep/analysis.hpp"
 #include "rotorsweep/backend.hpp"

@@ -1,17 +1,17 @@
 // The rotorsweep binary end to end: outputs, errors (one line, exit 2, nothing written),
 // job files.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <chrono>
-#include <csignal>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -66,8 +66,9 @@ TEST(cli, bifurcation_writes_every_output) {
   EXPECT_NE(npy.find("'shape': (6, 3, 4)"), std::string::npos);
   EXPECT_EQ(npy.size() % 64, (6 * 3 * 4 * 8) % 64);
   const auto meta = slurp(dir / "meta.json");
-  for (const char* key : {"\"steps_per_rev\": 256", "\"omega\"", "\"y0\"", "\"backend\"", "\"lane_steps_per_second\"",
-                          "\"precision\": \"double\"", "\"mode\": \"independent\""})
+  for (const char* key :
+       {"\"steps_per_rev\": 256", "\"omega\"", "\"y0\"", "\"backend\"", "\"lane_steps_per_second\"",
+        "\"precision\": \"double\"", "\"mode\": \"independent\""})
     EXPECT_NE(meta.find(key), std::string::npos) << key;
   EXPECT_EQ(lines(r.err), 1) << r.err;  // the summary line when stderr is not a terminal
   EXPECT_NE(r.err.find("lane-steps/s"), std::string::npos);
@@ -155,16 +156,18 @@ TEST(cli, bench_prints_the_table_and_writes_json) {
 
 TEST(cli, forced_simd_arch_is_recorded_in_meta) {
   const auto dir = work() / "sse";
-  const auto r = run("bifurcation --sweep omega=0.3:0.6:4 " + small + " --backend simd --simd-arch sse4.2 --out " +
-                     dir.string());
-  if (r.code == 2 && r.err.find("sse4.2") != std::string::npos) GTEST_SKIP() << "no SSE4.2 build here: " << r.err;
+  const auto r = run("bifurcation --sweep omega=0.3:0.6:4 " + small +
+                     " --backend simd --simd-arch sse4.2 --out " + dir.string());
+  if (r.code == 2 && r.err.find("sse4.2") != std::string::npos)
+    GTEST_SKIP() << "no SSE4.2 build here: " << r.err;
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(slurp(dir / "meta.json").find("\"instruction_set\": \"sse4.2\""), std::string::npos);
 }
 
 TEST(cli, convergence_check_reports_n_against_2n) {
   const auto dir = work() / "conv";
-  const auto r = run("bifurcation --sweep omega=0.25:0.4:3 " + small + " --check-convergence --out " + dir.string());
+  const auto r =
+      run("bifurcation --sweep omega=0.25:0.4:3 " + small + " --check-convergence --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("N vs 2N"), std::string::npos) << r.err;
   const auto meta = slurp(dir / "meta.json");
@@ -174,8 +177,9 @@ TEST(cli, convergence_check_reports_n_against_2n) {
 
 TEST(cli, lyapunov_writes_mle_and_its_plot) {
   const auto dir = work() / "lyap";
-  const auto r = run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 --out " +
-                     dir.string());
+  const auto r =
+      run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 --out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"mle.npy", "axis.npy", "max_force.npy", "flag.npy", "lyapunov.png", "meta.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
@@ -185,7 +189,8 @@ TEST(cli, lyapunov_writes_mle_and_its_plot) {
   EXPECT_NE(meta.find("\"method\": \"twin\""), std::string::npos);
   EXPECT_NE(meta.find("\"command\": \"lyapunov\""), std::string::npos);
   for (const char* bad : {"--method qr", "--periods 0", "--eps 0", "--eps 2"}) {
-    const auto b = run("lyapunov --sweep omega=0.3:0.8:4 " + std::string(bad) + " --out " + (work() / "lbad").string());
+    const auto b =
+        run("lyapunov --sweep omega=0.3:0.8:4 " + std::string(bad) + " --out " + (work() / "lbad").string());
     EXPECT_EQ(b.code, 2) << bad << ": " << b.err;
     EXPECT_EQ(lines(b.err), 1) << bad << ": " << b.err;
   }
@@ -211,11 +216,13 @@ namespace {
 
 // Runs the CLI and sends `sig` after `delay_s` if it is still running. Returns the exit code
 // (128 + signal when a signal ended it) and whether the signal was sent.
-std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int sig, std::string* err_text = nullptr) {
+std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int sig,
+                                    std::string* err_text = nullptr) {
   const auto err = work() / "signal_stderr.txt";
   const pid_t pid = ::fork();
   if (pid == 0) {
-    const std::string cmd = "exec " + std::string(ROTORSWEEP_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
+    const std::string cmd =
+        "exec " + std::string(ROTORSWEEP_BIN) + " " + args + " 2>" + err.string() + " >/dev/null";
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -269,14 +276,15 @@ const std::string map_job =
 TEST(cli, map_writes_every_output) {
   const auto dir = work() / "map_ok";
   fs::remove_all(dir);
-  const auto r = run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 --sections 20 "
-                     "--observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 --log --out " +
-                     dir.string());
+  const auto r =
+      run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 --sections 20 "
+          "--observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 --log --out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"x.npy", "y.npy", "mle.npy", "period.npy", "amplitude.npy", "max_force.npy",
-                        "contact_fraction.npy", "flag.npy", "attractors.npy", "starts.npy", "mle.png", "period.png",
-                        "amplitude.png", "max_force.png", "contact_fraction.png", "flag.png", "attractors.png",
-                        "meta.json", "map_job.json"})
+  for (const char* f :
+       {"x.npy", "y.npy", "mle.npy", "period.npy", "amplitude.npy", "max_force.npy", "contact_fraction.npy",
+        "flag.npy", "attractors.npy", "starts.npy", "mle.png", "period.png", "amplitude.png", "max_force.png",
+        "contact_fraction.png", "flag.png", "attractors.png", "meta.json", "map_job.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "tiles")) << "tiles are removed once the map is assembled";
   EXPECT_NE(slurp(dir / "mle.npy").find("'shape': (4, 6, 2)"), std::string::npos);
@@ -292,15 +300,18 @@ TEST(cli, map_writes_every_output) {
   EXPECT_NE(r.err.find("calibration:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("map done"), std::string::npos) << r.err;
   // Resuming a finished map does nothing and says so.
-  const auto again = run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 "
-                         "--sections 20 --observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 "
-                         "--log --resume --out " + dir.string());
+  const auto again =
+      run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 "
+          "--sections 20 --observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 "
+          "--log --resume --out " +
+          dir.string());
   EXPECT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find("nothing to do"), std::string::npos) << again.err;
 }
 
 TEST(cli, map_bad_input_gets_one_line_and_exit_2) {
-  const std::string grid = "--x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3 --steps-per-rev 64 --transient 1 --sections 4";
+  const std::string grid =
+      "--x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3 --steps-per-rev 64 --transient 1 --sections 4";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"same parameter twice", "map --x omega=0.3:0.9:4 --y omega=0.1:0.2:3"},
       {"unknown observable", "map " + grid + " --observables mle,chaos"},

@@ -14,22 +14,22 @@ namespace rotorsweep {
 
 /// What one advance() call does.
 struct advance_request {
-  int first_rev = 0;   // global index of the first revolution advanced by this call
-  int revs = 1;        // revolutions to advance
-  int transient = 0;   // sections are recorded for global revolutions >= transient
+  int first_rev = 0;  // global index of the first revolution advanced by this call
+  int revs = 1;       // revolutions to advance
+  int transient = 0;  // sections are recorded for global revolutions >= transient
   // Also advance the Lyapunov twins (renormalised every section) or the tangent vectors
   // (re-orthonormalised every revolution).
   kernels::lyapunov_mode lyapunov = kernels::lyapunov_mode::none;
-  double eps = 1e-9;   // twin distance in the scaled state
+  double eps = 1e-9;  // twin distance in the scaled state
 };
 
 /// How to build a backend.
 struct backend_options {
-  std::string name = "auto";  // auto | scalar | simd | cuda
-  int threads = 0;            // 0 = all hardware threads
-  std::string simd_arch;      // empty = best the CPU supports
-  std::vector<int> gpus;      // CUDA devices, one lane range each; empty = all
-  std::size_t cuda_chunk = 0; // lanes per transfer cap (0 = as many as fit)
+  std::string name = "auto";   // auto | scalar | simd | cuda
+  int threads = 0;             // 0 = all hardware threads
+  std::string simd_arch;       // empty = best the CPU supports
+  std::vector<int> gpus;       // CUDA devices, one lane range each; empty = all
+  std::size_t cuda_chunk = 0;  // lanes per transfer cap (0 = as many as fit)
 };
 
 /// Options naming a backend, everything else at its default.
@@ -51,10 +51,8 @@ class backend {
   virtual std::string instruction_set() const = 0;
   virtual int threads() const = 0;
   /// Advances every lane by req.revs revolutions, recording sections and observers.
-  virtual void advance(ensemble<double>& e, const trig_table<double>& t,
-                       const advance_request& req) = 0;
-  virtual void advance(ensemble<float>& e, const trig_table<float>& t,
-                       const advance_request& req) = 0;
+  virtual void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) = 0;
+  virtual void advance(ensemble<float>& e, const trig_table<float>& t, const advance_request& req) = 0;
   /// Seconds the last advance() spent in device kernels alone (transfers excluded); 0 for
   /// backends without a device.
   virtual double last_kernel_seconds() const { return 0; }

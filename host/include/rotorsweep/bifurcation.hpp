@@ -32,7 +32,7 @@ struct integrator_settings {
 struct start_settings {
   std::array<double, 4> initial{0, 0, 0, 0};  // x, y, vx, vy [m, m, m/s, m/s]
   int starts = 1;
-  std::optional<std::array<double, 4>> box;   // half widths; default delta, delta, delta w_n x2
+  std::optional<std::array<double, 4>> box;  // half widths; default delta, delta, delta w_n x2
   std::uint64_t seed = 1;
 };
 
@@ -42,8 +42,8 @@ double start_draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start,
 std::array<double, 4> default_start_box(const model_params& p);
 /// Start k of `sample`: k = 0 is s.initial, the others initial + box * (2 u - 1) with u from
 /// start_draw (the same for any thread count or backend).
-std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box, std::uint64_t sample,
-                                  int k);
+std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box,
+                                  std::uint64_t sample, int k);
 
 /// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
 /// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.
@@ -68,19 +68,19 @@ struct bifurcation_spec {
 
 /// Everything a sweep produced, in double whatever the precision (float values are exact).
 struct bifurcation_result {
-  std::vector<double> axis_values;           // [count]
-  std::vector<model_params> samples;         // [count], resolved
+  std::vector<double> axis_values;    // [count]
+  std::vector<model_params> samples;  // [count], resolved
   std::int64_t count = 0;
   int starts = 1;
   int sections = 0;
-  std::vector<double> sections_data;         // [count][starts][sections][4]
-  std::vector<double> initial_states;        // [count][starts][4]
-  std::vector<double> max_force;             // [count][starts], N
-  std::vector<double> amplitude;             // [count][starts], max sqrt(x^2 + y^2), m
-  std::vector<double> contact_fraction;      // [count][starts]
-  std::vector<std::uint8_t> flag;            // [count][starts], 1 = non-finite or runaway
-  std::vector<double> mle;                   // [count][starts], 1/s (lyapunov runs only)
-  std::vector<double> spectrum;              // [count][starts][4], 1/s, descending (variational)
+  std::vector<double> sections_data;     // [count][starts][sections][4]
+  std::vector<double> initial_states;    // [count][starts][4]
+  std::vector<double> max_force;         // [count][starts], N
+  std::vector<double> amplitude;         // [count][starts], max sqrt(x^2 + y^2), m
+  std::vector<double> contact_fraction;  // [count][starts]
+  std::vector<std::uint8_t> flag;        // [count][starts], 1 = non-finite or runaway
+  std::vector<double> mle;               // [count][starts], 1/s (lyapunov runs only)
+  std::vector<double> spectrum;          // [count][starts][4], 1/s, descending (variational)
   double wall_seconds = 0;
   double lane_steps = 0;
 };
@@ -96,8 +96,7 @@ void check_spec(const bifurcation_spec& spec);
 double planned_lane_steps(const bifurcation_spec& spec);
 
 /// The start states of a sweep: [count][starts][4] (continuation: only sample 0's are used).
-std::vector<double> start_states(const bifurcation_spec& spec,
-                                 const std::vector<model_params>& samples);
+std::vector<double> start_states(const bifurcation_spec& spec, const std::vector<model_params>& samples);
 
 bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be,
                                    const progress_fn& progress = {});

@@ -24,22 +24,22 @@ struct ensemble {
   std::size_t padded = 0;
   int blades = 3;
   kernels::contact_law law = kernels::contact_law::linear;
-  int sections = 0;  // recorded sections per lane
+  int sections = 0;       // recorded sections per lane
   int steps_per_rev = 0;  // N: the coefficients are scaled by the phase step
 
   std::vector<T> x, y, vx, vy;
   std::array<std::vector<T>, kernels::coeff_count> coeffs;
-  std::vector<double> force_scale; // per lane, turns the force observer into newtons
-  std::vector<T> max_force_h;      // observers since the last reset
+  std::vector<double> force_scale;  // per lane, turns the force observer into newtons
+  std::vector<T> max_force_h;       // observers since the last reset
   std::vector<T> max_r2;
   std::vector<double> contact_steps;
   std::vector<double> observed_steps;
-  std::vector<std::uint8_t> flag;  // 1 = non-finite or runaway, lane stopped
-  std::vector<T> section_data;     // [padded][sections][4]: x, y, vx, vy
-  std::vector<T> tx, ty, tvx, tvy; // Lyapunov twin states (advance_request::twin)
-  std::vector<double> log_sum;     // sum of ln(d / eps) over the renormalisations
-  std::array<std::vector<T>, 16> tangent;      // variational: vector v, component c at [4 v + c]
-  std::array<std::vector<double>, 4> log_r;    // variational: sum of ln |R_jj|
+  std::vector<std::uint8_t> flag;            // 1 = non-finite or runaway, lane stopped
+  std::vector<T> section_data;               // [padded][sections][4]: x, y, vx, vy
+  std::vector<T> tx, ty, tvx, tvy;           // Lyapunov twin states (advance_request::twin)
+  std::vector<double> log_sum;               // sum of ln(d / eps) over the renormalisations
+  std::array<std::vector<T>, 16> tangent;    // variational: vector v, component c at [4 v + c]
+  std::array<std::vector<double>, 4> log_r;  // variational: sum of ln |R_jj|
   // 0 whenever the coefficients may have changed; a device backend that has copied them sets
   // its own nonzero tag here and may skip the copy while the tag is unchanged.
   std::uint64_t coeff_version = 0;

@@ -28,14 +28,14 @@ std::vector<map_observable> parse_map_observables(std::string_view list);
 struct map_spec {
   param_set params;
   axis_spec x, y;
-  integrator_settings integ;  // sections = revolutions recorded after the transient (the
-                              // averaging length of mle and of every observer)
-  start_settings start;       // K = start.starts initial states per pixel
+  integrator_settings integ;    // sections = revolutions recorded after the transient (the
+                                // averaging length of mle and of every observer)
+  start_settings start;         // K = start.starts initial states per pixel
   bool continuation_x = false;  // each row is a chain along x (the paper's method)
   precision prec = precision::float64;
-  lyapunov_settings lyapunov;   // method and eps; enabled when mle is observed
+  lyapunov_settings lyapunov;  // method and eps; enabled when mle is observed
   period_settings period;
-  int period_window = 0;  // M: last sections kept for periods and attractors (0 = automatic)
+  int period_window = 0;        // M: last sections kept for periods and attractors (0 = automatic)
   double attractor_tol = 1e-3;  // scaled state: starts on the same periodic orbit
   std::vector<map_observable> observables;
   int tile_rows = 0;  // rows per tile (0 = automatic)
@@ -61,13 +61,13 @@ struct map_result {
   std::int64_t nx = 0, ny = 0;
   int starts = 1;
   std::vector<double> x_values, y_values;
-  std::vector<double> mle;                 // 1/s; empty unless observed
-  std::vector<double> spectrum;            // [..][4], variational mle only
-  std::vector<std::int32_t> period;        // 0 = not periodic; empty unless kept
+  std::vector<double> mle;           // 1/s; empty unless observed
+  std::vector<double> spectrum;      // [..][4], variational mle only
+  std::vector<std::int32_t> period;  // 0 = not periodic; empty unless kept
   std::vector<double> amplitude, max_force, contact_fraction;
   std::vector<std::uint8_t> flag;
-  std::vector<std::int32_t> attractors;    // [NY][NX]; K > 1 only
-  std::vector<double> initial_states;      // [..][4]; K > 1 only
+  std::vector<std::int32_t> attractors;  // [NY][NX]; K > 1 only
+  std::vector<double> initial_states;    // [..][4]; K > 1 only
 };
 
 /// Progress of a running map.
@@ -127,7 +127,7 @@ void finish_map_dir(const std::string& dir);
 /// they share the period and one's last section lies within tol (scaled) of one of the
 /// other's last p sections; non-periodic ones when their scaled section clouds have the same
 /// centre and spread (means within 0.35 standard deviations, deviations within 1.4x).
-int count_attractors(const double* sections, int M, const std::int32_t* periods, const std::uint8_t* flags, int K,
-                     const model_params& p, double tol);
+int count_attractors(const double* sections, int M, const std::int32_t* periods, const std::uint8_t* flags,
+                     int K, const model_params& p, double tol);
 
 }  // namespace rotorsweep

@@ -15,8 +15,8 @@ std::string version();
 
 /// Extra facts the CLI knows and the driver does not.
 struct run_context {
-  std::string command;      // "bifurcation"
-  std::string command_line; // as typed
+  std::string command;       // "bifurcation"
+  std::string command_line;  // as typed
   std::string preset;
   std::string plot;
   double convergence_max_diff = -1;  // scaled state, < 0 = not checked
@@ -37,8 +37,8 @@ enum class plot_coord;
 /// Writes poincare.npy, axis.npy, starts.npy, the observables, bifurcation.png and (last)
 /// meta.json into dir, each atomically.
 void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec,
-                               const bifurcation_result& r, const backend& be,
-                               const run_context& ctx, plot_coord coord);
+                               const bifurcation_result& r, const backend& be, const run_context& ctx,
+                               plot_coord coord);
 
 /// Writes mle.npy, axis.npy, starts.npy, the observables, lyapunov.png and (last) meta.json.
 void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
@@ -52,11 +52,12 @@ struct map_context {
 };
 
 /// meta.json text for a finished map.
-std::string map_meta_json(const map_spec& spec, const map_outcome& outcome, const backend& be, const map_context& ctx);
+std::string map_meta_json(const map_spec& spec, const map_outcome& outcome, const backend& be,
+                          const map_context& ctx);
 
 /// Writes x.npy, y.npy, one <observable>.npy and .png each, attractors.npy/.png and
 /// starts.npy (K > 1), spectrum.npy (variational mle) and (last) meta.json, each atomically.
-void write_map_outputs(const std::string& dir, const map_spec& spec, const map_outcome& outcome, const backend& be,
-                       const map_context& ctx);
+void write_map_outputs(const std::string& dir, const map_spec& spec, const map_outcome& outcome,
+                       const backend& be, const map_context& ctx);
 
 }  // namespace rotorsweep

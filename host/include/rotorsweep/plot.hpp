@@ -18,8 +18,8 @@ std::string to_string(plot_coord c);
 
 /// Swept value across, the chosen coordinate of every recorded section up, each pixel shaded
 /// by how many points fall in it (log scale), with a frame, ticks and a legend strip.
-rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis_name,
-                            plot_coord coord, const std::string& title);
+rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis_name, plot_coord coord,
+                            const std::string& title);
 
 /// y against the swept value: one point per sample and start (starts per sample in `starts`),
 /// consecutive samples of start 0 joined, a zero line when asked, frame, ticks and a legend.
