@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "pass.hpp"
 #include "rotorsweep/error.hpp"
 
 namespace rotorsweep {
@@ -75,57 +76,20 @@ std::size_t lanes_of(const bifurcation_spec& s) {
 }
 
 template <class T>
-void run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
-              const lyapunov_settings& ly, double& done, double total, const progress_fn& progress) {
-  const double lane_rev = double(e.lanes) * in.steps_per_rev;
-  const int chunk =
-      static_cast<int>(std::clamp(std::floor(2e8 / (double(e.padded) * in.steps_per_rev)), 1.0, 1e6));
-  auto run = [&](int from, int to) {
-    for (int r = from; r < to;) {
-      const int n = std::min(chunk, to - r);
-      const auto mode = !ly.enabled || r < in.transient ? kernels::lyapunov_mode::none
-                        : ly.variational                ? kernels::lyapunov_mode::variational
-                                                        : kernels::lyapunov_mode::twin;
-      be.advance(e, table, advance_request{r, n, in.transient, mode, ly.eps});
-      r += n;
-      done += lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1);
-      if (progress) progress(done, total);
-    }
-  };
-  run(0, in.transient);
-  e.reset_observers();
-  if (ly.enabled && ly.variational)
-    e.seed_tangents();
-  else if (ly.enabled)
-    e.seed_twins(ly.eps);
-  run(in.transient, in.transient + in.sections);
-}
-
-template <class T>
 void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifurcation_spec& spec,
             bifurcation_result& r) {
   const int S = e.sections;
   const T* src = e.section_data.data() + lane * S * 4;
   std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
-  if (spec.lyapunov.enabled) {
-    const double t = spec.integ.sections * 6.283185307179586 / r.samples[out / r.starts].spin();
-    if (spec.lyapunov.variational) {
-      std::array<double, 4> l{};
-      for (int k = 0; k < 4; ++k) l[k] = e.flag[lane] ? std::nan("") : e.log_r[k][lane] / t;
-      std::sort(l.begin(), l.end(), [](double a, double b) { return a > b; });
-      std::copy(l.begin(), l.end(), r.spectrum.begin() + out * 4);
-      r.mle[out] = l[0];
-    } else {
-      r.mle[out] = e.flag[lane] ? std::nan("") : e.log_sum[lane] / t;
-    }
-  }
-  const bool bad = e.flag[lane] != 0;
-  const double nan = std::nan("");
-  r.flag[out] = e.flag[lane];
-  r.max_force[out] = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
-  r.amplitude[out] = bad ? nan : std::sqrt(double(e.max_r2[lane]));
-  r.contact_fraction[out] =
-      bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
+  const auto o =
+      detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts]);
+  if (spec.lyapunov.enabled) r.mle[out] = o.mle;
+  if (spec.lyapunov.enabled && spec.lyapunov.variational)
+    std::copy(o.spectrum.begin(), o.spectrum.end(), r.spectrum.begin() + out * 4);
+  r.flag[out] = o.flag;
+  r.max_force[out] = o.max_force;
+  r.amplitude[out] = o.amplitude;
+  r.contact_fraction[out] = o.contact_fraction;
 }
 
 template <class T>
@@ -142,6 +106,14 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
   e.blades = r.samples[0].blades;
   e.law = r.samples[0].contact;
   e.resize(lanes_of(spec), spec.keep_sections ? in.sections : 0, in.steps_per_rev);
+  auto pass = [&] {
+    detail::run_pass(
+        e, table, be, in, spec.lyapunov, in.transient, [] { return false; },
+        [&](double steps) {
+          done += steps;
+          if (progress) progress(done, total);
+        });
+  };
   auto start_of = [&](std::size_t sample, int k) {
     const double* s = r.initial_states.data() + (sample * K + k) * 4;
     return std::array<double, 4>{s[0], s[1], s[2], s[3]};
@@ -154,7 +126,7 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
         e.set_state(i * K + k, start_of(i, k));
       }
     e.fill_padding();
-    run_pass(e, table, be, in, spec.lyapunov, done, total, progress);
+    pass();
     for (std::size_t l = 0; l < e.lanes; ++l) gather(e, l, l, spec, r);
     return;
   }
@@ -166,7 +138,7 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
       e.flag[k] = 0;
     }
     e.fill_padding();
-    run_pass(e, table, be, in, spec.lyapunov, done, total, progress);
+    pass();
     for (int k = 0; k < K; ++k) {
       gather(e, k, i * K + k, spec, r);
       // Later samples of the chain start where this one ended (also in initial_states).
@@ -188,29 +160,37 @@ double planned_lane_steps(const bifurcation_spec& s) {
          (double(s.integ.transient) + twin * s.integ.sections);
 }
 
-void check_spec(const bifurcation_spec& spec) {
-  const auto& in = spec.integ;
+double ensemble_lane_bytes(precision p, int kept_sections) {
+  const double elem = p == precision::float64 ? 8.0 : 4.0;
+  return elem * (26 + kernels::coeff_count + 4.0 * kept_sections) + 88;
+}
+
+void check_run_settings(const integrator_settings& in, const start_settings& st,
+                        const lyapunov_settings& ly) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
     throw input_error("--steps-per-rev must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
   if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
   if (in.sections < 1) throw input_error("--sections must be >= 1, got " + std::to_string(in.sections));
   if (double(in.transient) + in.sections > 2e9) throw input_error("--transient + --sections is too large");
-  if (spec.start.starts < 1)
-    throw input_error("--starts must be >= 1, got " + std::to_string(spec.start.starts));
-  if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
-  for (double v : spec.start.initial)
+  if (st.starts < 1) throw input_error("--starts must be >= 1, got " + std::to_string(st.starts));
+  for (double v : st.initial)
     if (!std::isfinite(v)) throw input_error("--initial must be four finite numbers");
-  if (spec.start.box)
-    for (double v : *spec.start.box)
+  if (st.box)
+    for (double v : *st.box)
       if (!std::isfinite(v) || v < 0) throw input_error("--start-box must be four finite numbers >= 0");
+  if (ly.enabled && !(ly.eps > 0 && ly.eps < 1))
+    throw input_error("--eps must be in (0, 1), got " + format_number(ly.eps));
+}
+
+void check_spec(const bifurcation_spec& spec) {
+  const auto& in = spec.integ;
+  check_run_settings(in, spec.start, spec.lyapunov);
+  if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
   // Memory: outputs in double plus the ensemble (state, coefficients, observers, sections).
   const double lanes_out = double(spec.axis.count) * spec.start.starts;
-  const double elem = spec.prec == precision::float64 ? 8.0 : 4.0;
-  const double kept = spec.keep_sections ? in.sections : 0;
-  if (spec.lyapunov.enabled && !(spec.lyapunov.eps > 0 && spec.lyapunov.eps < 1))
-    throw input_error("--eps must be in (0, 1), got " + format_number(spec.lyapunov.eps));
-  const double bytes = lanes_out * (kept * 4 * 8.0 + 9 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
-                       double(lanes_of(spec)) * (elem * (26 + kernels::coeff_count + 4.0 * kept) + 88);
+  const int kept = spec.keep_sections ? in.sections : 0;
+  const double bytes = lanes_out * (double(kept) * 4 * 8.0 + 9 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
+                       double(lanes_of(spec)) * ensemble_lane_bytes(spec.prec, kept);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <string>
 
+#include "pass.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/output.hpp"
 
@@ -108,11 +109,6 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
   }
 }
 
-double bytes_per_lane(const map_spec& s) {
-  const double elem = s.prec == precision::float64 ? 8.0 : 4.0;
-  return elem * (26 + kernels::coeff_count + (s.keeps_sections() ? 4.0 * s.window() : 0.0)) + 88;
-}
-
 }  // namespace
 
 void check_map_spec(const map_spec& s) {
@@ -120,21 +116,12 @@ void check_map_spec(const map_spec& s) {
   if (s.x.name == s.y.name) throw input_error("--x and --y sweep the same parameter '" + s.x.name + "'");
   if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
     throw input_error("--x/--y: at most 1048576 values per axis");
-  if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
-    throw input_error("--steps-per-rev must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
-  if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
-  if (in.sections < 1) throw input_error("--sections must be >= 1, got " + std::to_string(in.sections));
-  if (double(in.transient) + in.sections > 2e9) throw input_error("--transient + --sections is too large");
-  if (s.start.starts < 1 || s.start.starts > 4096)
+  lyapunov_settings ly = s.lyapunov;
+  ly.enabled = s.observes(map_observable::mle);
+  check_run_settings(in, s.start, ly);
+  if (s.start.starts > 4096)
     throw input_error("--starts must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error("--observables: name at least one");
-  for (double v : s.start.initial)
-    if (!std::isfinite(v)) throw input_error("--initial must be four finite numbers");
-  if (s.start.box)
-    for (double v : *s.start.box)
-      if (!std::isfinite(v) || v < 0) throw input_error("--start-box must be four finite numbers >= 0");
-  if (s.observes(map_observable::mle) && !(s.lyapunov.eps > 0 && s.lyapunov.eps < 1))
-    throw input_error("--eps must be in (0, 1), got " + format_number(s.lyapunov.eps));
   if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))
     throw input_error("--period-tol must be a positive number");
   if (s.period.max_period < 1) throw input_error("--period-max must be >= 1");
@@ -148,7 +135,8 @@ void check_map_spec(const map_spec& s) {
                                      (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
   const double tile_lanes =
       double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
-  const double bytes = out_bytes * 2 + tile_lanes * (bytes_per_lane(s) + 80);
+  const double bytes =
+      out_bytes * 2 + tile_lanes * (ensemble_lane_bytes(s.prec, s.keeps_sections() ? s.window() : 0) + 80);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the map needs about " + format_number(bytes / 1073741824.0) +
@@ -501,70 +489,39 @@ struct runner {
     opts.progress(p);
   }
 
-  kernels::lyapunov_mode mode_at(int rev) const {
-    if (!L.mle || rev < s.integ.transient) return kernels::lyapunov_mode::none;
-    return s.lyapunov.variational ? kernels::lyapunov_mode::variational : kernels::lyapunov_mode::twin;
-  }
-
   // Transient, then the recorded revolutions (sections kept for the last M only). False when
   // a stop was requested.
   template <class T>
   bool pass(ensemble<T>& e, const trig_table<T>& table) {
-    const auto& in = s.integ;
-    const double lane_rev = double(e.lanes) * in.steps_per_rev;
-    const int chunk = static_cast<int>(
-        std::clamp(std::floor(be.lane_steps_per_call() / (double(e.padded) * in.steps_per_rev)), 1.0, 1e6));
-    const int record_from = in.transient + in.sections - (L.period ? s.window() : 0);
-    auto run = [&](int from, int to) {
-      for (int r = from; r < to;) {
-        if (stopping()) return false;
-        const int n = std::min(chunk, to - r);
-        const auto mode = mode_at(r);
-        be.advance(e, table, advance_request{r, n, record_from, mode, s.lyapunov.eps});
-        r += n;
-        const double steps = lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1);
-        done += steps;
-        run_steps += steps;
-        report(false);
-      }
-      return true;
-    };
-    if (!run(0, in.transient)) return false;
-    e.reset_observers();
-    if (L.mle && s.lyapunov.variational)
-      e.seed_tangents();
-    else if (L.mle)
-      e.seed_twins(s.lyapunov.eps);
-    return run(in.transient, in.transient + in.sections);
+    lyapunov_settings ly = s.lyapunov;
+    ly.enabled = L.mle;
+    const int record_from = s.integ.transient + s.integ.sections - (L.period ? s.window() : 0);
+    return detail::run_pass(
+        e, table, be, s.integ, ly, record_from, [&] { return stopping(); },
+        [&](double steps) {
+          done += steps;
+          run_steps += steps;
+          report(false);
+        });
   }
 
   template <class T>
   void gather(const ensemble<T>& e, std::size_t lane, tile_data& d, std::size_t out, const model_params& p) {
-    const bool bad = e.flag[lane] != 0;
-    const double nan = std::nan("");
-    if (L.mle) {
-      const double t = s.integ.sections * 6.283185307179586 / p.spin();
-      if (s.lyapunov.variational) {
-        std::array<double, 4> l{};
-        for (int k = 0; k < 4; ++k) l[k] = bad ? nan : e.log_r[k][lane] / t;
-        std::sort(l.begin(), l.end(), [](double a, double b) { return a > b; });
-        std::copy(l.begin(), l.end(), d.spectrum.begin() + out * 4);
-        d.mle[out] = l[0];
-      } else {
-        d.mle[out] = bad ? nan : e.log_sum[lane] / t;
-      }
-    }
-    d.flag[out] = e.flag[lane];
-    d.max_force[out] = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
-    d.amplitude[out] = bad ? nan : std::sqrt(double(e.max_r2[lane]));
-    d.contact_fraction[out] =
-        bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
+    lyapunov_settings ly = s.lyapunov;
+    ly.enabled = L.mle;
+    const auto o = detail::observables_of(e, lane, ly, s.integ.sections, p);
+    if (L.mle) d.mle[out] = o.mle;
+    if (L.spectrum) std::copy(o.spectrum.begin(), o.spectrum.end(), d.spectrum.begin() + out * 4);
+    d.flag[out] = o.flag;
+    d.max_force[out] = o.max_force;
+    d.amplitude[out] = o.amplitude;
+    d.contact_fraction[out] = o.contact_fraction;
     if (L.period) {
       const int M = s.window();
       std::vector<double> sec(std::size_t(M) * 4);
       const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
       std::copy(src, src + M * 4, sec.begin());
-      d.period[out] = bad ? 0 : detect_period(sec.data(), M, p, s.period);
+      d.period[out] = o.flag ? 0 : detect_period(sec.data(), M, p, s.period);
     }
   }
 
@@ -579,12 +536,13 @@ struct runner {
                                            d.flag.data() + pixel * K, K, p, s.attractor_tol);
   }
 
+  // An ensemble for p0's blades and law, keeping the sections periods need (or `sections`).
   template <class T>
-  ensemble<T> make_ensemble(std::size_t lanes, const model_params& p0) const {
+  ensemble<T> make_ensemble(std::size_t lanes, const model_params& p0, int sections = -1) const {
     ensemble<T> e;
     e.blades = p0.blades;
     e.law = p0.contact;
-    e.resize(lanes, L.period ? s.window() : 0, s.integ.steps_per_rev);
+    e.resize(lanes, sections >= 0 ? sections : L.period ? s.window() : 0, s.integ.steps_per_rev);
     return e;
   }
 
@@ -600,14 +558,15 @@ struct runner {
     for (int t : tiles)
       for (int r = 0; r < L.rows(t); ++r) rows.push_back(row_params(s, L.row0(t) + r));
     auto e = make_ensemble<T>(lanes, rows.front().front());
+    std::vector<std::array<double, 4>> starts(lanes);  // kept for starts.npy
     std::size_t lane = 0, row = 0;
     for (int t : tiles)
       for (int r = 0; r < L.rows(t); ++r, ++row)
         for (std::size_t c = 0; c < NX; ++c)
           for (int k = 0; k < K; ++k, ++lane) {
             e.set_params(lane, rows[row][c]);
-            const auto pixel = std::uint64_t(L.row0(t) + r) * NX + c;
-            e.set_state(lane, start_state(s.start, box, pixel, k));
+            starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k);
+            e.set_state(lane, starts[lane]);
           }
     e.fill_padding();
     if (!pass(e, table)) return false;
@@ -622,11 +581,7 @@ struct runner {
           const std::size_t first = lane;
           for (int k = 0; k < K; ++k, ++lane, ++o) {
             gather(e, lane, d, o, rows[row][c]);
-            if (L.attractors) {
-              const auto pixel = std::uint64_t(d.row0 + r) * NX + c;
-              const auto s0 = start_state(s.start, box, pixel, k);
-              std::copy(s0.begin(), s0.end(), d.initial.begin() + o * 4);
-            }
+            if (L.attractors) std::copy(starts[lane].begin(), starts[lane].end(), d.initial.begin() + o * 4);
           }
           if (L.attractors) attractors_of(e, first, d, std::size_t(r) * NX + c, rows[row][c]);
         }
@@ -702,10 +657,7 @@ struct runner {
                             : std::min<std::size_t>(pixels * s.start.starts, be.preferred_lanes());
     lanes = std::max<std::size_t>(1, std::min<std::size_t>(lanes, 1 << 22));
     const auto first = row_params(s, 0).front();
-    ensemble<T> e;
-    e.blades = first.blades;
-    e.law = first.contact;
-    e.resize(lanes, 0, s.integ.steps_per_rev);
+    auto e = make_ensemble<T>(lanes, first, 0);
     const auto xv = s.x.values(), yv = s.y.values();
     for (std::size_t l = 0; l < lanes; ++l) {
       const std::size_t pix = (l * 2654435761ULL) % pixels;  // spread over the grid

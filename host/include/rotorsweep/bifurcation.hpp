@@ -88,6 +88,15 @@ struct bifurcation_result {
 /// Progress: lane-steps done and total.
 using progress_fn = std::function<void(double done, double total)>;
 
+/// Host bytes one ensemble lane takes: state, coefficients, observers, twins, tangents and
+/// `kept_sections` recorded sections.
+double ensemble_lane_bytes(precision p, int kept_sections);
+
+/// Checks the integrator, start and Lyapunov settings (eps only when enabled) that sweeps
+/// and maps share; input_error naming the option on the first problem.
+void check_run_settings(const integrator_settings& integ, const start_settings& start,
+                        const lyapunov_settings& lyapunov);
+
 /// Checks the whole spec (every sample's parameters, integrator settings, memory) and throws
 /// input_error on the first problem. run_bifurcation calls it first.
 void check_spec(const bifurcation_spec& spec);

@@ -1,0 +1,81 @@
+// One integration pass of an ensemble (transient, then recorded revolutions) and the
+// observables of one lane after it: what the sweeps and the maps share. Internal to host/.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+
+namespace rotorsweep::detail {
+
+// Transient revolutions, then observers reset and the twins or tangents seeded, then the
+// recorded ones; sections are kept for revolutions >= record_from. Calls go in chunks of
+// about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
+// counts as a lane). stop() is asked before every call; true ends the pass, which then
+// returns false.
+template <class T, class Stop, class After>
+bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
+              const lyapunov_settings& ly, int record_from, Stop&& stop, After&& after_call) {
+  const double lane_rev = double(e.lanes) * in.steps_per_rev;
+  const int chunk = static_cast<int>(
+      std::clamp(std::floor(be.lane_steps_per_call() / (double(e.padded) * in.steps_per_rev)), 1.0, 1e6));
+  auto run = [&](int from, int to) {
+    for (int r = from; r < to;) {
+      if (stop()) return false;
+      const int n = std::min(chunk, to - r);
+      const auto mode = !ly.enabled || r < in.transient ? kernels::lyapunov_mode::none
+                        : ly.variational                ? kernels::lyapunov_mode::variational
+                                                        : kernels::lyapunov_mode::twin;
+      be.advance(e, table, advance_request{r, n, record_from, mode, ly.eps});
+      r += n;
+      after_call(lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1));
+    }
+    return true;
+  };
+  if (!run(0, in.transient)) return false;
+  e.reset_observers();
+  if (ly.enabled && ly.variational)
+    e.seed_tangents();
+  else if (ly.enabled)
+    e.seed_twins(ly.eps);
+  return run(in.transient, in.transient + in.sections);
+}
+
+// A lane's observables after a pass of `sections` recorded revolutions at model p, in
+// double; NaN (flag set) for a lane that was stopped.
+struct lane_observables {
+  std::uint8_t flag = 0;
+  double max_force = 0, amplitude = 0, contact_fraction = 0;
+  double mle = 0;                    // lyapunov only
+  std::array<double, 4> spectrum{};  // variational only, descending
+};
+
+template <class T>
+lane_observables observables_of(const ensemble<T>& e, std::size_t lane, const lyapunov_settings& ly,
+                                int sections, const model_params& p) {
+  lane_observables o;
+  const bool bad = e.flag[lane] != 0;
+  const double nan = std::nan("");
+  o.flag = e.flag[lane];
+  o.max_force = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
+  o.amplitude = bad ? nan : std::sqrt(double(e.max_r2[lane]));
+  o.contact_fraction =
+      bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
+  if (ly.enabled) {
+    const double t = sections * 6.283185307179586 / p.spin();
+    if (ly.variational) {
+      for (int k = 0; k < 4; ++k) o.spectrum[k] = bad ? nan : e.log_r[k][lane] / t;
+      std::sort(o.spectrum.begin(), o.spectrum.end(), [](double a, double b) { return a > b; });
+      o.mle = o.spectrum[0];
+    } else {
+      o.mle = bad ? nan : e.log_sum[lane] / t;
+    }
+  }
+  return o;
+}
+
+}  // namespace rotorsweep::detail
