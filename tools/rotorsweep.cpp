@@ -124,6 +124,30 @@ rs::param_set model_from(const common_opts& c) {
   return ps;
 }
 
+// The backend the common options name (input_error when it is unknown or unavailable).
+std::unique_ptr<rs::backend> backend_from(const common_opts& c) {
+  auto opts = rs::backend_named(c.backend, c.threads);
+  opts.simd_arch = c.simd_arch;
+  opts.gpus = c.gpus;
+  return rs::make_backend(opts);
+}
+
+// --initial, --start-box and --seed into the start settings (K is set by its own option).
+void parse_starts(const std::string& initial, const std::string& box, long long seed,
+                  rs::start_settings& st) {
+  if (!initial.empty()) st.initial = parse4(initial, "--initial");
+  if (!box.empty()) st.box = parse4(box, "--start-box");
+  if (seed < 0) throw rs::input_error("--seed must be >= 0");
+  st.seed = static_cast<std::uint64_t>(seed);
+}
+
+// --method: true for variational.
+bool parse_method(const std::string& method) {
+  if (method != "twin" && method != "variational")
+    throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
+  return method == "variational";
+}
+
 std::string joined_command_line(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) {
@@ -475,25 +499,19 @@ int main(int argc, char** argv) {
                               map_continuation + "'");
       mspec.continuation_x = map_continuation == "x";
       mspec.prec = rs::parse_precision(common.precision);
-      if (method != "twin" && method != "variational")
-        throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
-      mspec.lyapunov = {mspec.observes(rs::map_observable::mle), method == "variational", eps};
-      if (!initial.empty()) mspec.start.initial = parse4(initial, "--initial");
-      if (!box.empty()) mspec.start.box = parse4(box, "--start-box");
-      if (seed < 0) throw rs::input_error("--seed must be >= 0");
-      mspec.start.seed = static_cast<std::uint64_t>(seed);
+      mspec.lyapunov = {mspec.observes(rs::map_observable::mle), parse_method(method), eps};
+      parse_starts(initial, box, seed, mspec.start);
       rs::check_map_spec(mspec);
-      auto opts = rs::backend_named(common.backend, common.threads);
-      opts.simd_arch = common.simd_arch;
-      opts.gpus = common.gpus;
-      auto be = rs::make_backend(opts);
+      auto be = backend_from(common);
       rs::ensure_writable_dir(common.out);
-      if (rs::check_map_dir(mspec, *be, common.out, map_resume) == rs::map_dir_state::complete &&
-          map_resume) {
+      auto nothing_to_do = [&] {
         std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
                      common.out.c_str());
         return 0;
-      }
+      };
+      // The folder is checked here too, so that its errors come before the header line.
+      if (rs::check_map_dir(mspec, *be, common.out, map_resume) == rs::map_dir_state::complete && map_resume)
+        return nothing_to_do();
 
       map_progress_printer printer;
       rs::map_run_options ro;
@@ -520,11 +538,7 @@ int main(int argc, char** argv) {
       std::signal(SIGINT, SIG_DFL);
       std::signal(SIGTERM, SIG_DFL);
       printer.end_line();
-      if (outcome.status == rs::map_status::already_complete) {
-        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
-                     common.out.c_str());
-        return 0;
-      }
+      if (outcome.status == rs::map_status::already_complete) return nothing_to_do();
       if (outcome.status == rs::map_status::interrupted) {
         std::fprintf(stderr,
                      "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
@@ -549,29 +563,22 @@ int main(int argc, char** argv) {
     const bool lyapunov = lya->parsed();
     const std::string command = lyapunov ? "lyapunov" : "bifurcation";
     if (lyapunov) {
-      if (method != "twin" && method != "variational")
-        throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
+      const bool variational = parse_method(method);
       if (periods < 1) throw rs::input_error("--periods must be >= 1, got " + std::to_string(periods));
       spec.integ.sections = periods;
       spec.keep_sections = false;
-      spec.lyapunov = {true, method == "variational", eps};
+      spec.lyapunov = {true, variational, eps};
     }
     spec.params = model_from(common);
     spec.axis = rs::parse_axis(sweep);
     spec.prec = rs::parse_precision(common.precision);
-    if (!initial.empty()) spec.start.initial = parse4(initial, "--initial");
-    if (!box.empty()) spec.start.box = parse4(box, "--start-box");
-    if (seed < 0) throw rs::input_error("--seed must be >= 0");
-    spec.start.seed = static_cast<std::uint64_t>(seed);
+    parse_starts(initial, box, seed, spec.start);
     const auto coord = rs::parse_plot_coord(plot);
     if (!(period_tol > 0) || !std::isfinite(period_tol))
       throw rs::input_error("--period-tol must be a positive number");
     if (period_max < 1) throw rs::input_error("--period-max must be >= 1");
     rs::check_spec(spec);
-    auto opts = rs::backend_named(common.backend, common.threads);
-    opts.simd_arch = common.simd_arch;
-    opts.gpus = common.gpus;
-    auto be = rs::make_backend(opts);
+    auto be = backend_from(common);
     rs::ensure_writable_dir(common.out);
 
     warn_float_twin(spec.prec, spec.lyapunov.enabled && !spec.lyapunov.variational);
