@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "backend_fixture.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/kernels/model.hpp"
@@ -81,23 +82,7 @@ double scaled_relative_difference(const std::vector<double>& a, const std::vecto
 
 }  // namespace
 
-namespace rotorsweep {
-// gtest prints the parameter with its label instead of raw bytes.
-inline void PrintTo(const backend_variant& v, std::ostream* os) { *os << v.label; }
-}  // namespace rotorsweep
-
-namespace {
-
-class backend_test : public ::testing::TestWithParam<rs::backend_variant> {
- protected:
-  std::unique_ptr<rs::backend> make(int threads = 0) {
-    auto o = GetParam().options;
-    o.threads = threads;
-    return rs::make_backend(o);
-  }
-};
-
-}  // namespace
+class backend_test : public rotorsweep::testing::backend_fixture {};
 
 TEST_P(backend_test, phase_stepping_matches_physical_time_rk4) {
   auto be = make();
@@ -184,7 +169,8 @@ TEST_P(backend_test, multi_start_keeps_start_zero_and_is_reproducible) {
   const auto again = rs::run_bifurcation(spec, *be);
   EXPECT_EQ(multi.initial_states, again.initial_states);
   for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 2 * 4; ++k) EXPECT_EQ(single.sections_data[i * 8 + k], multi.sections_data[i * 3 * 8 + k]);
+    for (int k = 0; k < 2 * 4; ++k)
+      EXPECT_EQ(single.sections_data[i * 8 + k], multi.sections_data[i * 3 * 8 + k]);
   spec.start.seed = 2;
   EXPECT_NE(rs::start_states(spec, multi.samples), multi.initial_states);
   for (std::size_t i = 0; i < multi.initial_states.size(); ++i) {
@@ -281,7 +267,8 @@ TEST_P(backend_test, variational_spectrum_sums_to_minus_2c_over_m_everywhere) {
     const auto r = lyapunov_run(*be, "omega=0.37:0.9:3", 400, true, {c});
     const double expect = -2.0 * (c[2] - '0');
     for (int i = 0; i < 3; ++i) {
-      const double sum = r.spectrum[4 * i] + r.spectrum[4 * i + 1] + r.spectrum[4 * i + 2] + r.spectrum[4 * i + 3];
+      const double sum =
+          r.spectrum[4 * i] + r.spectrum[4 * i + 1] + r.spectrum[4 * i + 2] + r.spectrum[4 * i + 3];
       EXPECT_NEAR(sum, expect, 5e-3) << c << " sample " << i;
       EXPECT_GE(r.spectrum[4 * i], r.spectrum[4 * i + 3]);
     }
@@ -299,4 +286,4 @@ TEST_P(backend_test, twin_and_variational_agree_at_a_chaotic_point_and_are_negat
 }
 
 INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),
-                         [](const auto& param_info) { return param_info.param.label; });
+                         rotorsweep::testing::variant_label);

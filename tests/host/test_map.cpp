@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "backend_fixture.hpp"
 #include "rotorsweep/analysis.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
@@ -18,10 +19,6 @@
 
 namespace rs = rotorsweep;
 namespace fs = std::filesystem;
-
-namespace rotorsweep {
-inline void PrintTo(const backend_variant& v, std::ostream* os) { *os << v.label; }
-}  // namespace rotorsweep
 
 namespace {
 
@@ -56,14 +53,17 @@ rs::map_run_options quiet() {
   return o;
 }
 
-class map_backend_test : public ::testing::TestWithParam<rs::backend_variant> {
- protected:
-  std::unique_ptr<rs::backend> make(int threads = 0) {
-    auto o = GetParam().options;
-    o.threads = threads;
-    return rs::make_backend(o);
-  }
-};
+class map_backend_test : public rotorsweep::testing::backend_fixture {};
+
+// The one-parameter sweep of row r of a map (x swept, y set to its r-th value).
+rs::bifurcation_spec row_sweep(const rs::map_spec& m, int r) {
+  rs::bifurcation_spec b;
+  b.params = m.params;
+  rs::set_param(b.params, m.y.name, m.y.values()[r]);
+  b.axis = m.x;
+  b.integ = m.integ;
+  return b;
+}
 
 }  // namespace
 
@@ -79,11 +79,7 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
   const auto yv = spec.y.values();
   int chaotic = 0, periodic = 0;
   for (int r = 0; r < 3; ++r) {
-    rs::bifurcation_spec b;
-    b.params = spec.params;
-    rs::set_param(b.params, "y0", yv[r]);
-    b.axis = spec.x;
-    b.integ = spec.integ;
+    auto b = row_sweep(spec, r);
     b.lyapunov = {true, false, spec.lyapunov.eps};
     const auto ref = rs::run_bifurcation(b, *be);
     const auto periods = rs::detect_periods(ref.sections_data, ref.sections, ref.samples, 1, spec.period);
@@ -113,13 +109,8 @@ TEST_P(map_backend_test, continuation_rows_are_bifurcation_chains) {
   spec.continuation_x = true;
   const auto out = rs::run_map(spec, *be, scratch(GetParam().label + "_cont").string(), quiet());
   ASSERT_EQ(out.status, rs::map_status::complete);
-  const auto yv = spec.y.values();
   for (int r = 0; r < 2; ++r) {
-    rs::bifurcation_spec b;
-    b.params = spec.params;
-    rs::set_param(b.params, "y0", yv[r]);
-    b.axis = spec.x;
-    b.integ = spec.integ;
+    auto b = row_sweep(spec, r);
     b.continuation = true;
     const auto ref = rs::run_bifurcation(b, *be);
     for (int c = 0; c < 4; ++c) {
@@ -172,7 +163,7 @@ TEST_P(map_backend_test, stop_and_resume_give_the_uninterrupted_result) {
 }
 
 INSTANTIATE_TEST_SUITE_P(all, map_backend_test, ::testing::ValuesIn(rs::backend_variants()),
-                         [](const auto& i) { return i.param.label; });
+                         rotorsweep::testing::variant_label);
 
 TEST(map, resume_checks_the_job_and_the_folder) {
   auto be = rs::make_backend(rs::backend_named("scalar", 1));

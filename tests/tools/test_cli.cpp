@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -48,6 +49,21 @@ int lines(const std::string& s) {
   int n = 0;
   for (char c : s) n += c == '\n';
   return n;
+}
+
+// Each (what, arguments) case is answered by one error line and exit 2, and its output
+// folder (DIR = prefix + case number) is never created.
+void expect_refused(const std::vector<std::pair<std::string, std::string>>& cases,
+                    const std::string& prefix) {
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [what, args] = cases[i];
+    const auto dir = work() / (prefix + std::to_string(i));
+    const auto r = run(args + " --out " + dir.string());
+    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << what;
+    EXPECT_FALSE(fs::exists(dir)) << what << ": created the output folder before failing";
+  }
 }
 
 const std::string small = "--transient 2 --sections 3 --steps-per-rev 256";
@@ -105,14 +121,7 @@ TEST(cli, bad_input_gets_one_line_and_exit_2_before_any_work) {
       {"simd arch on scalar", "bifurcation " + sweep + " --backend scalar --simd-arch sse4.2"},
       {"gpus on simd", "bifurcation " + sweep + " --backend simd --gpus 0"},
   };
-  for (const auto& [what, args] : cases) {
-    const auto dir = work() / ("bad-" + std::to_string(&what - &cases[0].first));
-    const auto r = run(args + " --out " + dir.string());
-    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
-    EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
-    EXPECT_NE(r.err.find("error"), std::string::npos) << what;
-    EXPECT_FALSE(fs::exists(dir)) << what << ": created the output folder before failing";
-  }
+  expect_refused(cases, "bad-");
   const auto r = run("bifurcation " + sweep + " --out /proc/rotorsweep-no/such");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -325,13 +334,7 @@ TEST(cli, map_bad_input_gets_one_line_and_exit_2) {
       {"bad period window", "map " + grid + " --period-window -3"},
       {"missing --y", "map --x omega=0.3:0.9:4"},
   };
-  for (const auto& [what, args] : cases) {
-    const auto dir = work() / ("map-bad-" + std::to_string(&what - &cases[0].first));
-    const auto r = run(args + " --out " + dir.string());
-    EXPECT_EQ(r.code, 2) << what << ": " << r.err;
-    EXPECT_EQ(lines(r.err), 1) << what << ": " << r.err;
-    EXPECT_FALSE(fs::exists(dir)) << what << ": created the output folder before failing";
-  }
+  expect_refused(cases, "map-bad-");
 }
 
 // The contract: a run killed with SIGKILL at any moment and resumed gives the same
