@@ -536,6 +536,14 @@ struct runner {
                                            d.flag.data() + pixel * K, K, p, s.attractor_tol);
   }
 
+  // The pixel parameters of every row of a batch, in order.
+  std::vector<std::vector<model_params>> batch_rows(const std::vector<int>& tiles) const {
+    std::vector<std::vector<model_params>> rows;
+    for (int t : tiles)
+      for (int r = 0; r < L.rows(t); ++r) rows.push_back(row_params(s, L.row0(t) + r));
+    return rows;
+  }
+
   // An ensemble for p0's blades and law, keeping the sections periods need (or `sections`).
   template <class T>
   ensemble<T> make_ensemble(std::size_t lanes, const model_params& p0, int sections = -1) const {
@@ -554,9 +562,7 @@ struct runner {
     const int K = s.start.starts;
     std::size_t lanes = 0;
     for (int t : tiles) lanes += L.lanes(t);
-    std::vector<std::vector<model_params>> rows;
-    for (int t : tiles)
-      for (int r = 0; r < L.rows(t); ++r) rows.push_back(row_params(s, L.row0(t) + r));
+    const auto rows = batch_rows(tiles);
     auto e = make_ensemble<T>(lanes, rows.front().front());
     std::vector<std::array<double, 4>> starts(lanes);  // kept for starts.npy
     std::size_t lane = 0, row = 0;
@@ -596,18 +602,13 @@ struct runner {
                         std::vector<tile_data>& out) {
     const auto NX = static_cast<std::size_t>(s.x.count);
     const int K = s.start.starts;
-    std::vector<std::vector<model_params>> rows;
-    std::vector<int> row_index;
-    for (int t : tiles)
-      for (int r = 0; r < L.rows(t); ++r) {
-        rows.push_back(row_params(s, L.row0(t) + r));
-        row_index.push_back(L.row0(t) + r);
-      }
+    const auto rows = batch_rows(tiles);
+    const int first_row = L.row0(tiles.front());  // a batch is consecutive tiles
     const std::size_t chains = rows.size() * K;
     auto e = make_ensemble<T>(chains, rows.front().front());
     for (std::size_t i = 0; i < tiles.size(); ++i) L.allocate(out[i], tiles[i]);
     auto start_of = [&](std::size_t row, int k) {
-      return start_state(s.start, box, std::uint64_t(row_index[row]) * NX, k);
+      return start_state(s.start, box, std::uint64_t(first_row + row) * NX, k);
     };
     for (std::size_t c = 0; c < NX; ++c) {
       std::vector<std::array<double, 4>> initial(chains);
