@@ -26,6 +26,22 @@ nlohmann::ordered_json params_json(const model_params& p) {
   return j;
 }
 
+// The start settings; `box_of` says whose delta the default box uses.
+nlohmann::ordered_json starts_json(const start_settings& st, const std::string& box_of) {
+  return {{"count", st.starts},
+          {"initial", st.initial},
+          {"box", st.box ? nlohmann::ordered_json(*st.box)
+                         : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n" + box_of)},
+          {"seed", st.seed}};
+}
+
+nlohmann::ordered_json backend_json(const backend& be, precision p) {
+  return {{"name", be.name()},
+          {"instruction_set", be.instruction_set()},
+          {"threads", be.threads()},
+          {"precision", to_string(p)}};
+}
+
 std::string utc_now() {
   const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -75,17 +91,9 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
     j["integrator"]["convergence_check"] = {{"compared_with_steps_per_rev", 2 * spec.integ.steps_per_rev},
                                             {"max_section_difference_scaled", ctx.convergence_max_diff},
                                             {"scale", "x, y by delta; vx, vy by delta * omega_n"}};
-  const auto& box = spec.start.box;
-  j["starts"] = {{"count", spec.start.starts},
-                 {"initial", spec.start.initial},
-                 {"box", box ? nlohmann::ordered_json(*box)
-                             : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n")},
-                 {"seed", spec.start.seed},
-                 {"file", "starts.npy"}};
-  j["backend"] = {{"name", be.name()},
-                  {"instruction_set", be.instruction_set()},
-                  {"threads", be.threads()},
-                  {"precision", to_string(spec.prec)}};
+  j["starts"] = starts_json(spec.start, "");
+  j["starts"]["file"] = "starts.npy";
+  j["backend"] = backend_json(be, spec.prec);
   std::size_t flagged = 0;
   for (auto f : r.flag) flagged += f;
   if (spec.lyapunov.enabled)
@@ -213,13 +221,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                      {"transient_revolutions", spec.integ.transient},
                      {"recorded_revolutions", spec.integ.sections},
                      {"mode", spec.continuation_x ? "continuation along x" : "independent"}};
-  const auto& box = spec.start.box;
-  j["starts"] = {
-      {"count", spec.start.starts},
-      {"initial", spec.start.initial},
-      {"box", box ? nlohmann::ordered_json(*box)
-                  : nlohmann::ordered_json("default: delta, delta, delta*w_n, delta*w_n of pixel (0, 0)")},
-      {"seed", spec.start.seed}};
+  j["starts"] = starts_json(spec.start, " of pixel (0, 0)");
   if (spec.start.starts > 1) {
     j["starts"]["file"] = "starts.npy";
     j["attractors"] = {{"file", "attractors.npy"},
@@ -228,11 +230,8 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                         "distinct attractors among the unflagged starts of a pixel: periodic starts match "
                         "by period and section, others by the centre and spread of their section clouds"}};
   }
-  j["backend"] = {{"name", be.name()},
-                  {"instruction_set", be.instruction_set()},
-                  {"threads", be.threads()},
-                  {"precision", to_string(spec.prec)},
-                  {"result_identity", be.result_identity()}};
+  j["backend"] = backend_json(be, spec.prec);
+  j["backend"]["result_identity"] = be.result_identity();
   nlohmann::ordered_json obs = nlohmann::ordered_json::array();
   for (auto v : spec.observables) obs.push_back(to_string(v) + ".npy");
   j["observables"] = obs;
