@@ -100,14 +100,20 @@ struct gpu_buffers {
   }
 };
 
-struct gpu {
-  int device;
+// One stream with its own buffers. Several chunks alternate between two slots, so that one
+// chunk's results come back while the next chunk's kernel runs.
+struct slot {
   cudaStream_t stream = nullptr;
   cudaEvent_t start = nullptr, stop = nullptr;
   gpu_buffers<double> d;
   gpu_buffers<float> f;
   gpu_buffers<double>& buffers(double*) { return d; }
   gpu_buffers<float>& buffers(float*) { return f; }
+};
+
+struct gpu {
+  int device;
+  slot slots[2];
 };
 
 class cuda_backend final : public backend {
@@ -117,9 +123,11 @@ class cuda_backend final : public backend {
       gpus_.push_back(std::make_unique<gpu>());
       gpus_.back()->device = dev;
       ROTORSWEEP_CUDA(cudaSetDevice(dev));
-      ROTORSWEEP_CUDA(cudaStreamCreateWithFlags(&gpus_.back()->stream, cudaStreamNonBlocking));
-      ROTORSWEEP_CUDA(cudaEventCreate(&gpus_.back()->start));
-      ROTORSWEEP_CUDA(cudaEventCreate(&gpus_.back()->stop));
+      for (auto& sl : gpus_.back()->slots) {
+        ROTORSWEEP_CUDA(cudaStreamCreateWithFlags(&sl.stream, cudaStreamNonBlocking));
+        ROTORSWEEP_CUDA(cudaEventCreate(&sl.start));
+        ROTORSWEEP_CUDA(cudaEventCreate(&sl.stop));
+      }
       cudaDeviceProp prop{};
       ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
       names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
@@ -134,11 +142,13 @@ class cuda_backend final : public backend {
   ~cuda_backend() override {
     for (auto& g : gpus_) {
       cudaSetDevice(g->device);
-      g->d.release();
-      g->f.release();
-      if (g->stream) cudaStreamDestroy(g->stream);
-      if (g->start) cudaEventDestroy(g->start);
-      if (g->stop) cudaEventDestroy(g->stop);
+      for (auto& sl : g->slots) {
+        sl.d.release();
+        sl.f.release();
+        if (sl.stream) cudaStreamDestroy(sl.stream);
+        if (sl.start) cudaEventDestroy(sl.start);
+        if (sl.stop) cudaEventDestroy(sl.stop);
+      }
     }
   }
   std::string name() const override { return "cuda"; }
@@ -192,22 +202,34 @@ class cuda_backend final : public backend {
   double run_range(gpu& g, ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
                    std::size_t begin, std::size_t end) {
     ROTORSWEEP_CUDA(cudaSetDevice(g.device));
-    auto& buf = g.buffers(static_cast<T*>(nullptr));
+    auto& b0 = g.slots[0].buffers(static_cast<T*>(nullptr));
+    auto& b1 = g.slots[1].buffers(static_cast<T*>(nullptr));
     const int S = e.sections;
-    std::size_t chunk = end - begin;
+    const std::size_t n = end - begin;
+    std::size_t chunk = n;
     if (max_chunk_ > 0) chunk = std::min(chunk, max_chunk_);
-    if (buf.lanes < chunk || buf.sections != S) {
+    if (b0.lanes < chunk || b0.sections != S) {
+      // What fits in 80 % of the free memory plus what this GPU's buffers already hold; when
+      // not everything does, two slots share it.
       std::size_t free_b = 0, total_b = 0;
       ROTORSWEEP_CUDA(cudaMemGetInfo(&free_b, &total_b));
+      const double held = double(b0.lanes * b0.bytes_per_lane(b0.sections)) +
+                          double(b1.lanes * b1.bytes_per_lane(b1.sections));
       const std::size_t fit =
-          static_cast<std::size_t>(0.8 * double(free_b + buf.lanes * buf.bytes_per_lane(buf.sections))) /
-          buf.bytes_per_lane(S);
-      chunk = std::max<std::size_t>(32, std::min(chunk, fit / 32 * 32));
+          static_cast<std::size_t>(0.8 * (double(free_b) + held)) / gpu_buffers<T>::bytes_per_lane(S);
+      if (fit < chunk) chunk = std::max<std::size_t>(32, fit / 2 / 32 * 32);
+      b0.release();  // room for the new layout
+      b1.release();
     }
-    buf.ensure(std::max(buf.lanes, chunk), S, t.data.size());
-    cudaStream_t st = g.stream;
-    ROTORSWEEP_CUDA(
-        cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(), cudaMemcpyHostToDevice, st));
+    const bool single = chunk >= n;
+    const int used_slots = single ? 1 : 2;
+    b0.ensure(std::max(b0.lanes, chunk), S, t.data.size());
+    if (!single) b1.ensure(b1.sections == S ? std::max(b1.lanes, chunk) : chunk, S, t.data.size());
+    for (int k = 0; k < used_slots; ++k) {
+      auto& buf = g.slots[k].buffers(static_cast<T*>(nullptr));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(),
+                                      cudaMemcpyHostToDevice, g.slots[k].stream));
+    }
     // Host arrays of the fields, in the device layout's order.
     std::vector<T*> host_fields{e.x.data(), e.y.data(), e.vx.data(), e.vy.data()};
     for (auto& c : e.coeffs) host_fields.push_back(c.data());
@@ -223,25 +245,33 @@ class cuda_backend final : public backend {
     if (req.lyapunov == lyapunov_mode::variational)
       moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 20;
     auto moved = [&](std::size_t f) { return f < plain_fields || (f >= moved_begin2 && f < moved_end2); };
-    // Host arrays of the double counters beyond contact/observed, in device order.
+    auto is_coeff = [](std::size_t f) { return f >= 4 && f < 4 + kernels::coeff_count; };
+    // Host arrays of the double counters beyond contact/observed, in device order: log_sum
+    // for twins, log_r for tangents.
     std::vector<double*> host_counts{e.log_sum.data()};
     for (auto& v : e.log_r) host_counts.push_back(v.data());
+    const std::size_t cb = req.lyapunov == lyapunov_mode::twin ? 0 : 1;
+    const std::size_t ce = req.lyapunov == lyapunov_mode::twin          ? 1
+                           : req.lyapunov == lyapunov_mode::variational ? 5
+                                                                        : 0;
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
-    double kernel_s = 0;
     // Coefficients stay on the device between calls while the ensemble keeps the tag this
     // GPU gave it and the same lanes are in the buffer (a single chunk).
-    const bool single = end - begin <= chunk;
-    const bool coeffs_there = single && e.coeff_version != 0 && buf.coeff_tag == e.coeff_version &&
-                              buf.coeff_first == begin && buf.coeff_lanes == end - begin;
-    for (std::size_t c = begin; c < end; c += chunk) {
-      const std::size_t m = std::min(chunk, end - c);
-      device_lanes<T> d{};
+    const bool coeffs_there = single && e.coeff_version != 0 && b0.coeff_tag == e.coeff_version &&
+                              b0.coeff_first == begin && b0.coeff_lanes == n;
+
+    // Uploads chunk [c, c + m) into slot k and launches its kernel, all on the slot's stream.
+    auto launch = [&](int k, std::size_t c, std::size_t m) {
+      slot& sl = g.slots[k];
+      auto& buf = sl.buffers(static_cast<T*>(nullptr));
+      const cudaStream_t st = sl.stream;
       T* dev = buf.fields;
       for (std::size_t f = 0; f < host_fields.size(); ++f)
-        if (moved(f) && !(coeffs_there && f >= 4 && f < 4 + kernels::coeff_count))
+        if (moved(f) && !(coeffs_there && is_coeff(f)))
           ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m,
                                           cudaMemcpyHostToDevice, st));
+      device_lanes<T> d{};
       d.soa.x = dev;
       d.soa.y = dev + buf.lanes;
       d.soa.vx = dev + 2 * buf.lanes;
@@ -253,16 +283,11 @@ class cuda_backend final : public backend {
       d.soa.ty = dev + (7 + kernels::coeff_count) * buf.lanes;
       d.soa.tvx = dev + (8 + kernels::coeff_count) * buf.lanes;
       d.soa.tvy = dev + (9 + kernels::coeff_count) * buf.lanes;
-      for (int k = 0; k < 16; ++k) d.soa.tangent[k] = dev + (10 + kernels::coeff_count + k) * buf.lanes;
+      for (int f = 0; f < 16; ++f) d.soa.tangent[f] = dev + (10 + kernels::coeff_count + f) * buf.lanes;
       d.soa.log_sum = buf.counts + 2 * buf.lanes;
-      for (int k = 0; k < 4; ++k) d.soa.log_r[k] = buf.counts + (3 + k) * buf.lanes;
-      // log_sum for twins, log_r for tangents.
-      const std::size_t cb = req.lyapunov == lyapunov_mode::twin ? 0 : 1;
-      const std::size_t ce = req.lyapunov == lyapunov_mode::twin          ? 1
-                             : req.lyapunov == lyapunov_mode::variational ? 5
-                                                                          : 0;
-      for (std::size_t k = cb; k < ce; ++k)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + k) * buf.lanes, host_counts[k] + c,
+      for (int f = 0; f < 4; ++f) d.soa.log_r[f] = buf.counts + (3 + f) * buf.lanes;
+      for (std::size_t f = cb; f < ce; ++f)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + f) * buf.lanes, host_counts[f] + c,
                                         sizeof(double) * m, cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
@@ -273,7 +298,7 @@ class cuda_backend final : public backend {
                t.steps_per_rev,   req.first_rev, req.transient};
       d.lanes = static_cast<long long>(m);
       const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
-      ROTORSWEEP_CUDA(cudaEventRecord(g.start, st));
+      ROTORSWEEP_CUDA(cudaEventRecord(sl.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
         kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
           advance_kernel<decltype(law)::value, decltype(blades)::value, decltype(mode)::value, T>
@@ -282,9 +307,16 @@ class cuda_backend final : public backend {
         });
       });
       ROTORSWEEP_CUDA(cudaGetLastError());
-      ROTORSWEEP_CUDA(cudaEventRecord(g.stop, st));
+      ROTORSWEEP_CUDA(cudaEventRecord(sl.stop, st));
+    };
+    // Copies chunk [c, c + m) back from slot k and waits for it; returns its kernel seconds.
+    auto collect = [&](int k, std::size_t c, std::size_t m) {
+      slot& sl = g.slots[k];
+      auto& buf = sl.buffers(static_cast<T*>(nullptr));
+      const cudaStream_t st = sl.stream;
+      T* dev = buf.fields;
       for (std::size_t f = 0; f < host_fields.size(); ++f) {
-        if (!moved(f) || (f >= 4 && f < 4 + kernels::coeff_count)) continue;  // coefficients are read-only
+        if (!moved(f) || is_coeff(f)) continue;  // coefficients are read-only
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m,
                                         cudaMemcpyDeviceToHost, st));
       }
@@ -293,8 +325,8 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
-      for (std::size_t k = cb; k < ce; ++k)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[k] + c, buf.counts + (2 + k) * buf.lanes,
+      for (std::size_t f = cb; f < ce; ++f)
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[f] + c, buf.counts + (2 + f) * buf.lanes,
                                         sizeof(double) * m, cudaMemcpyDeviceToHost, st));
       if (k1 > k0) {
         // Only the sections this call wrote; the pitch is a lane's whole section block.
@@ -305,15 +337,25 @@ class cuda_backend final : public backend {
       }
       ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
       float ms = 0;
-      ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, g.start, g.stop));
-      kernel_s += ms * 1e-3;
+      ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, sl.start, sl.stop));
+      return ms * 1e-3;
+    };
+    // Chunk i runs in slot i % 2; chunk i - 1 is collected once chunk i is queued behind it.
+    double kernel_s = 0;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    for (std::size_t i = 0; i < chunks; ++i) {
+      const std::size_t c = begin + i * chunk;
+      launch(static_cast<int>(i % 2), c, std::min(chunk, end - c));
+      if (i > 0) kernel_s += collect(static_cast<int>((i - 1) % 2), c - chunk, chunk);
     }
+    const std::size_t last = begin + (chunks - 1) * chunk;
+    kernel_s += collect(static_cast<int>((chunks - 1) % 2), last, end - last);
     if (single) {
-      buf.coeff_first = begin;
-      buf.coeff_lanes = end - begin;
-      buf.coeff_tag = tag_;
+      b0.coeff_first = begin;
+      b0.coeff_lanes = n;
+      b0.coeff_tag = tag_;
     } else {
-      buf.coeff_tag = 0;
+      b0.coeff_tag = 0;
     }
     return kernel_s;
   }
