@@ -107,10 +107,16 @@ void register_all() {
     for (const auto& v : rs::backend_variants(threads)) {
       if (v.label == "cuda_split_chunked") continue;
       for (auto [name, mode] : {std::pair{"twin", rs::kernels::lyapunov_mode::twin},
-                                std::pair{"variational", rs::kernels::lyapunov_mode::variational}})
+                                std::pair{"variational", rs::kernels::lyapunov_mode::variational},
+                                std::pair{"tangent", rs::kernels::lyapunov_mode::tangent}})
+      {
         benchmark::RegisterBenchmark(("double/" + v.label + "/" + t + "/" + name).c_str(), bm_backend<double>,
                                      v.options, mode)
             ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+        benchmark::RegisterBenchmark(("float/" + v.label + "/" + t + "/" + name).c_str(), bm_backend<float>,
+                                     v.options, mode)
+            ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+      }
     }
     // The baseline's rate does not depend on the lane count; 4096 lanes keep it short.
     benchmark::RegisterBenchmark(("double/odeint/" + t).c_str(), bm_odeint, threads)

@@ -242,8 +242,8 @@ class cuda_backend final : public backend {
     using kernels::lyapunov_mode;
     std::size_t moved_begin2 = 0, moved_end2 = 0;  // a second range of moved fields
     if (req.lyapunov == lyapunov_mode::twin) moved_begin2 = plain_fields, moved_end2 = plain_fields + 4;
-    if (req.lyapunov == lyapunov_mode::variational)
-      moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 20;
+    const int V = kernels::tangents_of(req.lyapunov);
+    if (V > 0) moved_begin2 = plain_fields + 4, moved_end2 = plain_fields + 4 + 4 * V;
     auto moved = [&](std::size_t f) { return f < plain_fields || (f >= moved_begin2 && f < moved_end2); };
     auto is_coeff = [](std::size_t f) { return f >= 4 && f < 4 + kernels::coeff_count; };
     // Host arrays of the double counters beyond contact/observed, in device order: log_sum
@@ -251,9 +251,7 @@ class cuda_backend final : public backend {
     std::vector<double*> host_counts{e.log_sum.data()};
     for (auto& v : e.log_r) host_counts.push_back(v.data());
     const std::size_t cb = req.lyapunov == lyapunov_mode::twin ? 0 : 1;
-    const std::size_t ce = req.lyapunov == lyapunov_mode::twin          ? 1
-                           : req.lyapunov == lyapunov_mode::variational ? 5
-                                                                        : 0;
+    const std::size_t ce = req.lyapunov == lyapunov_mode::twin ? 1 : 1 + V;
     const int k0 = std::max(req.first_rev, req.transient) - req.transient;
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     // Coefficients stay on the device between calls while the ensemble keeps the tag this

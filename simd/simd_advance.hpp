@@ -51,15 +51,17 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
       w.vy.store_unaligned(e.tvy.data() + i);
       logs.store_aligned(sc);
       for (std::size_t j = 0; j < W; ++j) e.log_sum[i + j] += static_cast<double>(sc[j]);
-    } else if constexpr (Mode == kernels::lyapunov_mode::variational) {
-      kernels::state4<P> y[4];
-      for (int v = 0; v < 4; ++v)
+    } else if constexpr (kernels::tangents_of(Mode) > 0) {
+      constexpr int V = kernels::tangents_of(Mode);
+      kernels::state4<P> y[V];
+      for (int v = 0; v < V; ++v)
         y[v] = {P::load_unaligned(e.tangent[4 * v].data() + i), P::load_unaligned(e.tangent[4 * v + 1].data() + i),
                 P::load_unaligned(e.tangent[4 * v + 2].data() + i), P::load_unaligned(e.tangent[4 * v + 3].data() + i)};
-      P lr[4] = {P(T(0)), P(T(0)), P(T(0)), P(T(0))};
-      kernels::integrate_variational_revolutions<Law, Blades>(s, y, lr, ob, p, t.data.data(), e.blades,
-                                                              t.steps_per_rev, req.revs, sink);
-      for (int v = 0; v < 4; ++v) {
+      P lr[V];
+      for (int v = 0; v < V; ++v) lr[v] = P(T(0));
+      kernels::integrate_variational_revolutions<Law, Blades, V>(s, y, lr, ob, p, t.data.data(), e.blades,
+                                                                 t.steps_per_rev, req.revs, sink);
+      for (int v = 0; v < V; ++v) {
         y[v].x.store_unaligned(e.tangent[4 * v].data() + i);
         y[v].y.store_unaligned(e.tangent[4 * v + 1].data() + i);
         y[v].vx.store_unaligned(e.tangent[4 * v + 2].data() + i);

@@ -141,12 +141,6 @@ void parse_starts(const std::string& initial, const std::string& box, long long 
   st.seed = static_cast<std::uint64_t>(seed);
 }
 
-// --method: true for variational.
-bool parse_method(const std::string& method) {
-  if (method != "twin" && method != "variational")
-    throw rs::input_error("unknown --method '" + method + "' (known: twin, variational)");
-  return method == "variational";
-}
 
 std::string joined_command_line(int argc, char** argv) {
   std::string s;
@@ -178,8 +172,8 @@ void warn_float_twin(rs::precision p, bool twin) {
     std::fprintf(
         stderr,
         "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
-        "(about 3 %% of chaotic samples change sign); --method variational is as exact in float as in "
-        "double\n",
+        "(about 3 %% of chaotic samples change sign); --method tangent or variational is as exact in float "
+        "as in double\n",
         prog);
 }
 
@@ -329,7 +323,7 @@ int main(int argc, char** argv) {
   lya->add_option(
          "--method", method,
          "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every revolution: "
-         "the full spectrum)")
+         "the full spectrum) | tangent (1 tangent vector: the largest exponent, the cheapest)")
       ->capture_default_str();
 
   rs::map_spec mspec;
@@ -363,7 +357,9 @@ int main(int argc, char** argv) {
   map->add_option("--seed", seed, "seed of the start draws")->capture_default_str();
   map->add_option("--eps", eps, "twin distance in the scaled state (x/delta, v/(delta w_n))")
       ->capture_default_str();
-  map->add_option("--method", method, "mle by twin (the paper's) | variational (also spectrum.npy)")
+  map->add_option("--method", method,
+                  "mle by twin (the paper's) | variational (also spectrum.npy) | tangent (1 tangent vector, "
+                  "the cheapest)")
       ->capture_default_str();
   map->add_option("--period-tol", mspec.period.tol, "period detection tolerance in the scaled state")
       ->capture_default_str();
@@ -499,7 +495,7 @@ int main(int argc, char** argv) {
                               map_continuation + "'");
       mspec.continuation_x = map_continuation == "x";
       mspec.prec = rs::parse_precision(common.precision);
-      mspec.lyapunov = {mspec.observes(rs::map_observable::mle), parse_method(method), eps};
+      mspec.lyapunov = {mspec.observes(rs::map_observable::mle), rs::parse_lyapunov_method(method), eps};
       parse_starts(initial, box, seed, mspec.start);
       rs::check_map_spec(mspec);
       auto be = backend_from(common);
@@ -531,7 +527,7 @@ int main(int argc, char** argv) {
           static_cast<long long>(mspec.y.count), mspec.start.starts, mspec.start.starts > 1 ? "s" : "",
           mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
           be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
-      warn_float_twin(mspec.prec, mspec.lyapunov.enabled && !mspec.lyapunov.variational);
+      warn_float_twin(mspec.prec, mspec.lyapunov.twin());
       std::signal(SIGINT, on_stop_signal);
       std::signal(SIGTERM, on_stop_signal);
       auto outcome = rs::run_map(mspec, *be, common.out, ro);
@@ -563,11 +559,11 @@ int main(int argc, char** argv) {
     const bool lyapunov = lya->parsed();
     const std::string command = lyapunov ? "lyapunov" : "bifurcation";
     if (lyapunov) {
-      const bool variational = parse_method(method);
+      const auto lyapunov_method = rs::parse_lyapunov_method(method);
       if (periods < 1) throw rs::input_error("--periods must be >= 1, got " + std::to_string(periods));
       spec.integ.sections = periods;
       spec.keep_sections = false;
-      spec.lyapunov = {true, variational, eps};
+      spec.lyapunov = {true, lyapunov_method, eps};
     }
     spec.params = model_from(common);
     spec.axis = rs::parse_axis(sweep);
@@ -581,7 +577,7 @@ int main(int argc, char** argv) {
     auto be = backend_from(common);
     rs::ensure_writable_dir(common.out);
 
-    warn_float_twin(spec.prec, spec.lyapunov.enabled && !spec.lyapunov.variational);
+    warn_float_twin(spec.prec, spec.lyapunov.twin());
     progress_line progress;
     auto result = rs::run_bifurcation(spec, *be, std::ref(progress));
     rs::run_context ctx{command, joined_command_line(argc, argv), common.preset, rs::to_string(coord)};

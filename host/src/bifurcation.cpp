@@ -16,6 +16,16 @@ namespace rotorsweep {
 
 std::string to_string(precision p) { return p == precision::float64 ? "double" : "float"; }
 
+std::string to_string(lyapunov_method m) {
+  return m == lyapunov_method::twin ? "twin" : m == lyapunov_method::variational ? "variational" : "tangent";
+}
+
+lyapunov_method parse_lyapunov_method(std::string_view t) {
+  for (auto m : {lyapunov_method::twin, lyapunov_method::variational, lyapunov_method::tangent})
+    if (t == to_string(m)) return m;
+  throw input_error("unknown --method '" + std::string(t) + "' (known: twin, variational, tangent)");
+}
+
 precision parse_precision(std::string_view t) {
   if (t == "double" || t == "float64") return precision::float64;
   if (t == "float" || t == "float32") return precision::float32;
@@ -84,7 +94,7 @@ void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifur
   const auto o =
       detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts]);
   if (spec.lyapunov.enabled) r.mle[out] = o.mle;
-  if (spec.lyapunov.enabled && spec.lyapunov.variational)
+  if (spec.lyapunov.spectrum())
     std::copy(o.spectrum.begin(), o.spectrum.end(), r.spectrum.begin() + out * 4);
   r.flag[out] = o.flag;
   r.max_force[out] = o.max_force;
@@ -155,7 +165,7 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
 
 double planned_lane_steps(const bifurcation_spec& s) {
   // A twin is a trajectory of its own; tangent vectors are not counted.
-  const double twin = s.lyapunov.enabled && !s.lyapunov.variational ? 2.0 : 1.0;
+  const double twin = s.lyapunov.twin() ? 2.0 : 1.0;
   return double(s.axis.count) * s.start.starts * s.integ.steps_per_rev *
          (double(s.integ.transient) + twin * s.integ.sections);
 }
@@ -224,7 +234,7 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   if (!spec.keep_sections) r.sections = 0;
   r.sections_data.assign(out * r.sections * 4, 0.0);
   if (spec.lyapunov.enabled) r.mle.assign(out, 0.0);
-  if (spec.lyapunov.enabled && spec.lyapunov.variational) r.spectrum.assign(out * 4, 0.0);
+  if (spec.lyapunov.spectrum()) r.spectrum.assign(out * 4, 0.0);
   r.initial_states = start_states(spec, r.samples);
   r.max_force.assign(out, 0.0);
   r.amplitude.assign(out, 0.0);

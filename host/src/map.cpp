@@ -89,7 +89,7 @@ int map_spec::tile_count() const {
 
 double map_lane_steps(const map_spec& s) {
   const bool mle = s.observes(map_observable::mle);
-  const double twin = mle && !s.lyapunov.variational ? 2.0 : 1.0;
+  const double twin = mle && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
   return double(s.x.count) * double(s.y.count) * s.start.starts * s.integ.steps_per_rev *
          (double(s.integ.transient) + twin * s.integ.sections);
 }
@@ -131,7 +131,7 @@ void check_map_spec(const map_spec& s) {
   if (s.tile_rows < 0) throw input_error("--tile-rows must be >= 0 (0 = automatic)");
   // Memory: the assembled outputs (double) and the largest batch a tile alone makes.
   const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;
-  const double out_bytes = pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.variational ? 32 : 0) +
+  const double out_bytes = pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.method == lyapunov_method::variational ? 32 : 0) +
                                      (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
   const double tile_lanes =
       double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
@@ -207,7 +207,7 @@ std::string map_job_json(const map_spec& s, const backend& be) {
   for (auto o : s.observables) obs.push_back(to_string(o));
   j["observables"] = obs;
   if (s.observes(map_observable::mle))
-    j["lyapunov"] = {{"method", s.lyapunov.variational ? "variational" : "twin"},
+    j["lyapunov"] = {{"method", to_string(s.lyapunov.method)},
                      {"eps", number_text(s.lyapunov.eps)}};
   if (s.keeps_sections())
     j["periods"] = {
@@ -247,7 +247,7 @@ struct layout {
         rows_per_tile(spec.rows_per_tile()),
         tiles(spec.tile_count()),
         mle(spec.observes(map_observable::mle)),
-        spectrum(mle && spec.lyapunov.variational),
+        spectrum(mle && spec.lyapunov.method == lyapunov_method::variational),
         period(spec.keeps_sections()),
         attractors(spec.start.starts > 1) {}
   int row0(int t) const { return t * rows_per_tile; }
@@ -683,17 +683,14 @@ struct runner {
     const double plain = timed(kernels::lyapunov_mode::none);
     double recorded = plain;
     if (L.mle) {
-      const auto m =
-          s.lyapunov.variational ? kernels::lyapunov_mode::variational : kernels::lyapunov_mode::twin;
-      if (s.lyapunov.variational)
-        e.seed_tangents();
-      else
-        e.seed_twins(s.lyapunov.eps);
-      recorded = timed(m);
+      lyapunov_settings ly = s.lyapunov;
+      ly.enabled = true;
+      detail::seed_lyapunov(e, ly);
+      recorded = timed(detail::recorded_mode(ly));
     }
     // Seconds per pixel-start of the whole map, then for what is left.
     const double N = s.integ.steps_per_rev;
-    const double twin = L.mle && !s.lyapunov.variational ? 2.0 : 1.0;
+    const double twin = L.mle && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
     const double per_lane = N * s.integ.transient / plain + N * s.integ.sections * twin / recorded;
     const double lane_steps_per_lane = N * (s.integ.transient + twin * s.integ.sections);
     rate = lane_steps_per_lane / per_lane;

@@ -98,10 +98,13 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   for (auto f : r.flag) flagged += f;
   if (spec.lyapunov.enabled)
     j["lyapunov"] = {
-        {"method", spec.lyapunov.variational ? "variational" : "twin"},
+        {"method", to_string(spec.lyapunov.method)},
         {"eps_scaled", spec.lyapunov.eps},
-        {"renormalised", spec.lyapunov.variational ? "QR (Gram-Schmidt) every revolution, scaled state"
-                                                   : "at every section (phase 2 pi)"},
+        {"renormalised", spec.lyapunov.method == lyapunov_method::variational
+                             ? "QR (Gram-Schmidt) every revolution, scaled state"
+                         : spec.lyapunov.method == lyapunov_method::tangent
+                             ? "normalised every revolution, scaled state"
+                             : "at every section (phase 2 pi)"},
         {"averaged_revolutions", spec.integ.sections},
         {"unit", "1/s"},
         {"file", "mle.npy"}};
@@ -179,12 +182,12 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   write_npy(d / "mle.npy", r.mle, lane_shape_of(r), dt);
-  if (spec.lyapunov.variational)
+  if (spec.lyapunov.spectrum())
     write_npy(d / "spectrum.npy", r.spectrum, with_tail(lane_shape_of(r), {4}), dt);
   write_lane_files(d, spec, r);
   const std::string title = "largest Lyapunov exponent vs " + spec.axis.name + "  (" +
-                            (spec.lyapunov.variational ? std::string("variational")
-                                                       : "twin, eps = " + format_number(spec.lyapunov.eps)) +
+                            (spec.lyapunov.twin() ? "twin, eps = " + format_number(spec.lyapunov.eps)
+                                                  : to_string(spec.lyapunov.method)) +
                             ", " + std::to_string(spec.integ.sections) +
                             " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
   write_png(d / "lyapunov.png",
@@ -236,7 +239,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
   for (auto v : spec.observables) obs.push_back(to_string(v) + ".npy");
   j["observables"] = obs;
   if (spec.observes(map_observable::mle))
-    j["lyapunov"] = {{"method", spec.lyapunov.variational ? "variational" : "twin"},
+    j["lyapunov"] = {{"method", to_string(spec.lyapunov.method)},
                      {"eps_scaled", spec.lyapunov.eps},
                      {"averaged_revolutions", spec.integ.sections},
                      {"unit", "1/s"}};
@@ -306,10 +309,11 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     switch (obs) {
       case map_observable::mle:
         write_npy(d / "mle.npy", r.mle, shape, dt);
-        if (spec.lyapunov.variational) write_npy(d / "spectrum.npy", r.spectrum, with4(), dt);
+        if (spec.lyapunov.method == lyapunov_method::variational)
+          write_npy(d / "spectrum.npy", r.spectrum, with4(), dt);
         m = image(start0(r.mle), "lambda_max [1/s]",
                   "largest Lyapunov exponent over " + grid + " (" +
-                      (spec.lyapunov.variational ? "variational" : "twin") + ", " +
+                      to_string(spec.lyapunov.method) + ", " +
                       std::to_string(spec.integ.sections) + " rev)",
                   map_scale::diverging);
         break;

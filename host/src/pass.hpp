@@ -17,6 +17,26 @@ namespace rotorsweep::detail {
 // about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
 // counts as a lane). stop() is asked before every call; true ends the pass, which then
 // returns false.
+// What rides along in the recorded revolutions.
+inline kernels::lyapunov_mode recorded_mode(const lyapunov_settings& ly) {
+  if (!ly.enabled) return kernels::lyapunov_mode::none;
+  switch (ly.method) {
+    case lyapunov_method::variational: return kernels::lyapunov_mode::variational;
+    case lyapunov_method::tangent: return kernels::lyapunov_mode::tangent;
+    default: return kernels::lyapunov_mode::twin;
+  }
+}
+
+// The twins or tangents at the start of the recorded revolutions.
+template <class T>
+void seed_lyapunov(ensemble<T>& e, const lyapunov_settings& ly) {
+  if (!ly.enabled) return;
+  if (ly.method == lyapunov_method::twin)
+    e.seed_twins(ly.eps);
+  else
+    e.seed_tangents();
+}
+
 template <class T, class Stop, class After>
 bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
               const lyapunov_settings& ly, int record_from, Stop&& stop, After&& after_call) {
@@ -27,9 +47,7 @@ bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
     for (int r = from; r < to;) {
       if (stop()) return false;
       const int n = std::min(chunk, to - r);
-      const auto mode = !ly.enabled || r < in.transient ? kernels::lyapunov_mode::none
-                        : ly.variational                ? kernels::lyapunov_mode::variational
-                                                        : kernels::lyapunov_mode::twin;
+      const auto mode = r < in.transient ? kernels::lyapunov_mode::none : recorded_mode(ly);
       be.advance(e, table, advance_request{r, n, record_from, mode, ly.eps});
       r += n;
       after_call(lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1));
@@ -38,10 +56,7 @@ bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   };
   if (!run(0, in.transient)) return false;
   e.reset_observers();
-  if (ly.enabled && ly.variational)
-    e.seed_tangents();
-  else if (ly.enabled)
-    e.seed_twins(ly.eps);
+  seed_lyapunov(e, ly);
   return run(in.transient, in.transient + in.sections);
 }
 
@@ -67,10 +82,12 @@ lane_observables observables_of(const ensemble<T>& e, std::size_t lane, const ly
       bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
   if (ly.enabled) {
     const double t = sections * 6.283185307179586 / p.spin();
-    if (ly.variational) {
+    if (ly.method == lyapunov_method::variational) {
       for (int k = 0; k < 4; ++k) o.spectrum[k] = bad ? nan : e.log_r[k][lane] / t;
       std::sort(o.spectrum.begin(), o.spectrum.end(), [](double a, double b) { return a > b; });
       o.mle = o.spectrum[0];
+    } else if (ly.method == lyapunov_method::tangent) {
+      o.mle = bad ? nan : e.log_r[0][lane] / t;
     } else {
       o.mle = bad ? nan : e.log_sum[lane] / t;
     }

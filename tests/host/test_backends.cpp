@@ -219,17 +219,18 @@ TEST_P(backend_test, padding_lanes_never_reach_outputs_for_odd_lane_counts) {
 }
 
 namespace {
-rs::bifurcation_result lyapunov_run(rs::backend& be, const std::string& axis, int periods, bool variational,
+using method = rs::lyapunov_method;
+rs::bifurcation_result lyapunov_run(rs::backend& be, const std::string& axis, int periods, method m,
                                     const std::vector<std::string>& sets) {
   auto spec = small_spec(axis, 512, 100, periods);
   for (const auto& a : sets) rs::apply_assignment(spec.params, a);
   spec.keep_sections = false;
   spec.lyapunov.enabled = true;
-  spec.lyapunov.variational = variational;
+  spec.lyapunov.method = m;
   return rs::run_bifurcation(spec, be);
 }
 double mle_at(rs::backend& be, const std::string& axis, int periods, std::vector<std::string> sets = {}) {
-  return lyapunov_run(be, axis, periods, false, sets).mle[0];
+  return lyapunov_run(be, axis, periods, method::twin, sets).mle[0];
 }
 }  // namespace
 
@@ -255,7 +256,7 @@ TEST_P(backend_test, twin_exponent_negative_when_periodic_positive_when_chaotic_
 
 TEST_P(backend_test, variational_spectrum_without_contact_is_minus_c_over_2m_four_times) {
   auto be = make();
-  const auto r = lyapunov_run(*be, "omega=0.5:0.5:1", 300, true, {"y0=0"});
+  const auto r = lyapunov_run(*be, "omega=0.5:0.5:1", 300, method::variational, {"y0=0"});
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.spectrum[k], -1.0, 2e-3) << k;
   EXPECT_EQ(r.mle[0], r.spectrum[0]);
 }
@@ -264,7 +265,7 @@ TEST_P(backend_test, variational_spectrum_sums_to_minus_2c_over_m_everywhere) {
   auto be = make();
   // Periodic, chaotic and strongly chaotic samples, two damping values.
   for (const char* c : {"c=2", "c=1"}) {
-    const auto r = lyapunov_run(*be, "omega=0.37:0.9:3", 400, true, {c});
+    const auto r = lyapunov_run(*be, "omega=0.37:0.9:3", 400, method::variational, {c});
     const double expect = -2.0 * (c[2] - '0');
     for (int i = 0; i < 3; ++i) {
       const double sum =
@@ -277,12 +278,54 @@ TEST_P(backend_test, variational_spectrum_sums_to_minus_2c_over_m_everywhere) {
 
 TEST_P(backend_test, twin_and_variational_agree_at_a_chaotic_point_and_are_negative_at_a_periodic_one) {
   auto be = make();
-  const double tw = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, false, {}).mle[0];
-  const double va = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, true, {}).mle[0];
+  const double tw = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::twin, {}).mle[0];
+  const double va = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::variational, {}).mle[0];
+  const double ta = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::tangent, {}).mle[0];
   EXPECT_GT(tw, 0.3);
   EXPECT_NEAR(tw, va, 0.05);
-  EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, false, {}).mle[0], -0.1);
-  EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, true, {}).mle[0], -0.1);
+  EXPECT_NEAR(ta, va, 0.05);  // chaos: the same exponent, not the same rounding
+  for (auto m : {method::twin, method::variational, method::tangent})
+    EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, m, {}).mle[0], -0.1) << rs::to_string(m);
+}
+
+TEST_P(backend_test, tangent_exponent_without_contact_is_minus_c_over_2m) {
+  auto be = make();
+  EXPECT_NEAR(lyapunov_run(*be, "omega=0.5:0.5:1", 300, method::tangent, {"y0=0"}).mle[0], -1.0, 2e-3);
+  EXPECT_NEAR(lyapunov_run(*be, "omega=0.3:0.3:1", 300, method::tangent, {"y0=0", "xi=0.05"}).mle[0], -0.5,
+              2e-3);
+}
+
+TEST_P(backend_test, one_tangent_vector_follows_the_first_of_four) {
+  // No other vector enters the first one's evolution or norm, so the cheap mode is the
+  // spectrum's first column: to the bit where the compiler contracts both the same way
+  // (no FMA), to rounding otherwise. Periodic lanes in contact, so rounding stays small.
+  auto be = make();
+  auto p = rs::resolve(rs::preset("paper"));
+  const int N = 256, revs = 60;
+  const double omegas[3] = {0.3, 0.37, 0.6};
+  const auto table = rs::trig_table<double>::make(N, 3);
+  auto run = [&](rs::kernels::lyapunov_mode mode) {
+    rs::ensemble<double> e;
+    e.resize(3, revs, N);
+    for (int i = 0; i < 3; ++i) {
+      p.omega = omegas[i];
+      e.set_params(i, p);
+    }
+    e.fill_padding();
+    e.seed_tangents();
+    be->advance(e, table, {0, revs, 0, mode});
+    return e;
+  };
+  const auto four = run(rs::kernels::lyapunov_mode::variational);
+  const auto one = run(rs::kernels::lyapunov_mode::tangent);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(four.contact_steps[i], 0.0) << i;
+    EXPECT_LT(four.log_r[0][i], 0.0) << i;
+    EXPECT_NEAR(one.log_r[0][i], four.log_r[0][i], 1e-9 * std::fabs(four.log_r[0][i])) << i;
+    double norm = 0;
+    for (int c = 0; c < 4; ++c) norm = std::max(norm, std::fabs(four.tangent[c][i]));
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(one.tangent[c][i], four.tangent[c][i], 1e-9 * norm) << i << "," << c;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),

@@ -80,7 +80,7 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
   int chaotic = 0, periodic = 0;
   for (int r = 0; r < 3; ++r) {
     auto b = row_sweep(spec, r);
-    b.lyapunov = {true, false, spec.lyapunov.eps};
+    b.lyapunov = {true, rs::lyapunov_method::twin, spec.lyapunov.eps};
     const auto ref = rs::run_bifurcation(b, *be);
     const auto periods = rs::detect_periods(ref.sections_data, ref.sections, ref.samples, 1, spec.period);
     for (int c = 0; c < 5; ++c) {
@@ -220,7 +220,9 @@ TEST(map, spec_errors_are_input_errors) {
 TEST(map, lane_steps_count_twins_and_tiles_cover_the_grid) {
   auto s = small_map("omega=0.3:0.9:10", "y0=0.0100000048:0.0100002:7", 100, 10, 20);
   EXPECT_DOUBLE_EQ(rs::map_lane_steps(s), 70.0 * 100 * (10 + 2 * 20));
-  s.lyapunov.variational = true;
+  s.lyapunov.method = rs::lyapunov_method::variational;
+  EXPECT_DOUBLE_EQ(rs::map_lane_steps(s), 70.0 * 100 * (10 + 20));
+  s.lyapunov.method = rs::lyapunov_method::tangent;
   EXPECT_DOUBLE_EQ(rs::map_lane_steps(s), 70.0 * 100 * (10 + 20));
   s.tile_rows = 3;
   EXPECT_EQ(s.tile_count(), 3);

@@ -205,6 +205,20 @@ TEST(cli, lyapunov_writes_mle_and_its_plot) {
   }
 }
 
+TEST(cli, lyapunov_tangent_method_writes_mle_without_spectrum) {
+  const auto dir = work() / "lyap_tangent";
+  const auto r = run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 "
+                     "--method tangent --precision float --out " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "mle.npy"));
+  EXPECT_FALSE(fs::exists(dir / "spectrum.npy"));
+  EXPECT_EQ(r.err.find("twin's eps"), std::string::npos) << r.err;  // the float-twin note is for twins
+  const auto meta = slurp(dir / "meta.json");
+  EXPECT_NE(meta.find("\"method\": \"tangent\""), std::string::npos);
+  EXPECT_NE(meta.find("normalised every revolution"), std::string::npos);
+}
+
 TEST(cli, help_and_info) {
   const auto h = run("bifurcation --help");
   EXPECT_EQ(h.code, 0);

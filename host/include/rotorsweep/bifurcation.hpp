@@ -48,11 +48,19 @@ std::array<double, 4> start_state(const start_settings& s, const std::array<doub
 /// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
 /// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.
 /// With variational, four tangent vectors ride along instead and are re-orthonormalised
-/// every revolution: the full spectrum of 4 exponents.
+/// every revolution: the full spectrum of 4 exponents. With tangent, only the first of them:
+/// the same largest exponent as variational's first vector at about half the cost.
+enum class lyapunov_method { twin, variational, tangent };
+std::string to_string(lyapunov_method m);
+/// "twin" | "variational" | "tangent"; input_error otherwise.
+lyapunov_method parse_lyapunov_method(std::string_view text);
+
 struct lyapunov_settings {
   bool enabled = false;
-  bool variational = false;
+  lyapunov_method method = lyapunov_method::twin;
   double eps = 1e-9;
+  bool twin() const { return enabled && method == lyapunov_method::twin; }
+  bool spectrum() const { return enabled && method == lyapunov_method::variational; }
 };
 
 struct bifurcation_spec {

@@ -145,10 +145,12 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   }
 }
 
-/// The variational method: four tangent vectors integrated with the Jacobian beside the state
+/// The variational method: V tangent vectors integrated with the Jacobian beside the state
 /// and re-orthonormalised every revolution (modified Gram-Schmidt, i.e. QR, in the scaled
-/// state); log_r[j] accumulates ln |R_jj|, the full spectrum once divided by the time.
-template <contact_law Law, int Blades, class T, class S, class Sink>
+/// state); log_r[j] accumulates ln |R_jj|, the spectrum once divided by the time. V = 4
+/// gives the full spectrum; V = 1 only the largest exponent, and the first vector's sum is
+/// the same either way (no other vector enters it).
+template <contact_law Law, int Blades, int V, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>& s, state4<T>* y, T* log_r,
                                                                        step_observers<T>& ob,
                                                                        const lane_coeffs<T>& p, const S* table,
@@ -162,7 +164,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       const T r2 = s.x * s.x + s.y * s.y;
       T f0;
-      rk4_step_tangent<Law, Blades, 4>(s, y, p, t, t + stride, t + 2 * stride, blades, f0);
+      rk4_step_tangent<Law, Blades, V>(s, y, p, t, t + stride, t + 2 * stride, blades, f0);
       observe(ob, f0, r2);
     }
     const auto ok = close_revolution(s, p);
@@ -171,7 +173,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
     auto dot = [&](const state4<T>& a, const state4<T>& b) {
       return wl * (a.x * b.x + a.y * b.y) + wv * (a.vx * b.vx + a.vy * b.vy);
     };
-    for (int j = 0; j < 4; ++j) {
+    for (int j = 0; j < V; ++j) {
       for (int i = 0; i < j; ++i) {
         const T c = dot(y[i], y[j]);
         y[j] = {y[j].x - c * y[i].x, y[j].y - c * y[i].y, y[j].vx - c * y[i].vx, y[j].vy - c * y[i].vy};
@@ -207,13 +209,20 @@ struct soa_lanes {
   T* tvx;
   T* tvy;
   double* log_sum;
-  // Variational tangents (Mode = variational): 4 vectors x 4 components, and sum ln |R_jj|.
+  // Tangents (Mode = variational: 4 vectors, tangent: the first only) x 4 components, and
+  // sum ln |R_jj|.
   T* tangent[16];
   double* log_r[4];
 };
 
-/// Which Lyapunov computation rides along with the state.
-enum class lyapunov_mode { none, twin, variational };
+/// Which Lyapunov computation rides along with the state: nothing, a twin, 4 tangent vectors
+/// (the spectrum) or 1 tangent vector (the largest exponent).
+enum class lyapunov_mode { none, twin, variational, tangent };
+
+/// Tangent vectors integrated in a mode.
+ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr int tangents_of(lyapunov_mode m) {
+  return m == lyapunov_mode::variational ? 4 : m == lyapunov_mode::tangent ? 1 : 0;
+}
 
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and the CUDA thread's whole work).
@@ -239,14 +248,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
     d.tvx[i] = w.vx;
     d.tvy[i] = w.vy;
     d.log_sum[i] += static_cast<double>(logs);
-  } else if constexpr (Mode == lyapunov_mode::variational) {
+  } else if constexpr (tangents_of(Mode) > 0) {
     (void)eps;
-    state4<T> y[4];
-    for (int v = 0; v < 4; ++v)
+    constexpr int V = tangents_of(Mode);
+    state4<T> y[V];
+    for (int v = 0; v < V; ++v)
       y[v] = {d.tangent[4 * v][i], d.tangent[4 * v + 1][i], d.tangent[4 * v + 2][i], d.tangent[4 * v + 3][i]};
-    T lr[4] = {T(0), T(0), T(0), T(0)};
-    integrate_variational_revolutions<Law, Blades>(s, y, lr, ob, p, table, blades, N, revs, sink);
-    for (int v = 0; v < 4; ++v) {
+    T lr[V];
+    for (int v = 0; v < V; ++v) lr[v] = T(0);
+    integrate_variational_revolutions<Law, Blades, V>(s, y, lr, ob, p, table, blades, N, revs, sink);
+    for (int v = 0; v < V; ++v) {
       d.tangent[4 * v][i] = y[v].x;
       d.tangent[4 * v + 1][i] = y[v].y;
       d.tangent[4 * v + 2][i] = y[v].vx;
@@ -289,6 +300,7 @@ inline void dispatch_lyapunov(lyapunov_mode mode, F&& f) {
     case lyapunov_mode::none: f(std::integral_constant<lyapunov_mode, lyapunov_mode::none>{}); break;
     case lyapunov_mode::twin: f(std::integral_constant<lyapunov_mode, lyapunov_mode::twin>{}); break;
     case lyapunov_mode::variational: f(std::integral_constant<lyapunov_mode, lyapunov_mode::variational>{}); break;
+    case lyapunov_mode::tangent: f(std::integral_constant<lyapunov_mode, lyapunov_mode::tangent>{}); break;
   }
 }
 
