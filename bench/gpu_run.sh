@@ -17,11 +17,13 @@ grep -E "tests passed|Failed|\*\*\*" "$out/ctest.log" | tail -15
 timeout ${BENCH_S:-150} ./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} \
   --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.txt"
 if [ "${MAP:-1}" = 1 ]; then
-  for p in ${MAP_PRECISIONS:-double}; do
+  # METHOD:PRECISION pairs; the issue's job is twin:double.
+  for run in ${MAP_RUNS:-twin:double}; do
+    m=${run%%:*}; p=${run##*:}
     timeout ${MAP_S:-200} ./rotorsweep map --x omega=0.1:1.0:${MAP_N:-1024} --y y0=0.0100000048:0.0100002:${MAP_N:-1024} \
-      --observables mle --steps-per-rev 1024 --transient 100 --sections 1000 --precision $p --out "$out/map_$p" \
-      2>&1 | tee "$out/map_$p.txt" | tail -3
-    rm -f "$out/map_$p/mle.npy.part"
+      --observables mle --method $m --steps-per-rev 1024 --transient 100 --sections 1000 --precision $p \
+      --out "$out/map_${m}_$p" 2>&1 | tee "$out/map_${m}_$p.txt" | tail -3
+    rm -f "$out/map_${m}_$p"/*.part; rm -rf "$out/map_${m}_$p/tiles"
   done
 fi
 # Issue 7 on one GPU: the same map with one lane range and with two ranges on GPU 0 must
@@ -33,7 +35,7 @@ same=1; for f in "$out"/split1/*.npy "$out"/split1/*.png; do cmp -s "$f" "$out/s
 echo "map --gpus 0 vs --gpus 0,0 byte-identical: $same"; tail -1 "$out/split2.txt"
 if [ "${MEMCHECK:-1}" = 1 ]; then
   timeout ${MEMCHECK_S:-150} compute-sanitizer --tool memcheck --error-exitcode 3 ./tests/rotorsweep_tests \
-    --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*map_backend_test*cuda*' \
+    --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*one_tangent*cuda*:*map_backend_test*cuda*' \
     > "$out/memcheck.log" 2>&1; echo "memcheck rc=$?"; tail -3 "$out/memcheck.log"
 fi
 if [ "${CPU:-1}" = 1 ]; then
