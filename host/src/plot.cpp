@@ -134,8 +134,11 @@ void draw_axes(rgb_image& img, const frame& f, const std::string& x_name, const 
   }
   img.text((f.left + f.right) / 2 - rgb_image::text_width(x_name, 2) / 2, f.bottom + 38, x_name, black, 2);
   img.text_vertical(14, (f.top + f.bottom) / 2 + rgb_image::text_width(y_name, 2) / 2, y_name, black, 2);
-  const int tscale = f.left + rgb_image::text_width(title, 2) < img.width() - 8 ? 2 : 1;
-  img.text(f.left, 14, title, black, tscale);
+  // Large above the plot if it fits there, else large from the image's left edge, else small.
+  const int large = rgb_image::text_width(title, 2);
+  const int tx = f.left + large < img.width() - 8 ? f.left : 8;
+  const int tscale = tx + large < img.width() - 8 ? 2 : 1;
+  img.text(tscale == 2 ? tx : f.left, 14, title, black, tscale);
 }
 
 // Finite values seen: their extent and count.
