@@ -389,7 +389,9 @@ std::vector<gpu_info> cuda_devices() {
 
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes) {
   const auto devs = cuda_devices();
-  if (devs.empty()) throw input_error("--backend cuda: no usable CUDA GPU found on this machine");
+  if (devs.empty())
+    throw input_error(std::string(gpus.empty() ? "--backend cuda" : "--gpus") +
+                      ": no usable CUDA GPU found on this machine");
   std::vector<int> use = gpus;
   if (use.empty())
     for (const auto& d : devs) use.push_back(d.index);

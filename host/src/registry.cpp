@@ -49,7 +49,9 @@ std::unique_ptr<backend> make_backend(const backend_options& opts) {
   if (!opts.simd_arch.empty() && opts.name != "simd" && opts.name != "auto")
     throw input_error("--simd-arch applies to the simd backend, not '" + opts.name + "'");
   if (opts.name == "scalar") return make_scalar_backend(opts.threads);
-  if (opts.name == "cuda" || (opts.name == "auto" && opts.simd_arch.empty() && !cuda_devices().empty()))
+  // --gpus asks for the CUDA backend: without a GPU that is an error, not a quiet CPU run.
+  if (opts.name == "cuda" ||
+      (opts.name == "auto" && opts.simd_arch.empty() && (!opts.gpus.empty() || !cuda_devices().empty())))
     return make_cuda_backend(opts.gpus, opts.cuda_chunk);
   if (opts.name == "auto" || opts.name == "simd") {
     if (auto b = make_simd_backend(opts.threads, opts.simd_arch)) return b;

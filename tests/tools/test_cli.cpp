@@ -6,6 +6,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -122,6 +123,12 @@ TEST(cli, bad_input_gets_one_line_and_exit_2_before_any_work) {
       {"gpus on simd", "bifurcation " + sweep + " --backend simd --gpus 0"},
   };
   expect_refused(cases, "bad-");
+  // Naming GPUs on a machine without one is refused, not run quietly on the CPU.
+  if (run("info").out.find("GPUs: none") != std::string::npos) {
+    expect_refused({{"gpus without a GPU", "bifurcation " + sweep + " --gpus 0"}}, "bad-nogpu-");
+    EXPECT_NE(run("bifurcation " + sweep + " --gpus 0 --out " + (work() / "nogpu").string()).err.find("--gpus"),
+              std::string::npos);
+  }
   const auto r = run("bifurcation " + sweep + " --out /proc/rotorsweep-no/such");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -364,34 +371,41 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
   const double T = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double fractions[] = {0.08, 0.3, 0.23, 0.41, 0.17, 0.35, 0.29};
   int kills = 0, partial = 0;
-  bool done = false;
-  for (double f : fractions) {
-    const auto [code, sent] = run_and_signal(map_job + " --resume --out " + dir.string(), f * T, SIGKILL);
-    if (!sent || code == 0) {
-      done = code == 0;
-      if (done) break;
-      continue;
+  // A loaded machine can make the reference run slow and the later ones fast, so that the
+  // kills come too late; then the whole sequence starts again on a shorter clock.
+  for (int attempt = 0; attempt < 4 && (kills < 2 || partial < 1); ++attempt) {
+    const double clock = T * std::pow(0.5, attempt);
+    fs::remove_all(dir);
+    kills = partial = 0;
+    bool done = false;
+    for (double f : fractions) {
+      const auto [code, sent] = run_and_signal(map_job + " --resume --out " + dir.string(), f * clock, SIGKILL);
+      if (!sent || code == 0) {
+        done = code == 0;
+        if (done) break;
+        continue;
+      }
+      EXPECT_EQ(code, 128 + SIGKILL);
+      ++kills;
+      const int tiles = saved_tiles(dir);
+      partial += tiles > 0 && tiles < 16;
+      // Nothing that looks finished: no output file, only map_job.json and tiles.
+      for (const auto& e : fs::directory_iterator(dir)) {
+        const auto name = e.path().filename().string();
+        EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
+                    fs::exists(ref / name))
+            << name;
+      }
     }
-    EXPECT_EQ(code, 128 + SIGKILL);
-    ++kills;
-    const int tiles = saved_tiles(dir);
-    partial += tiles > 0 && tiles < 16;
-    // Nothing that looks finished: no output file, only map_job.json and tiles.
-    for (const auto& e : fs::directory_iterator(dir)) {
-      const auto name = e.path().filename().string();
-      EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
-                  fs::exists(ref / name))
-          << name;
+    if (!done) {
+      const auto last = run(map_job + " --resume --out " + dir.string());
+      ASSERT_EQ(last.code, 0) << last.err;
     }
-  }
-  if (!done) {
-    const auto last = run(map_job + " --resume --out " + dir.string());
-    ASSERT_EQ(last.code, 0) << last.err;
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
+    expect_same_outputs(ref, dir);
   }
   EXPECT_GE(kills, 2);
   EXPECT_GE(partial, 1) << "no kill landed between tiles; the map ran " << T << " s";
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
-  expect_same_outputs(ref, dir);
 }
 
 TEST(cli, map_ctrl_c_saves_finished_tiles_and_resumes) {
