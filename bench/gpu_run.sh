@@ -35,12 +35,14 @@ runs=(${MAP_RUNS:-twin:double})
 if [ "${MAP:-1}" = 1 ]; then map_run "${runs[0]}"; fi
 # Issue 7 on one GPU: the same map with one lane range and with two ranges on GPU 0 must
 # give the same bytes.
-small="--x omega=0.3:0.9:64 --y y0=0.0100000048:0.0100002:64 --observables mle,period,amplitude --steps-per-rev 512 --transient 20 --sections 200"
-timeout ${SPLIT_S:-60} ./rotorsweep map $small --backend cuda --gpus 0 --out "$out/split1" > "$out/split1.txt" 2>&1
-timeout ${SPLIT_S:-60} ./rotorsweep map $small --backend cuda --gpus 0,0 --out "$out/split2" > "$out/split2.txt" 2>&1
-same=1; n=0; for f in "$out"/split1/*.npy "$out"/split1/*.png; do [ -e "$f" ] || continue; n=$((n+1)); cmp -s "$f" "$out/split2/$(basename "$f")" || same=0; done
-[ $n -gt 0 ] || same=0
-echo "map --gpus 0 vs --gpus 0,0 byte-identical: $same ($n files)" | tee "$out/split.txt"
+if [ "${SPLIT:-1}" = 1 ]; then
+  small="--x omega=0.3:0.9:64 --y y0=0.0100000048:0.0100002:64 --observables mle,period,amplitude --steps-per-rev 512 --transient 20 --sections 200"
+  timeout ${SPLIT_S:-60} ./rotorsweep map $small --backend cuda --gpus 0 --out "$out/split1" > "$out/split1.txt" 2>&1
+  timeout ${SPLIT_S:-60} ./rotorsweep map $small --backend cuda --gpus 0,0 --out "$out/split2" > "$out/split2.txt" 2>&1
+  same=1; n=0; for f in "$out"/split1/*.npy "$out"/split1/*.png; do [ -e "$f" ] || continue; n=$((n+1)); cmp -s "$f" "$out/split2/$(basename "$f")" || same=0; done
+  [ $n -gt 0 ] || same=0
+  echo "map --gpus 0 vs --gpus 0,0 byte-identical: $same ($n files)" | tee "$out/split.txt"
+fi
 if [ "${MAP:-1}" = 1 ]; then for r in "${runs[@]:1}"; do map_run "$r"; done; fi
 if [ "${CPU:-1}" = 1 ]; then
   timeout ${CPU_S:-40} ./rotorsweep bench --backends simd,scalar --lanes ${CPU_LANES:-16384} --json "$out/bench_cpu.json" 2>&1 \
@@ -52,4 +54,4 @@ grep -h "tests passed" "$out/ctest.log"; cat "$out/ctest_rc.txt"
 [ -e "$out/memcheck_rc.txt" ] && cat "$out/memcheck_rc.txt" && grep -h "ERROR SUMMARY" "$out/memcheck.log" | tail -1
 cat "$out/bench_cuda.txt" | grep -iE "cuda|baseline" | head -12
 for f in "$out"/map_*.txt; do [ -e "$f" ] && echo "$(basename "$f"): $(tr '\r' '\n' < "$f" | grep -E "map done|error" | tail -1)"; done
-cat "$out/split.txt"
+[ -e "$out/split.txt" ] && cat "$out/split.txt"
