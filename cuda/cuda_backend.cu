@@ -78,6 +78,7 @@ struct gpu_buffers {
     table_n = 0;
     coeff_tag = 0;
   }
+  // Keeps a buffer of at least n lanes with s sections; reallocates to exactly n otherwise.
   void ensure(std::size_t n, int s, std::size_t tn) {
     if (n > lanes || s != sections) {
       release();
@@ -178,7 +179,6 @@ class cuda_backend final : public backend {
     std::vector<double> kernel_s(G, 0.0);
     static std::atomic<std::uint64_t> next_tag{1};
     if (e.coeff_version == 0) e.coeff_version = next_tag.fetch_add(1);
-    tag_ = e.coeff_version;
     std::vector<std::thread> pool;
     for (std::size_t g = 0; g < G; ++g) {
       const std::size_t b = std::min(n, warps * g / G * 32), en = std::min(n, warps * (g + 1) / G * 32);
@@ -223,8 +223,8 @@ class cuda_backend final : public backend {
     }
     const bool single = chunk >= n;
     const int used_slots = single ? 1 : 2;
-    b0.ensure(std::max(b0.lanes, chunk), S, t.data.size());
-    if (!single) b1.ensure(b1.sections == S ? std::max(b1.lanes, chunk) : chunk, S, t.data.size());
+    b0.ensure(chunk, S, t.data.size());
+    if (!single) b1.ensure(chunk, S, t.data.size());
     for (int k = 0; k < used_slots; ++k) {
       auto& buf = g.slots[k].buffers(static_cast<T*>(nullptr));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(),
@@ -256,8 +256,8 @@ class cuda_backend final : public backend {
     const int k1 = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     // Coefficients stay on the device between calls while the ensemble keeps the tag this
     // GPU gave it and the same lanes are in the buffer (a single chunk).
-    const bool coeffs_there = single && e.coeff_version != 0 && b0.coeff_tag == e.coeff_version &&
-                              b0.coeff_first == begin && b0.coeff_lanes == n;
+    const bool coeffs_there =
+        single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n;
 
     // Uploads chunk [c, c + m) into slot k and launches its kernel, all on the slot's stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
@@ -351,7 +351,7 @@ class cuda_backend final : public backend {
     if (single) {
       b0.coeff_first = begin;
       b0.coeff_lanes = n;
-      b0.coeff_tag = tag_;
+      b0.coeff_tag = e.coeff_version;
     } else {
       b0.coeff_tag = 0;
     }
@@ -364,7 +364,6 @@ class cuda_backend final : public backend {
   std::size_t preferred_lanes_ = 0;
   std::size_t max_chunk_;
   double kernel_seconds_ = 0;
-  std::uint64_t tag_ = 0;
 };
 
 }  // namespace
