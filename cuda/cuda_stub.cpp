@@ -9,8 +9,9 @@ namespace rotorsweep {
 bool cuda_built() { return false; }
 std::vector<gpu_info> cuda_devices() { return {}; }
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t) {
-  throw input_error(std::string(gpus.empty() ? "" : "--gpus: ") +
-                    "backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");
+  throw input_error(
+      std::string(gpus.empty() ? "" : "--gpus: ") +
+      "backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");
 }
 
 double cuda_baseline_lane_steps_per_s(std::size_t, int, int, bool) { return 0; }

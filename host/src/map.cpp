@@ -87,9 +87,15 @@ int map_spec::tile_count() const {
   return static_cast<int>((y.count + r - 1) / r);
 }
 
+namespace {
+// Lanes integrated per pixel-start in the recorded revolutions: a twin counts as a lane.
+double recorded_lanes(const map_spec& s) {
+  return s.observes(map_observable::mle) && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
+}
+}  // namespace
+
 double map_lane_steps(const map_spec& s) {
-  const bool mle = s.observes(map_observable::mle);
-  const double twin = mle && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
+  const double twin = recorded_lanes(s);
   return double(s.x.count) * double(s.y.count) * s.start.starts * s.integ.steps_per_rev *
          (double(s.integ.transient) + twin * s.integ.sections);
 }
@@ -131,8 +137,9 @@ void check_map_spec(const map_spec& s) {
   if (s.tile_rows < 0) throw input_error("--tile-rows must be >= 0 (0 = automatic)");
   // Memory: the assembled outputs (double) and the largest batch a tile alone makes.
   const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;
-  const double out_bytes = pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.method == lyapunov_method::variational ? 32 : 0) +
-                                     (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
+  const double out_bytes =
+      pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.method == lyapunov_method::variational ? 32 : 0) +
+                (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
   const double tile_lanes =
       double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
   const double bytes =
@@ -690,7 +697,7 @@ struct runner {
     }
     // Seconds per pixel-start of the whole map, then for what is left.
     const double N = s.integ.steps_per_rev;
-    const double twin = L.mle && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
+    const double twin = recorded_lanes(s);
     const double per_lane = N * s.integ.transient / plain + N * s.integ.sections * twin / recorded;
     const double lane_steps_per_lane = N * (s.integ.transient + twin * s.integ.sections);
     rate = lane_steps_per_lane / per_lane;

@@ -12,11 +12,6 @@
 
 namespace rotorsweep::detail {
 
-// Transient revolutions, then observers reset and the twins or tangents seeded, then the
-// recorded ones; sections are kept for revolutions >= record_from. Calls go in chunks of
-// about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
-// counts as a lane). stop() is asked before every call; true ends the pass, which then
-// returns false.
 // What rides along in the recorded revolutions.
 inline kernels::lyapunov_mode recorded_mode(const lyapunov_settings& ly) {
   if (!ly.enabled) return kernels::lyapunov_mode::none;
@@ -37,6 +32,11 @@ void seed_lyapunov(ensemble<T>& e, const lyapunov_settings& ly) {
     e.seed_tangents();
 }
 
+// Transient revolutions, then observers reset and the twins or tangents seeded, then the
+// recorded ones; sections are kept for revolutions >= record_from. Calls go in chunks of
+// about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
+// counts as a lane). stop() is asked before every call; true ends the pass, which then
+// returns false.
 template <class T, class Stop, class After>
 bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
               const lyapunov_settings& ly, int record_from, Stop&& stop, After&& after_call) {

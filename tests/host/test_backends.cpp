@@ -324,7 +324,8 @@ TEST_P(backend_test, one_tangent_vector_follows_the_first_of_four) {
     EXPECT_NEAR(one.log_r[0][i], four.log_r[0][i], 1e-9 * std::fabs(four.log_r[0][i])) << i;
     double norm = 0;
     for (int c = 0; c < 4; ++c) norm = std::max(norm, std::fabs(four.tangent[c][i]));
-    for (int c = 0; c < 4; ++c) EXPECT_NEAR(one.tangent[c][i], four.tangent[c][i], 1e-9 * norm) << i << "," << c;
+    for (int c = 0; c < 4; ++c)
+      EXPECT_NEAR(one.tangent[c][i], four.tangent[c][i], 1e-9 * norm) << i << "," << c;
   }
 }
 

@@ -126,8 +126,9 @@ TEST(cli, bad_input_gets_one_line_and_exit_2_before_any_work) {
   // Naming GPUs on a machine without one is refused, not run quietly on the CPU.
   if (run("info").out.find("GPUs: none") != std::string::npos) {
     expect_refused({{"gpus without a GPU", "bifurcation " + sweep + " --gpus 0"}}, "bad-nogpu-");
-    EXPECT_NE(run("bifurcation " + sweep + " --gpus 0 --out " + (work() / "nogpu").string()).err.find("--gpus"),
-              std::string::npos);
+    EXPECT_NE(
+        run("bifurcation " + sweep + " --gpus 0 --out " + (work() / "nogpu").string()).err.find("--gpus"),
+        std::string::npos);
   }
   const auto r = run("bifurcation " + sweep + " --out /proc/rotorsweep-no/such");
   EXPECT_EQ(r.code, 2) << r.err;
@@ -379,7 +380,8 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
     kills = partial = 0;
     bool done = false;
     for (double f : fractions) {
-      const auto [code, sent] = run_and_signal(map_job + " --resume --out " + dir.string(), f * clock, SIGKILL);
+      const auto [code, sent] =
+          run_and_signal(map_job + " --resume --out " + dir.string(), f * clock, SIGKILL);
       if (!sent || code == 0) {
         done = code == 0;
         if (done) break;
