@@ -9,6 +9,13 @@ export LD_LIBRARY_PATH=$here/build-cuda/devlib
 # ctest files and the CLI tests hold the build machine's absolute paths.
 if [ ! -e /work/main ]; then mkdir -p /work && ln -s "$here" /work/main; fi
 out=${OUT:-/tmp}
+# The carried libstdc++ wants glibc 2.36; on an older system take the machine's own.
+if ! build-cuda/rotorsweep --version > /dev/null 2> "$out/loader.txt"; then
+  cat "$out/loader.txt"
+  mkdir -p /tmp/devlib2 && cp build-cuda/devlib/* /tmp/devlib2/ && rm -f /tmp/devlib2/libstdc++* /tmp/devlib2/libgcc_s*
+  export LD_LIBRARY_PATH=/tmp/devlib2
+  ldd build-cuda/rotorsweep | grep -E "not found|stdc" ; ldd --version | head -1
+fi
 nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv | tee "$out/gpu.txt"
 cd /work/main/build-cuda
 ./rotorsweep info | tee "$out/info.txt"
