@@ -23,6 +23,9 @@ timeout ${CTEST_S:-240} ctest --output-on-failure -j8 > "$out/ctest.log" 2>&1; e
 grep -E "tests passed|Failed|\*\*\*" "$out/ctest.log" | tail -15
 timeout ${BENCH_S:-150} ./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} \
   --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.txt"
+# The Lyapunov modes' cost on the GPU, at 1M lanes.
+timeout ${MODES_S:-60} ./rotorsweep bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes twin,variational,tangent \
+  --json "$out/bench_cuda_modes.json" 2>&1 | tee "$out/bench_cuda_modes.txt"
 if [ "${MEMCHECK:-1}" = 1 ]; then
   timeout ${MEMCHECK_S:-150} compute-sanitizer --tool memcheck --error-exitcode 3 ./tests/rotorsweep_tests \
     --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*one_tangent*cuda*:*map_backend_test*cuda*' \
@@ -60,5 +63,6 @@ head -2 "$out/gpu.txt" | tail -1
 grep -h "tests passed" "$out/ctest.log"; cat "$out/ctest_rc.txt"
 [ -e "$out/memcheck_rc.txt" ] && cat "$out/memcheck_rc.txt" && grep -h "ERROR SUMMARY" "$out/memcheck.log" | tail -1
 cat "$out/bench_cuda.txt" | grep -iE "cuda|baseline" | head -12
+grep -h "cuda" "$out/bench_cuda_modes.txt" | head -6
 for f in "$out"/map_*.txt; do [ -e "$f" ] && echo "$(basename "$f"): $(tr '\r' '\n' < "$f" | grep -E "map done|error" | tail -1)"; done
 [ -e "$out/split.txt" ] && cat "$out/split.txt"

@@ -402,6 +402,13 @@ int main(int argc, char** argv) {
   bench->add_option("--backends", bench_backends, "only these backends, e.g. cuda,simd (default: all)")
       ->delimiter(',')
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::vector<std::string> bench_modes{"plain"};
+  bench->add_option("--modes", bench_modes,
+                    "Lyapunov modes riding along: plain, twin, variational, tangent (comma-separated; "
+                    "rates count the base lanes' steps)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 
   auto* info = app.add_subcommand("info", "version, backends, instruction set, GPUs");
   info->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -473,8 +480,10 @@ int main(int argc, char** argv) {
       for (const auto& b : bench_backends)
         if (b != "scalar" && b != "simd" && b != "cuda")
           throw rs::input_error("--backends: unknown backend '" + b + "' (known: scalar, simd, cuda)");
+      std::vector<rs::kernels::lyapunov_mode> modes;
+      for (const auto& m : bench_modes) modes.push_back(rs::parse_bench_mode(m));
       const auto rows = rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs,
-                                             ::isatty(STDERR_FILENO), bench_backends);
+                                             ::isatty(STDERR_FILENO), bench_backends, modes);
       std::printf(
           "reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 "
           "revolutions\n%s",

@@ -171,6 +171,18 @@ TEST(cli, bench_prints_the_table_and_writes_json) {
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
 }
 
+TEST(cli, bench_modes_add_a_block_of_rows_each_and_an_unknown_mode_is_exit_2) {
+  const auto r = run("bench --lanes 32 --steps-per-rev 64 --precision double --backends scalar --modes plain,twin");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(" plain "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" twin "), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find(" tangent "), std::string::npos) << r.out;
+  const auto bad = run("bench --modes plain,lyapunov");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  EXPECT_NE(bad.err.find("lyapunov"), std::string::npos) << bad.err;
+}
+
 TEST(cli, forced_simd_arch_is_recorded_in_meta) {
   const auto dir = work() / "sse";
   const auto r = run("bifurcation --sweep omega=0.3:0.6:4 " + small +

@@ -20,11 +20,20 @@ ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_
 
 /// Lane-steps per second of `revs` revolutions of e on be (wall clock), after one untimed
 /// warm-up revolution; kernel_rate receives the kernel-only rate where the backend has one.
+/// With a Lyapunov mode the twins or tangent vectors are seeded and ride along; the rate
+/// still counts the base lanes' steps, so cost = plain rate / this rate.
 template <class T>
-double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate = nullptr);
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate = nullptr,
+                        kernels::lyapunov_mode mode = kernels::lyapunov_mode::none);
+
+/// "plain", "twin", "variational" or "tangent" (the bench's names of the Lyapunov modes).
+std::string bench_mode_name(kernels::lyapunov_mode m);
+/// The inverse; an unknown name is an input_error.
+kernels::lyapunov_mode parse_bench_mode(const std::string& name);
 
 struct throughput_row {
   std::string backend, instruction_set, precision;
+  std::string mode = "plain";  // Lyapunov mode riding along (bench_mode_name)
   int threads = 0;
   std::size_t lanes = 0;
   double lane_steps_per_s = 0;         // end to end (transfers included)
@@ -32,11 +41,14 @@ struct throughput_row {
   double speedup_vs_scalar = 0;  // same precision, threads and lanes, same run
 };
 
-/// Every backend variant (or those whose backend name is in `only`) x precision x
-/// {1 thread, all threads} at each lane count; GPU rows once per precision and lane count.
+/// Every backend variant (or those whose backend name is in `only`) x precision x mode x
+/// {1 thread, all threads} at each lane count; GPU rows once per precision, mode and lane
+/// count, with the sincos baseline kernel beside the plain ones.
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int steps_per_rev,
                                              int revs, const std::vector<precision>& precisions,
-                                             bool verbose = false, const std::vector<std::string>& only = {});
+                                             bool verbose = false, const std::vector<std::string>& only = {},
+                                             const std::vector<kernels::lyapunov_mode>& modes = {
+                                                 kernels::lyapunov_mode::none});
 
 /// The table as aligned text, and as JSON.
 std::string format_table(const std::vector<throughput_row>& rows);
