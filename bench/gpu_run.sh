@@ -21,8 +21,11 @@ cd /work/main/build-cuda
 ./rotorsweep info | tee "$out/info.txt"
 timeout ${CTEST_S:-240} ctest --output-on-failure -j8 > "$out/ctest.log" 2>&1; echo "ctest rc=$?" | tee "$out/ctest_rc.txt"
 grep -E "tests passed|Failed|\*\*\*" "$out/ctest.log" | tail -15
-timeout ${BENCH_S:-150} ./rotorsweep bench --backends cuda --lanes ${LANES:-65536,1048576,4194304} --revs ${REVS:-10} \
-  --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.txt"
+# One bench call per lane count, so that a timeout loses one row block, not the table.
+for l in $(echo ${LANES:-65536,1048576,4194304} | tr ',' ' '); do
+  timeout ${BENCH_S:-60} ./rotorsweep bench --backends cuda --lanes $l --revs ${REVS:-10} \
+    --json "$out/bench_cuda_$l.json" 2>&1 | tee -a "$out/bench_cuda.txt"
+done
 # The Lyapunov modes' cost on the GPU, at 1M lanes.
 timeout ${MODES_S:-60} ./rotorsweep bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes twin,variational,tangent \
   --json "$out/bench_cuda_modes.json" 2>&1 | tee "$out/bench_cuda_modes.txt"
