@@ -63,17 +63,21 @@ template double time_revolutions<float>(backend&, ensemble<float>&, const trig_t
 
 std::string bench_mode_name(kernels::lyapunov_mode m) {
   switch (m) {
-    case kernels::lyapunov_mode::none: return "plain";
-    case kernels::lyapunov_mode::twin: return "twin";
-    case kernels::lyapunov_mode::variational: return "variational";
-    case kernels::lyapunov_mode::tangent: return "tangent";
+    case kernels::lyapunov_mode::none:
+      return "plain";
+    case kernels::lyapunov_mode::twin:
+      return "twin";
+    case kernels::lyapunov_mode::variational:
+      return "variational";
+    case kernels::lyapunov_mode::tangent:
+      return "tangent";
   }
   return "plain";
 }
 
 kernels::lyapunov_mode parse_bench_mode(const std::string& name) {
-  for (auto m : {kernels::lyapunov_mode::none, kernels::lyapunov_mode::twin, kernels::lyapunov_mode::variational,
-                 kernels::lyapunov_mode::tangent})
+  for (auto m : {kernels::lyapunov_mode::none, kernels::lyapunov_mode::twin,
+                 kernels::lyapunov_mode::variational, kernels::lyapunov_mode::tangent})
     if (bench_mode_name(m) == name) return m;
   throw input_error("--modes: unknown mode '" + name + "' (known: plain, twin, variational, tangent)");
 }
@@ -103,8 +107,13 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
           for (const auto& v : backend_variants(th)) {
             if (!wanted(v) || (v.options.name == "cuda" && th != thread_counts.front())) continue;
             auto be = make_backend(v.options);
-            throughput_row r{be->name(), be->instruction_set(), to_string(pr), bench_mode_name(mode),
-                             be->threads(), lanes, 0, 0, 0};
+            throughput_row r;
+            r.backend = be->name();
+            r.instruction_set = be->instruction_set();
+            r.precision = to_string(pr);
+            r.mode = bench_mode_name(mode);
+            r.threads = be->threads();
+            r.lanes = lanes;
             if (pr == precision::float64) {
               auto e = ed;
               r.lane_steps_per_s = time_revolutions(*be, e, td, revs, &r.kernel_lane_steps_per_s, mode);
@@ -121,8 +130,11 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
             rows.push_back(r);
             if (v.options.name == "cuda" && mode == kernels::lyapunov_mode::none) {
               // The straightforward kernel beside it, kernel-only, same lanes and precision.
-              throughput_row nb{"cuda", "baseline kernel (sincos)", to_string(pr), "plain", 1, lanes, 0, 0, 0};
-              nb.kernel_lane_steps_per_s = cuda_baseline_lane_steps_per_s(lanes, N, revs, pr == precision::float32);
+              throughput_row nb = r;
+              nb.instruction_set = "baseline kernel (sincos)";
+              nb.threads = 1;
+              nb.kernel_lane_steps_per_s =
+                  cuda_baseline_lane_steps_per_s(lanes, N, revs, pr == precision::float32);
               nb.lane_steps_per_s = nb.kernel_lane_steps_per_s;
               nb.speedup_vs_scalar = scalar_rate > 0 ? nb.lane_steps_per_s / scalar_rate : 0;
               rows.push_back(nb);
@@ -146,8 +158,8 @@ std::string format_table(const std::vector<throughput_row>& rows) {
     char kern[32] = "               -";
     if (r.kernel_lane_steps_per_s > 0) std::snprintf(kern, sizeof kern, "%16.3e", r.kernel_lane_steps_per_s);
     std::snprintf(buf, sizeof buf, "%-8s %-24s %-9s %-11s %7d %9zu %16.3e %s %s\n", r.backend.c_str(),
-                  isa.c_str(), r.precision.c_str(), r.mode.c_str(), r.threads, r.lanes, r.lane_steps_per_s, kern,
-                  ratio);
+                  isa.c_str(), r.precision.c_str(), r.mode.c_str(), r.threads, r.lanes, r.lane_steps_per_s,
+                  kern, ratio);
     out += buf;
   }
   return out;
@@ -156,7 +168,8 @@ std::string format_table(const std::vector<throughput_row>& rows) {
 std::string table_json(const std::vector<throughput_row>& rows, int N, int revs) {
   nlohmann::ordered_json j;
   j["rotorsweep_version"] = version();
-  j["case"] = {{"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
+  j["case"] = {
+      {"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
   j["rows"] = nlohmann::ordered_json::array();
   for (const auto& r : rows)
     j["rows"].push_back({{"backend", r.backend},

@@ -20,7 +20,8 @@ TEST_P(throughput_test, timed_revolutions_carry_the_lyapunov_mode) {
   constexpr int N = 128;
   const auto table = rs::trig_table<double>::make(N, 3);
   const auto settled = rs::reference_ensemble<double>(64, N, 5);
-  for (auto mode : {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::variational, lyapunov_mode::tangent}) {
+  for (auto mode :
+       {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::variational, lyapunov_mode::tangent}) {
     SCOPED_TRACE(rs::bench_mode_name(mode));
     auto be = make(1);
     auto e = settled;
@@ -36,7 +37,8 @@ TEST_P(throughput_test, timed_revolutions_carry_the_lyapunov_mode) {
 }
 
 TEST(throughput, mode_names_round_trip_and_an_unknown_one_is_an_input_error) {
-  for (auto mode : {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::variational, lyapunov_mode::tangent})
+  for (auto mode :
+       {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::variational, lyapunov_mode::tangent})
     EXPECT_EQ(rs::parse_bench_mode(rs::bench_mode_name(mode)), mode);
   EXPECT_EQ(rs::bench_mode_name(lyapunov_mode::none), "plain");
   EXPECT_THROW(rs::parse_bench_mode("lyapunov"), rs::input_error);

@@ -23,7 +23,8 @@ ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_
 /// With a Lyapunov mode the twins or tangent vectors are seeded and ride along; the rate
 /// still counts the base lanes' steps, so cost = plain rate / this rate.
 template <class T>
-double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate = nullptr,
+double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs,
+                        double* kernel_rate = nullptr,
                         kernels::lyapunov_mode mode = kernels::lyapunov_mode::none);
 
 /// "plain", "twin", "variational" or "tangent" (the bench's names of the Lyapunov modes).
@@ -38,7 +39,7 @@ struct throughput_row {
   std::size_t lanes = 0;
   double lane_steps_per_s = 0;         // end to end (transfers included)
   double kernel_lane_steps_per_s = 0;  // device kernels alone; 0 on the CPU
-  double speedup_vs_scalar = 0;  // same precision, threads and lanes, same run
+  double speedup_vs_scalar = 0;        // same precision, threads and lanes, same run
 };
 
 /// Every backend variant (or those whose backend name is in `only`) x precision x mode x
