@@ -31,7 +31,7 @@ timeout ${MODES_S:-60} ./rotorsweep bench --backends cuda --lanes 1048576 --revs
   --json "$out/bench_cuda_modes.json" 2>&1 | tee "$out/bench_cuda_modes.txt"
 if [ "${MEMCHECK:-1}" = 1 ]; then
   timeout ${MEMCHECK_S:-150} compute-sanitizer --tool memcheck --error-exitcode 3 ./tests/rotorsweep_tests \
-    --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*one_tangent*cuda*:*map_backend_test*cuda*' \
+    --gtest_filter='cuda.*:*padding*cuda*:*runaway*cuda*:*continuation*cuda*:*one_tangent*cuda*:*map_backend_test*cuda*:*throughput_test*cuda*' \
     > "$out/memcheck.log" 2>&1; echo "memcheck rc=$?" | tee "$out/memcheck_rc.txt"; tail -3 "$out/memcheck.log"
 fi
 # Maps as METHOD:PRECISION runs; the first is the job (twin:double), the rest run
