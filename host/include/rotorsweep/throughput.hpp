@@ -39,7 +39,7 @@ struct throughput_row {
   std::size_t lanes = 0;
   double lane_steps_per_s = 0;         // end to end (transfers included)
   double kernel_lane_steps_per_s = 0;  // device kernels alone; 0 on the CPU
-  double speedup_vs_scalar = 0;        // same precision, threads and lanes, same run
+  double speedup_vs_scalar = 0;        // same precision, mode, threads and lanes, same run
 };
 
 /// Every backend variant (or those whose backend name is in `only`) x precision x mode x
