@@ -94,8 +94,7 @@ void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifur
   const auto o =
       detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts]);
   if (spec.lyapunov.enabled) r.mle[out] = o.mle;
-  if (spec.lyapunov.spectrum())
-    std::copy(o.spectrum.begin(), o.spectrum.end(), r.spectrum.begin() + out * 4);
+  if (spec.lyapunov.spectrum()) std::copy(o.spectrum.begin(), o.spectrum.end(), r.spectrum.begin() + out * 4);
   r.flag[out] = o.flag;
   r.max_force[out] = o.max_force;
   r.amplitude[out] = o.amplitude;
@@ -164,8 +163,7 @@ void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& pro
 }  // namespace
 
 double planned_lane_steps(const bifurcation_spec& s) {
-  // A twin is a trajectory of its own; tangent vectors are not counted.
-  const double twin = s.lyapunov.twin() ? 2.0 : 1.0;
+  const double twin = detail::trajectories_of(detail::recorded_mode(s.lyapunov));
   return double(s.axis.count) * s.start.starts * s.integ.steps_per_rev *
          (double(s.integ.transient) + twin * s.integ.sections);
 }

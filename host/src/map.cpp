@@ -88,9 +88,16 @@ int map_spec::tile_count() const {
 }
 
 namespace {
+// The map's Lyapunov settings: on exactly when mle is observed.
+lyapunov_settings map_lyapunov(const map_spec& s) {
+  lyapunov_settings ly = s.lyapunov;
+  ly.enabled = s.observes(map_observable::mle);
+  return ly;
+}
+
 // Lanes integrated per pixel-start in the recorded revolutions: a twin counts as a lane.
 double recorded_lanes(const map_spec& s) {
-  return s.observes(map_observable::mle) && s.lyapunov.method == lyapunov_method::twin ? 2.0 : 1.0;
+  return detail::trajectories_of(detail::recorded_mode(map_lyapunov(s)));
 }
 }  // namespace
 
@@ -122,9 +129,7 @@ void check_map_spec(const map_spec& s) {
   if (s.x.name == s.y.name) throw input_error("--x and --y sweep the same parameter '" + s.x.name + "'");
   if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
     throw input_error("--x/--y: at most 1048576 values per axis");
-  lyapunov_settings ly = s.lyapunov;
-  ly.enabled = s.observes(map_observable::mle);
-  check_run_settings(in, s.start, ly);
+  check_run_settings(in, s.start, map_lyapunov(s));
   if (s.start.starts > 4096)
     throw input_error("--starts must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error("--observables: name at least one");
@@ -214,8 +219,7 @@ std::string map_job_json(const map_spec& s, const backend& be) {
   for (auto o : s.observables) obs.push_back(to_string(o));
   j["observables"] = obs;
   if (s.observes(map_observable::mle))
-    j["lyapunov"] = {{"method", to_string(s.lyapunov.method)},
-                     {"eps", number_text(s.lyapunov.eps)}};
+    j["lyapunov"] = {{"method", to_string(s.lyapunov.method)}, {"eps", number_text(s.lyapunov.eps)}};
   if (s.keeps_sections())
     j["periods"] = {
         {"tol", number_text(s.period.tol)}, {"max_period", s.period.max_period}, {"window", s.window()}};
@@ -500,8 +504,7 @@ struct runner {
   // a stop was requested.
   template <class T>
   bool pass(ensemble<T>& e, const trig_table<T>& table) {
-    lyapunov_settings ly = s.lyapunov;
-    ly.enabled = L.mle;
+    const auto ly = map_lyapunov(s);
     const int record_from = s.integ.transient + s.integ.sections - (L.period ? s.window() : 0);
     return detail::run_pass(
         e, table, be, s.integ, ly, record_from, [&] { return stopping(); },
@@ -514,9 +517,7 @@ struct runner {
 
   template <class T>
   void gather(const ensemble<T>& e, std::size_t lane, tile_data& d, std::size_t out, const model_params& p) {
-    lyapunov_settings ly = s.lyapunov;
-    ly.enabled = L.mle;
-    const auto o = detail::observables_of(e, lane, ly, s.integ.sections, p);
+    const auto o = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p);
     if (L.mle) d.mle[out] = o.mle;
     if (L.spectrum) std::copy(o.spectrum.begin(), o.spectrum.end(), d.spectrum.begin() + out * 4);
     d.flag[out] = o.flag;
@@ -685,13 +686,12 @@ struct runner {
       const auto a = clock_type::now();
       be.advance(e, table, advance_request{1, revs, 1 << 30, m, s.lyapunov.eps});
       const double sec = std::max(1e-9, std::chrono::duration<double>(clock_type::now() - a).count());
-      return double(lanes) * s.integ.steps_per_rev * revs * (m == kernels::lyapunov_mode::twin ? 2 : 1) / sec;
+      return double(lanes) * s.integ.steps_per_rev * revs * detail::trajectories_of(m) / sec;
     };
     const double plain = timed(kernels::lyapunov_mode::none);
     double recorded = plain;
     if (L.mle) {
-      lyapunov_settings ly = s.lyapunov;
-      ly.enabled = true;
+      const auto ly = map_lyapunov(s);
       detail::seed_lyapunov(e, ly);
       recorded = timed(detail::recorded_mode(ly));
     }

@@ -16,20 +16,33 @@ namespace rotorsweep::detail {
 inline kernels::lyapunov_mode recorded_mode(const lyapunov_settings& ly) {
   if (!ly.enabled) return kernels::lyapunov_mode::none;
   switch (ly.method) {
-    case lyapunov_method::variational: return kernels::lyapunov_mode::variational;
-    case lyapunov_method::tangent: return kernels::lyapunov_mode::tangent;
-    default: return kernels::lyapunov_mode::twin;
+    case lyapunov_method::variational:
+      return kernels::lyapunov_mode::variational;
+    case lyapunov_method::tangent:
+      return kernels::lyapunov_mode::tangent;
+    default:
+      return kernels::lyapunov_mode::twin;
   }
 }
 
-// The twins or tangents at the start of the recorded revolutions.
+// Trajectories a lane integrates in a mode: a twin is a trajectory of its own, tangent
+// vectors are not counted. Lane-step counts and rates use it.
+inline double trajectories_of(kernels::lyapunov_mode m) {
+  return m == kernels::lyapunov_mode::twin ? 2.0 : 1.0;
+}
+
+// The twins or tangents of mode m at the start of the recorded revolutions.
+template <class T>
+void seed_lyapunov(ensemble<T>& e, kernels::lyapunov_mode m, double eps) {
+  if (m == kernels::lyapunov_mode::twin)
+    e.seed_twins(eps);
+  else if (kernels::tangents_of(m) > 0)
+    e.seed_tangents();
+}
+
 template <class T>
 void seed_lyapunov(ensemble<T>& e, const lyapunov_settings& ly) {
-  if (!ly.enabled) return;
-  if (ly.method == lyapunov_method::twin)
-    e.seed_twins(ly.eps);
-  else
-    e.seed_tangents();
+  seed_lyapunov(e, recorded_mode(ly), ly.eps);
 }
 
 // Transient revolutions, then observers reset and the twins or tangents seeded, then the
@@ -50,7 +63,7 @@ bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
       const auto mode = r < in.transient ? kernels::lyapunov_mode::none : recorded_mode(ly);
       be.advance(e, table, advance_request{r, n, record_from, mode, ly.eps});
       r += n;
-      after_call(lane_rev * n * (mode == kernels::lyapunov_mode::twin ? 2 : 1));
+      after_call(lane_rev * n * trajectories_of(mode));
     }
     return true;
   };

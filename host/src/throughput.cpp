@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "pass.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
@@ -43,8 +44,7 @@ template <class T>
 double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int revs, double* kernel_rate,
                         kernels::lyapunov_mode mode) {
   constexpr double eps = 1e-9;
-  if (mode == kernels::lyapunov_mode::twin) e.seed_twins(eps);
-  if (kernels::tangents_of(mode) > 0) e.seed_tangents();
+  detail::seed_lyapunov(e, mode, eps);
   be.advance(e, t, {0, 1, 1 << 30, mode, eps});  // warm-up: allocations, module load, caches
   const auto t0 = std::chrono::steady_clock::now();
   be.advance(e, t, {1, revs, 1 << 30, mode, eps});
