@@ -141,7 +141,6 @@ void parse_starts(const std::string& initial, const std::string& box, long long 
   st.seed = static_cast<std::uint64_t>(seed);
 }
 
-
 std::string joined_command_line(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) {
