@@ -101,6 +101,33 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
   EXPECT_EQ(m.y_values, yv);
 }
 
+// The observers (contact fraction, largest force, amplitude) run over every recorded
+// revolution, however few sections the map keeps: none without period, the last M with it.
+TEST_P(map_backend_test, observers_cover_all_recorded_revolutions) {
+  auto be = make();
+  for (const char* obs : {"amplitude,max_force,contact_fraction", "period,contact_fraction"}) {
+    auto spec = small_map("omega=0.6:0.8:3", "y0=0.0100001:0.0100002:2", 256, 20, 40);
+    spec.observables = rs::parse_map_observables(obs);
+    spec.lyapunov.enabled = false;
+    spec.period_window = 16;  // of the 40 sections
+    ASSERT_LT(spec.window(), spec.integ.sections);
+    const auto out = rs::run_map(spec, *be, scratch(GetParam().label + "_obs" + obs[0]).string(), quiet());
+    ASSERT_EQ(out.status, rs::map_status::complete);
+    int touching = 0;
+    for (int r = 0; r < 2; ++r) {
+      const auto ref = rs::run_bifurcation(row_sweep(spec, r), *be);
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = r * 3 + c;
+        EXPECT_EQ(out.result.contact_fraction[i], ref.contact_fraction[c]) << obs << " " << r << "," << c;
+        EXPECT_EQ(out.result.max_force[i], ref.max_force[c]) << obs;
+        EXPECT_EQ(out.result.amplitude[i], ref.amplitude[c]) << obs;
+        touching += ref.contact_fraction[c] > 0;
+      }
+    }
+    EXPECT_EQ(touching, 6) << "every pixel of this grid rubs";
+  }
+}
+
 TEST_P(map_backend_test, continuation_rows_are_bifurcation_chains) {
   auto be = make();
   auto spec = small_map("omega=0.6:0.8:4", "y0=0.01000005:0.0100002:2", 256, 10, 20);

@@ -29,11 +29,11 @@ struct ensemble {
 
   std::vector<T> x, y, vx, vy;
   std::array<std::vector<T>, kernels::coeff_count> coeffs;
-  std::vector<double> force_scale;  // per lane, turns the force observer into newtons
-  std::vector<T> max_force_h;       // observers since the last reset
-  std::vector<T> max_r2;
-  std::vector<double> contact_steps;
-  std::vector<double> observed_steps;
+  std::vector<double> force_scale;           // per lane, turns the force observer into newtons
+  std::vector<T> max_force_h;                // observers since the last reset
+  std::vector<T> max_r2;                     // max of x^2 + y^2 at step starts
+  std::vector<double> contact_steps;         // steps since the last reset that started in contact
+  std::vector<double> observed_steps;        // steps since the last reset
   std::vector<std::uint8_t> flag;            // 1 = non-finite or runaway, lane stopped
   std::vector<T> section_data;               // [padded][sections][4]: x, y, vx, vy
   std::vector<T> tx, ty, tvx, tvy;           // Lyapunov twin states (advance_request::twin)

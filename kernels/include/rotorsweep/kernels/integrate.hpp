@@ -21,29 +21,30 @@ struct step_observers {
 template <class T>
 struct lane_outputs {
   T* sections;              // [lane][sections_per_lane][4]
-  double* contact_steps;    // recorded steps that started in contact
-  double* observed_steps;   // recorded steps
+  double* contact_steps;    // steps that started in contact, since the last reset
+  double* observed_steps;   // steps since the last reset
   unsigned char* flag;      // 1 = non-finite or runaway
   int sections_per_lane;
   int steps_per_rev;
   int first_rev;            // global index of the call's first revolution
   int transient;            // sections are recorded for global revolutions >= transient
 
+  // The contact counters, like the max observers, count every revolution since the host last
+  // reset them (after the transient): `transient` only places the kept sections, which may be
+  // just the last few of the recorded revolutions (a map's period window).
   ROTORSWEEP_HD ROTORSWEEP_INLINE void record(long long i, int r, T x, T y, T vx, T vy, T contact,
                                               bool ok) const {
     if (!ok) flag[i] = 1;
-    const int g = first_rev + r;
-    if (g < transient) return;
-    const int k = g - transient;
-    if (k < sections_per_lane) {
+    contact_steps[i] += static_cast<double>(contact);
+    observed_steps[i] += steps_per_rev;
+    const int k = first_rev + r - transient;
+    if (k >= 0 && k < sections_per_lane) {
       T* o = sections + (i * sections_per_lane + k) * 4;
       o[0] = x;
       o[1] = y;
       o[2] = vx;
       o[3] = vy;
     }
-    contact_steps[i] += static_cast<double>(contact);
-    observed_steps[i] += steps_per_rev;
   }
 };
 
