@@ -27,6 +27,14 @@ for l in $(echo ${LANES:-65536,1048576,4194304} | tr ',' ' '); do
   timeout ${BENCH_S:-60} ./rotorsweep bench --backends cuda --lanes $l --revs ${REVS:-10} \
     --json "$out/bench_cuda_$l.json" 2>&1 | tee -a "$out/bench_cuda.txt"
 done
+# A candidate kernel built from the working tree (build-cuda/rotorsweep_fast, when carried)
+# beside the committed one, on the same card in the same call.
+if [ -x ./rotorsweep_fast ]; then
+  for b in ./rotorsweep ./rotorsweep_fast; do
+    timeout ${FAST_S:-40} $b bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes plain,twin \
+      --json "$out/bench_cuda_ab_$(basename $b).json" 2>&1 | grep -E "cuda" | sed "s|^|$(basename $b): |" | tee -a "$out/bench_cuda_ab.txt"
+  done
+fi
 # The Lyapunov modes' cost on the GPU, at 1M lanes.
 timeout ${MODES_S:-60} ./rotorsweep bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes twin,variational,tangent \
   --json "$out/bench_cuda_modes.json" 2>&1 | tee "$out/bench_cuda_modes.txt"
@@ -80,6 +88,7 @@ grep -h "tests passed" "$out/ctest.log"; cat "$out/ctest_rc.txt"
 [ -e "$out/memcheck_rc.txt" ] && cat "$out/memcheck_rc.txt" && grep -h "ERROR SUMMARY" "$out/memcheck.log" | tail -1
 cat "$out/bench_cuda.txt" | grep -iE "cuda|baseline" | head -12
 grep -h "cuda" "$out/bench_cuda_modes.txt" | head -6
+[ -e "$out/bench_cuda_ab.txt" ] && grep -v baseline "$out/bench_cuda_ab.txt"
 for f in "$out"/map_*.txt; do [ -e "$f" ] && echo "$(basename "$f"): $(tr '\r' '\n' < "$f" | grep -E "map done|error" | tail -1)"; done
 [ -e "$out/split.txt" ] && cat "$out/split.txt"
 for p in double float; do [ -e "$out/ncu_$p.txt" ] && echo "ncu $p:" && grep -E "Registers Per|Achieved Occupancy|Theoretical Occupancy|Compute \(SM\) Throughput|Duration|Issue Slots Busy|Executed Ipc A" "$out/ncu_$p.txt" | head -8; done
