@@ -92,8 +92,9 @@ endfunction()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   rotorsweep_simd_arch(sse4_2 ROTORSWEEP_SIMD_SSE4_2 -msse4.2)
   rotorsweep_simd_arch(avx2 ROTORSWEEP_SIMD_AVX2 -mavx2 -mfma)
-  # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd); not our code.
-  rotorsweep_simd_arch(avx512f ROTORSWEEP_SIMD_AVX512F -mavx512f -Wno-maybe-uninitialized)
+  # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd, _mm512_max_pd: their
+  # _mm512_undefined operand); not our code.
+  rotorsweep_simd_arch(avx512f ROTORSWEEP_SIMD_AVX512F -mavx512f -Wno-maybe-uninitialized -Wno-uninitialized)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   rotorsweep_simd_arch(neon64 ROTORSWEEP_SIMD_NEON64)
 endif()

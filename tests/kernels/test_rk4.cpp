@@ -1,4 +1,5 @@
-// RK4 in phase against the analytic damped oscillation (no contact): the error, the order.
+// RK4 in phase against the analytic damped oscillation (no contact): the error, the order;
+// the contact-free matrix step against the RK4 polynomial and the four stages.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,8 +31,9 @@ double error_after(const free_case& fc, int N, int revs) {
   k::state4<double> s{fc.x0, fc.y0s, fc.vx0, fc.vy0};
   k::step_observers<double> ob{0, 0, 0};
   double contact = 0;
-  k::integrate_revolutions<k::contact_law::linear, 3>(s, ob, q, table.data.data(), 3, N, revs,
-                                                      [&](int, const auto&, const auto& o, bool) { contact += o.contact; });
+  k::integrate_revolutions<k::contact_law::linear, 3>(
+      s, ob, q, table.data.data(), 3, N, revs,
+      [&](int, const auto&, const auto& o, bool) { contact += o.contact; });
   EXPECT_EQ(contact, 0.0);
   const double t = 2 * M_PI * revs / fc.p.spin();
   return std::hypot(s.x - fc.analytic(fc.x0, fc.vx0, t), s.y - fc.analytic(fc.y0s, fc.vy0, t));
@@ -50,4 +52,94 @@ TEST(rk4, converges_with_order_four_without_contact) {
 TEST(rk4, reference_resolution_is_accurate_without_contact) {
   free_case fc;
   EXPECT_LT(error_after(fc, 4096, 3), 1e-13);
+}
+
+// The contact-free matrix step: its offsets are the RK4 polynomial sum_{j=1..4} (dt A)^j / j!
+// of the free oscillator, computed here from m, c, k and the time step alone.
+TEST(rk4, contact_free_matrix_is_the_rk4_polynomial) {
+  free_case fc;
+  const int N = 256;
+  const auto q = k::make_coeffs(fc.p, N);
+  const auto l = k::make_linear_rk4(q);
+  const double dt = 2 * M_PI / N / fc.p.spin();
+  // A = [[0, 1], [-k/m, -c/m]]; P = sum (dt A)^j / j!.
+  double a[4] = {0, dt, -fc.p.k / fc.p.m * dt, -fc.p.c / fc.p.m * dt}, pw[4] = {1, 0, 0, 1},
+         sum[4] = {0, 0, 0, 0};
+  double fact = 1;
+  for (int j = 1; j <= 4; ++j) {
+    const double n0 = pw[0] * a[0] + pw[1] * a[2], n1 = pw[0] * a[1] + pw[1] * a[3];
+    const double n2 = pw[2] * a[0] + pw[3] * a[2], n3 = pw[2] * a[1] + pw[3] * a[3];
+    pw[0] = n0, pw[1] = n1, pw[2] = n2, pw[3] = n3;
+    fact *= j;
+    for (int i = 0; i < 4; ++i) sum[i] += pw[i] / fact;
+  }
+  EXPECT_NEAR(l.dxx, sum[0], 1e-15 * std::fabs(sum[0]) + 1e-20);
+  EXPECT_NEAR(l.dxv, sum[1], 1e-15 * std::fabs(sum[1]));
+  EXPECT_NEAR(l.dvx, sum[2], 1e-15 * std::fabs(sum[2]));
+  EXPECT_NEAR(l.dvv, sum[3], 1e-15 * std::fabs(sum[3]));
+}
+
+namespace {
+
+// States around the ring at spread phases: some touch at a stage of the step, some do not.
+struct step_case {
+  k::model_params p;
+  k::lane_coeffs<double> q;
+  rotorsweep::trig_table<double> table;
+  static constexpr int N = 512;
+  step_case() : table(rotorsweep::trig_table<double>::make(N, 3)) {
+    p.y0 = 0.0100001;
+    p.omega = 0.75;
+    q = k::make_coeffs(p, N);
+  }
+  const double* t(int n) const { return table.data.data() + k::trig_offset(2 * n, 3); }
+  k::state4<double> state(int i) const {
+    const double a = 0.37 * i, r = 2e-4 * (i % 7) - 3e-4;
+    return {r * std::cos(a), r * std::sin(a), 0.02 * std::sin(1.3 * i), -0.015 * std::cos(0.7 * i)};
+  }
+};
+
+}  // namespace
+
+// The step takes the matrix path exactly where no blade touches at any stage, and there it
+// agrees with the four stages to rounding; where one touches, it is the four stages, bit
+// for bit. The tangent step alike.
+TEST(rk4, contact_free_step_is_the_staged_step) {
+  step_case c;
+  const auto l = k::make_linear_rk4(c.q);
+  int free_steps = 0, touching = 0;
+  for (int i = 0; i < 200; ++i) {
+    const int n = (37 * i) % step_case::N;
+    const auto s0 = c.state(i);
+    auto a = s0, b = s0;
+    double fa = -1, fb = -1;
+    k::rk4_step<k::contact_law::linear, 3>(a, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, fa);
+    k::rk4_stages<k::contact_law::linear, 3>(b, c.q, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, fb);
+    k::state4<double> ya[1] = {{1, 0.5, -0.25, 2}}, yb[1] = {{1, 0.5, -0.25, 2}};
+    auto sa = s0, sb = s0;
+    double ga = -1, gb = -1;
+    k::rk4_step_tangent<k::contact_law::linear, 3, 1>(sa, ya, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, ga);
+    k::rk4_tangent_stages<k::contact_law::linear, 3, 1>(sb, yb, c.q, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, gb);
+    if (k::touches_in_step<3>(s0, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3)) {
+      ++touching;
+      EXPECT_EQ(a.x, b.x) << i;
+      EXPECT_EQ(a.vy, b.vy) << i;
+      EXPECT_EQ(fa, fb) << i;
+      EXPECT_EQ(sa.x, sb.x) << i;
+      EXPECT_EQ(ya[0].vx, yb[0].vx) << i;
+    } else {
+      ++free_steps;
+      EXPECT_EQ(fa, 0.0);
+      EXPECT_EQ(fb, 0.0) << "no force at the start state where no stage touches";
+      const double scale_x = std::fabs(s0.x) + std::fabs(s0.y), scale_v = std::fabs(s0.vx) + std::fabs(s0.vy);
+      EXPECT_NEAR(a.x, b.x, 1e-15 * scale_x + 1e-18) << i;
+      EXPECT_NEAR(a.y, b.y, 1e-15 * scale_x + 1e-18) << i;
+      EXPECT_NEAR(a.vx, b.vx, 1e-15 * scale_v + 1e-18) << i;
+      EXPECT_NEAR(a.vy, b.vy, 1e-15 * scale_v + 1e-18) << i;
+      EXPECT_NEAR(ya[0].x, yb[0].x, 1e-14) << i;
+      EXPECT_NEAR(ya[0].vy, yb[0].vy, 1e-14) << i;
+    }
+  }
+  EXPECT_GT(free_steps, 20) << "the states must exercise both paths";
+  EXPECT_GT(touching, 20);
 }

@@ -71,12 +71,13 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
                                                      const S* table, int blades, int N) {
   const int stride = trig_per_blade * blades;
+  const auto lin = make_linear_rk4(p);
   ob.contact = T(0);
   const S* t = table;
   for (int n = 0; n < N; ++n, t += 2 * stride) {
     const T r2 = s.x * s.x + s.y * s.y;
     T f0;
-    rk4_step<Law, Blades>(s, p, t, t + stride, t + 2 * stride, blades, f0);
+    rk4_step<Law, Blades>(s, p, lin, t, t + stride, t + 2 * stride, blades, f0);
     observe(ob, f0, r2);
   }
 }
@@ -121,6 +122,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   using std::log;
   using std::sqrt;
   const int stride = trig_per_blade * blades;
+  const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     // Base and twin do not interact within a revolution: one after the other keeps each loop
     // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
@@ -128,7 +130,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
     const S* t = table;
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       T fw;
-      rk4_step<Law, Blades>(w, p, t, t + stride, t + 2 * stride, blades, fw);
+      rk4_step<Law, Blades>(w, p, lin, t, t + stride, t + 2 * stride, blades, fw);
     }
     const auto ok = close_revolution(s, p);
     const T dx = (w.x - s.x) * p.inv_dl, dy = (w.y - s.y) * p.inv_dl;
@@ -159,13 +161,14 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
   using std::log;
   using std::sqrt;
   const int stride = trig_per_blade * blades;
+  const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     ob.contact = T(0);
     const S* t = table;
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       const T r2 = s.x * s.x + s.y * s.y;
       T f0;
-      rk4_step_tangent<Law, Blades, V>(s, y, p, t, t + stride, t + 2 * stride, blades, f0);
+      rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t, t + stride, t + 2 * stride, blades, f0);
       observe(ob, f0, r2);
     }
     const auto ok = close_revolution(s, p);

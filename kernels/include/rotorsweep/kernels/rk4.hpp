@@ -12,13 +12,93 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> plus(const state4<T>& s, const state4<
   return {s.x + k.x, s.y + k.y, s.vx + k.vx, s.vy + k.vy};
 }
 
+/// The RK4 step of the contact-free part, which is linear with constant coefficients: per
+/// coordinate pair (x, v), with the half-step increment K = [[0, hw], [-k_h, -c_h]], the
+/// stage states are (I + K) s, (I + K + K^2) s, (I + 2K + 2K^2 + 2K^3) s and the step is
+/// s + D s, D = 2K + 2K^2 + 4/3 K^3 + 2/3 K^4. Only the small offsets are stored (never
+/// I + ...), so their rounding does not bias every step of a float lane alike.
+template <class T>
+struct linear_rk4 {
+  T x3x, x3v;            // stage 3 position offset: x3 = x + x3x x + x3v v (stage 2: x + hw v)
+  T x4x, x4v;            // stage 4 position offset
+  T dxx, dxv, dvx, dvv;  // D
+};
+
+template <class T>
+struct mat2 {
+  T a, b, c, d;  // [[a, b], [c, d]]
+};
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE mat2<T> mul(const mat2<T>& l, const mat2<T>& r) {
+  return {l.a * r.a + l.b * r.c, l.a * r.b + l.b * r.d, l.c * r.a + l.d * r.c, l.c * r.b + l.d * r.d};
+}
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<T>& p) {
+  const T zero(0), two(2), c3(4.0 / 3.0), c4(2.0 / 3.0);
+  const mat2<T> K{zero, p.hw, zero - p.k_h, zero - p.c_h};
+  const mat2<T> K2 = mul(K, K), K3 = mul(K2, K), K4 = mul(K3, K);
+  linear_rk4<T> l;
+  l.x3x = K2.a;  // K.a = 0
+  l.x3v = K.b + K2.b;
+  l.x4x = two * (K2.a + K3.a);
+  l.x4v = two * (K.b + K2.b + K3.b);
+  l.dxx = two * K2.a + c3 * K3.a + c4 * K4.a;
+  l.dxv = two * (K.b + K2.b) + c3 * K3.b + c4 * K4.b;
+  l.dvx = two * (K.c + K2.c) + c3 * K3.c + c4 * K4.c;
+  l.dvv = two * (K.d + K2.d) + c3 * K3.d + c4 * K4.d;
+  return l;
+}
+
+/// The largest contact key q + 2L w of any blade at one stage position (x, y); > 0 where a
+/// blade reaches the ring. The same expressions as rhs, so both paths agree on contact.
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T stage_key(const T& x, const T& y, const lane_coeffs<T>& p, const S* trig,
+                                            int blades) {
+  const int nb = Blades > 0 ? Blades : blades;
+  const T u = y + p.e;
+  T wmax = blade_reach(x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
+  for (int j = 1; j < nb; ++j) {
+    const S* t = trig + trig_per_blade * j;
+    wmax = max(blade_reach(x, u, T(t[0]), T(t[1]), T(t[2]), p), wmax);
+  }
+  return penetration_key(penetration_shared(x, u, p), wmax, p);
+}
+
+/// True where a blade touches at one of the step's four stage states as the contact-free
+/// step would place them; where it is false, that step is the whole RK4 step.
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto touches_in_step(const state4<T>& s, const lane_coeffs<T>& p,
+                                                  const linear_rk4<T>& l, const S* t0, const S* th,
+                                                  const S* t1, int blades) {
+  const T x2 = s.x + p.hw * s.vx, y2 = s.y + p.hw * s.vy;
+  const T x3 = s.x + (l.x3x * s.x + l.x3v * s.vx), y3 = s.y + (l.x3x * s.y + l.x3v * s.vy);
+  const T x4 = s.x + (l.x4x * s.x + l.x4v * s.vx), y4 = s.y + (l.x4x * s.y + l.x4v * s.vy);
+  T key = stage_key<Blades>(s.x, s.y, p, t0, blades);
+  key = max(stage_key<Blades>(x2, y2, p, th, blades), key);
+  key = max(stage_key<Blades>(x3, y3, p, th, blades), key);
+  key = max(stage_key<Blades>(x4, y4, p, t1, blades), key);
+  return key > T(0);
+}
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void linear_update(state4<T>& s, const linear_rk4<T>& l) {
+  const T dx = l.dxx * s.x + l.dxv * s.vx, dvx = l.dvx * s.x + l.dvv * s.vx;
+  const T dy = l.dxx * s.y + l.dxv * s.vy, dvy = l.dvx * s.y + l.dvv * s.vy;
+  s.x += dx;
+  s.vx += dvx;
+  s.y += dy;
+  s.vy += dvy;
+}
+
 /// One classic RK4 step of size h in phase. The right-hand side returns half-step
 /// increments k = (h/2) f, so the stages are s + k1, s + k2, s + 2 k3 and the update is
 /// (k1 + 2 k2 + 2 k3 + k4) / 3. t0, th, t1: trig at phi, phi + h/2, phi + h.
 /// force0_h receives the force sum (times g / m) at the step's start state.
 template <contact_law Law, int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const S* t0,
-                                              const S* th, const S* t1, int blades, T& force0_h) {
+ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0,
+                                                const S* th, const S* t1, int blades, T& force0_h) {
   const T third(1.0 / 3.0);
   state4<T> k1, k2, k3, k4;
   T f;
@@ -32,6 +112,27 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
 }
 
+/// The same step, taken as the contact-free matrix step by every lane that touches at no
+/// stage: about half the work of the stages, and the same RK4 step up to rounding. Each
+/// lane's choice is its own (a SIMD batch with one touching lane takes both and selects),
+/// so a lane's bits never depend on its neighbours.
+template <contact_law Law, int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
+                                              const S* t0, const S* th, const S* t1, int blades, T& force0_h) {
+  const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
+  state4<T> free = s;
+  linear_update(free, l);
+  if (!any(touch)) {
+    s = free;
+    force0_h = T(0);  // the start state touches nowhere
+    return;
+  }
+  // A lane that touches nowhere has no force at its start state here either (the same test).
+  rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
+  s = {select(touch, s.x, free.x), select(touch, s.y, free.y), select(touch, s.vx, free.vx),
+       select(touch, s.vy, free.vy)};
+}
+
 /// Jacobian-vector product of the half-step increment.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p, const state4<T>& y) {
@@ -41,7 +142,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane
 /// One RK4 step of the state and of `V` tangent vectors: the exact linearisation of the RK4
 /// map, the Jacobian taken at each stage state.
 template <contact_law Law, int Blades, int V, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
                                                       const S* t0, const S* th, const S* t1, int blades,
                                                       T& force0_h) {
   const T third(1.0 / 3.0);
@@ -69,6 +170,32 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
+}
+
+/// The same with the contact-free step where a lane touches at no stage: there the
+/// Jacobian is the constant K at every stage, so the tangents' step is the state's matrix
+/// step too. Each lane's choice is its own, as in rk4_step.
+template <contact_law Law, int Blades, int V, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+                                                      const linear_rk4<T>& l, const S* t0, const S* th,
+                                                      const S* t1, int blades, T& force0_h) {
+  const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
+  if (!any(touch)) {
+    linear_update(s, l);
+    for (int v = 0; v < V; ++v) linear_update(y[v], l);
+    force0_h = T(0);
+    return;
+  }
+  state4<T> free[V + 1];
+  free[0] = s;
+  for (int v = 0; v < V; ++v) free[v + 1] = y[v];
+  for (auto& f : free) linear_update(f, l);
+  rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
+  auto pick = [&](state4<T>& a, const state4<T>& b) {
+    a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx), select(touch, a.vy, b.vy)};
+  };
+  pick(s, free[0]);
+  for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);
 }
 
 }  // namespace rotorsweep::kernels
