@@ -27,10 +27,10 @@ for l in $(echo ${LANES:-65536,1048576,4194304} | tr ',' ' '); do
   timeout ${BENCH_S:-60} ./rotorsweep bench --backends cuda --lanes $l --revs ${REVS:-10} \
     --json "$out/bench_cuda_$l.json" 2>&1 | tee -a "$out/bench_cuda.txt"
 done
-# A candidate kernel built from the working tree (build-cuda/rotorsweep_fast, when carried)
-# beside the committed one, on the same card in the same call.
-if [ -x ./rotorsweep_fast ]; then
-  for b in ./rotorsweep ./rotorsweep_fast; do
+# The previous version's binary (build-cuda/rotorsweep_prev, when carried) beside this one,
+# on the same card in the same call.
+if [ -x ./rotorsweep_prev ]; then
+  for b in ./rotorsweep_prev ./rotorsweep; do
     timeout ${FAST_S:-40} $b bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes plain,twin \
       --json "$out/bench_cuda_ab_$(basename $b).json" 2>&1 | grep -E "cuda" | sed "s|^|$(basename $b): |" | tee -a "$out/bench_cuda_ab.txt"
   done
