@@ -2,6 +2,8 @@
 // the stepper sees values, the backend owns the layout).
 #pragma once
 
+#include <type_traits>
+
 #include "rotorsweep/kernels/config.hpp"
 #include "rotorsweep/kernels/rhs.hpp"
 
@@ -120,17 +122,27 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
                                               const S* t0, const S* th, const S* t1, int blades, T& force0_h) {
   const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
-  state4<T> free = s;
-  linear_update(free, l);
-  if (!any(touch)) {
-    s = free;
-    force0_h = T(0);  // the start state touches nowhere
-    return;
+  if constexpr (std::is_arithmetic_v<T>) {
+    // One lane (the scalar backend, a CUDA thread): one path, nothing kept alive across it.
+    if (touch) {
+      rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
+    } else {
+      linear_update(s, l);
+      force0_h = T(0);
+    }
+  } else {
+    state4<T> free = s;
+    linear_update(free, l);
+    if (!any(touch)) {
+      s = free;
+      force0_h = T(0);  // the start state touches nowhere
+      return;
+    }
+    // A lane that touches nowhere has no force at its start state here either (same test).
+    rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
+    s = {select(touch, s.x, free.x), select(touch, s.y, free.y), select(touch, s.vx, free.vx),
+         select(touch, s.vy, free.vy)};
   }
-  // A lane that touches nowhere has no force at its start state here either (the same test).
-  rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
-  s = {select(touch, s.x, free.x), select(touch, s.y, free.y), select(touch, s.vx, free.vx),
-       select(touch, s.vy, free.vy)};
 }
 
 /// Jacobian-vector product of the half-step increment.
@@ -186,16 +198,20 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y
     force0_h = T(0);
     return;
   }
-  state4<T> free[V + 1];
-  free[0] = s;
-  for (int v = 0; v < V; ++v) free[v + 1] = y[v];
-  for (auto& f : free) linear_update(f, l);
-  rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
-  auto pick = [&](state4<T>& a, const state4<T>& b) {
-    a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx), select(touch, a.vy, b.vy)};
-  };
-  pick(s, free[0]);
-  for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);
+  if constexpr (std::is_arithmetic_v<T>) {
+    rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
+  } else {
+    state4<T> free[V + 1];
+    free[0] = s;
+    for (int v = 0; v < V; ++v) free[v + 1] = y[v];
+    for (auto& f : free) linear_update(f, l);
+    rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
+    auto pick = [&](state4<T>& a, const state4<T>& b) {
+      a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx), select(touch, a.vy, b.vy)};
+    };
+    pick(s, free[0]);
+    for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);
+  }
 }
 
 }  // namespace rotorsweep::kernels
