@@ -72,8 +72,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T stage_key(const T& x, const T& y, const lane_c
 /// step would place them; where it is false, that step is the whole RK4 step.
 template <int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto touches_in_step(const state4<T>& s, const lane_coeffs<T>& p,
-                                                  const linear_rk4<T>& l, const S* t0, const S* th,
-                                                  const S* t1, int blades) {
+                                                     const linear_rk4<T>& l, const S* t0, const S* th,
+                                                     const S* t1, int blades) {
   const T x2 = s.x + p.hw * s.vx, y2 = s.y + p.hw * s.vy;
   const T x3 = s.x + (l.x3x * s.x + l.x3v * s.vx), y3 = s.y + (l.x3x * s.y + l.x3v * s.vy);
   const T x4 = s.x + (l.x4x * s.x + l.x4v * s.vx), y4 = s.y + (l.x4x * s.y + l.x4v * s.vy);
@@ -99,8 +99,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void linear_update(state4<T>& s, const linear_rk
 /// (k1 + 2 k2 + 2 k3 + k4) / 3. t0, th, t1: trig at phi, phi + h/2, phi + h.
 /// force0_h receives the force sum (times g / m) at the step's start state.
 template <contact_law Law, int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0,
-                                                const S* th, const S* t1, int blades, T& force0_h) {
+ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0, const S* th,
+                                              const S* t1, int blades, T& force0_h) {
   const T third(1.0 / 3.0);
   state4<T> k1, k2, k3, k4;
   T f;
@@ -120,7 +120,8 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
 /// so a lane's bits never depend on its neighbours.
 template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
-                                              const S* t0, const S* th, const S* t1, int blades, T& force0_h) {
+                                              const S* t0, const S* th, const S* t1, int blades,
+                                              T& force0_h) {
   const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
   if constexpr (std::is_arithmetic_v<T>) {
     // One lane (the scalar backend, a CUDA thread): one path, nothing kept alive across it.
@@ -147,8 +148,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>
 
 /// Jacobian-vector product of the half-step increment.
 template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p, const state4<T>& y) {
-  return {p.hw * y.vx, p.hw * y.vy, A.xx * y.x + A.xy * y.y - p.c_h * y.vx, A.yx * y.x + A.yy * y.y - p.c_h * y.vy};
+ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p,
+                                                    const state4<T>& y) {
+  return {p.hw * y.vx, p.hw * y.vy, A.xx * y.x + A.xy * y.y - p.c_h * y.vx,
+          A.yx * y.x + A.yy * y.y - p.c_h * y.vy};
 }
 
 /// One RK4 step of the state and of `V` tangent vectors: the exact linearisation of the RK4
@@ -207,7 +210,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y
     for (auto& f : free) linear_update(f, l);
     rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
     auto pick = [&](state4<T>& a, const state4<T>& b) {
-      a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx), select(touch, a.vy, b.vy)};
+      a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx),
+           select(touch, a.vy, b.vy)};
     };
     pick(s, free[0]);
     for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);
