@@ -7,7 +7,7 @@
 #if defined(__CUDACC__)
 #define ROTORSWEEP_HD __host__ __device__
 #define ROTORSWEEP_INLINE __forceinline__
-#define ROTORSWEEP_COLD __forceinline__
+#define ROTORSWEEP_COLD __forceinline__  // a device call costs a stack frame
 #else
 #define ROTORSWEEP_HD
 #define ROTORSWEEP_INLINE inline __attribute__((always_inline))

@@ -69,9 +69,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0,
 /// One revolution of N steps of the state alone, observers on.
 template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                     const S* table, int blades, int N) {
+                                                     const linear_rk4<T>& lin, const S* table, int blades, int N) {
   const int stride = trig_per_blade * blades;
-  const auto lin = make_linear_rk4(p);
   ob.contact = T(0);
   const S* t = table;
   for (int n = 0; n < N; ++n, t += 2 * stride) {
@@ -103,8 +102,9 @@ template <contact_law Law, int Blades, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_observers<T>& ob,
                                                            const lane_coeffs<T>& p, const S* table,
                                                            int blades, int N, int revs, Sink&& sink) {
+  const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
-    base_revolution<Law, Blades>(s, ob, p, table, blades, N);
+    base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
     const auto ok = close_revolution(s, p);
     sink(r, s, ob, ok);
   }
@@ -126,7 +126,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   for (int r = 0; r < revs; ++r) {
     // Base and twin do not interact within a revolution: one after the other keeps each loop
     // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
-    base_revolution<Law, Blades>(s, ob, p, table, blades, N);
+    base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
     const S* t = table;
     for (int n = 0; n < N; ++n, t += 2 * stride) {
       T fw;
