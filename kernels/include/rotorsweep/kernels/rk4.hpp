@@ -32,7 +32,7 @@ struct mat2 {
 };
 
 template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE mat2<T> mul(const mat2<T>& l, const mat2<T>& r) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE mat2<T> product(const mat2<T>& l, const mat2<T>& r) {
   return {l.a * r.a + l.b * r.c, l.a * r.b + l.b * r.d, l.c * r.a + l.d * r.c, l.c * r.b + l.d * r.d};
 }
 
@@ -40,7 +40,7 @@ template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<T>& p) {
   const T zero(0), two(2), c3(4.0 / 3.0), c4(2.0 / 3.0);
   const mat2<T> K{zero, p.hw, zero - p.k_h, zero - p.c_h};
-  const mat2<T> K2 = mul(K, K), K3 = mul(K2, K), K4 = mul(K3, K);
+  const mat2<T> K2 = product(K, K), K3 = product(K2, K), K4 = product(K3, K);
   linear_rk4<T> l;
   l.x3x = K2.a;  // K.a = 0
   l.x3v = K.b + K2.b;
