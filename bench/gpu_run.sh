@@ -31,7 +31,7 @@ done
 # on the same card in the same call.
 if [ -x ./rotorsweep_prev ]; then
   for b in ./rotorsweep_prev ./rotorsweep; do
-    timeout ${FAST_S:-40} $b bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes plain,twin \
+    timeout ${AB_S:-40} $b bench --backends cuda --lanes 1048576 --revs ${REVS:-10} --modes plain,twin \
       --json "$out/bench_cuda_ab_$(basename $b).json" 2>&1 | grep -E "cuda" | sed "s|^|$(basename $b): |" | tee -a "$out/bench_cuda_ab.txt"
   done
 fi
