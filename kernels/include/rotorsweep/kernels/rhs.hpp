@@ -30,6 +30,20 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T penetration_key(const T& q, const T& w, const 
   return q + p.two_L * w;
 }
 
+/// The largest w_j over the blades at one stage (trig: [blade][cos, sin, 1 - sin]). D is
+/// monotone in w, so the farthest-reaching blade tells whether any blade touches.
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T farthest_reach(const T& x, const T& u, const lane_coeffs<T>& p,
+                                                 const S* trig, int blades) {
+  const int nb = Blades > 0 ? Blades : blades;
+  T wmax = blade_reach(x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
+  for (int j = 1; j < nb; ++j) {
+    const S* t = trig + trig_per_blade * j;
+    wmax = max(blade_reach(x, u, T(t[0]), T(t[1]), T(t[2]), p), wmax);
+  }
+  return wmax;
+}
+
 /// The position block of the Jacobian of the half-step increment: d(increment of v)/d(x, y).
 /// The rest is constant: d(increment of x, y)/dv = hw I, d(increment of v)/dv = -c_h I (the
 /// friction sign is piecewise constant), so the trace is -2 c_h everywhere.
@@ -54,14 +68,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
   if constexpr (Jac) *A = {-p.k_h, T(0), T(0), -p.k_h};
   const T u = s.y + p.e;
   const T q = penetration_shared(s.x, u, p);
-  // D is monotone in w, so one test on the farthest-reaching blade tells whether any blade
-  // of any lane touches; the contact work is skipped otherwise.
-  T wmax = blade_reach(s.x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
-  for (int j = 1; j < nb; ++j) {
-    const S* t = trig + trig_per_blade * j;
-    wmax = max(blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), wmax);
-  }
-  if (any(penetration_key(q, wmax, p) > T(0))) {
+  // One test on the farthest-reaching blade tells whether any blade of any lane touches;
+  // the contact work is skipped otherwise.
+  if (any(penetration_key(q, farthest_reach<Blades>(s.x, u, p, trig, blades), p) > T(0))) {
     for (int j = 0; j < nb; ++j) {
       const T cj(trig[trig_per_blade * j + 0]);
       const T sj(trig[trig_per_blade * j + 1]);

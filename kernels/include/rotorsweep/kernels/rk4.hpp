@@ -54,18 +54,12 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
 }
 
 /// The largest contact key q + 2L w of any blade at one stage position (x, y); > 0 where a
-/// blade reaches the ring. The same expressions as rhs, so both paths agree on contact.
+/// blade reaches the ring. rhs's own test, so both paths agree on contact.
 template <int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE T stage_key(const T& x, const T& y, const lane_coeffs<T>& p, const S* trig,
                                             int blades) {
-  const int nb = Blades > 0 ? Blades : blades;
   const T u = y + p.e;
-  T wmax = blade_reach(x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
-  for (int j = 1; j < nb; ++j) {
-    const S* t = trig + trig_per_blade * j;
-    wmax = max(blade_reach(x, u, T(t[0]), T(t[1]), T(t[2]), p), wmax);
-  }
-  return penetration_key(penetration_shared(x, u, p), wmax, p);
+  return penetration_key(penetration_shared(x, u, p), farthest_reach<Blades>(x, u, p, trig, blades), p);
 }
 
 /// True where a blade touches at one of the step's four stage states as the contact-free
@@ -123,22 +117,17 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>
                                               const S* t0, const S* th, const S* t1, int blades,
                                               T& force0_h) {
   const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
+  if (!any(touch)) {
+    linear_update(s, l);
+    force0_h = T(0);  // the start state touches nowhere
+    return;
+  }
   if constexpr (std::is_arithmetic_v<T>) {
     // One lane (the scalar backend, a CUDA thread): one path, nothing kept alive across it.
-    if (touch) {
-      rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
-    } else {
-      linear_update(s, l);
-      force0_h = T(0);
-    }
+    rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
   } else {
     state4<T> free = s;
     linear_update(free, l);
-    if (!any(touch)) {
-      s = free;
-      force0_h = T(0);  // the start state touches nowhere
-      return;
-    }
     // A lane that touches nowhere has no force at its start state here either (same test).
     rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
     s = {select(touch, s.x, free.x), select(touch, s.y, free.y), select(touch, s.vx, free.vx),
