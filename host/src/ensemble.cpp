@@ -1,5 +1,6 @@
 #include "rotorsweep/ensemble.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rotorsweep/kernels/trig.hpp"
@@ -110,6 +111,30 @@ trig_table<T> trig_table<T>::make(int steps_per_rev, int blades) {
                      static_cast<std::size_t>(j * kernels::trig_per_blade);
       for (int c = 0; c < 3; ++c) t.data[o + c] = static_cast<T>(e[c]);
     }
+  // The screen, from the rounded entries the exact test reads; the spreads rounded up.
+  t.data.resize(static_cast<std::size_t>(kernels::screen_offset(steps_per_rev, steps_per_rev, blades)));
+  auto up = [](long double v) {
+    T r = static_cast<T>(v);
+    return static_cast<long double>(r) < v ? std::nextafter(r, T(1)) : r;
+  };
+  for (std::int64_t n = 0; n < steps_per_rev; ++n) {
+    T* sc = t.data.data() + kernels::screen_offset(n, steps_per_rev, blades);
+    long double cs = 0, ss = 0;
+    for (int j = 0; j < blades; ++j) {
+      const T* k0 = t.data.data() + kernels::trig_offset(2 * n, blades) + j * kernels::trig_per_blade;
+      const T* kh = k0 + blades * kernels::trig_per_blade;
+      const T* k1 = kh + blades * kernels::trig_per_blade;
+      sc[3 * j + 0] = kh[0];
+      sc[3 * j + 1] = kh[1];
+      sc[3 * j + 2] = std::min({k0[2], kh[2], k1[2]});
+      for (const T* k : {k0, k1}) {
+        cs = std::max(cs, std::fabs(static_cast<long double>(k[0]) - kh[0]));
+        ss = std::max(ss, std::fabs(static_cast<long double>(k[1]) - kh[1]));
+      }
+    }
+    sc[3 * blades] = up(cs);
+    sc[3 * blades + 1] = up(ss);
+  }
   return t;
 }
 

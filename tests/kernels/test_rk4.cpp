@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "rotorsweep/ensemble.hpp"
 #include "rotorsweep/kernels/integrate.hpp"
@@ -93,17 +94,31 @@ struct step_case {
     q = k::make_coeffs(p, N);
   }
   const double* t(int n) const { return table.data.data() + k::trig_offset(2 * n, 3); }
+  const double* sc(int n) const { return table.data.data() + k::screen_offset(n, N, 3); }
   k::state4<double> state(int i) const {
     const double a = 0.37 * i, r = 2e-4 * (i % 7) - 3e-4;
     return {r * std::cos(a), r * std::sin(a), 0.02 * std::sin(1.3 * i), -0.015 * std::cos(0.7 * i)};
   }
 };
 
+// Whether rhs finds a blade in contact at any of the four stage states of the staged step:
+// the exact question the screen bounds, asked without the matrix offsets.
+template <class T>
+bool stages_touch(const k::state4<T>& s, const k::lane_coeffs<T>& q, const T* t0, const T* th, const T* t1) {
+  k::state4<T> k1, k2, k3, k4;
+  T f1, f2, f3, f4;
+  k::rhs<k::contact_law::linear, 3>(s, q, t0, 3, k1, f1);
+  k::rhs<k::contact_law::linear, 3>(k::plus(s, k1), q, th, 3, k2, f2);
+  k::rhs<k::contact_law::linear, 3>(k::plus(s, k2), q, th, 3, k3, f3);
+  k::rhs<k::contact_law::linear, 3>(k::plus(s, k::plus(k3, k3)), q, t1, 3, k4, f4);
+  return f1 > 0 || f2 > 0 || f3 > 0 || f4 > 0;
+}
+
 }  // namespace
 
-// The step takes the matrix path exactly where no blade touches at any stage, and there it
-// agrees with the four stages to rounding; where one touches, it is the four stages, bit
-// for bit. The tangent step alike.
+// The step takes the matrix path exactly where the screen clears it; there no stage touches
+// and it agrees with the four stages to rounding; elsewhere it is the four stages, bit for
+// bit. The tangent step alike.
 TEST(rk4, contact_free_step_is_the_staged_step) {
   step_case c;
   const auto l = k::make_linear_rk4(c.q);
@@ -113,14 +128,15 @@ TEST(rk4, contact_free_step_is_the_staged_step) {
     const auto s0 = c.state(i);
     auto a = s0, b = s0;
     double fa = -1, fb = -1;
-    k::rk4_step<k::contact_law::linear, 3>(a, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, fa);
+    k::rk4_step<k::contact_law::linear, 3>(a, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, c.sc(n), 3, fa);
     k::rk4_stages<k::contact_law::linear, 3>(b, c.q, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, fb);
     k::state4<double> ya[1] = {{1, 0.5, -0.25, 2}}, yb[1] = {{1, 0.5, -0.25, 2}};
     auto sa = s0, sb = s0;
     double ga = -1, gb = -1;
-    k::rk4_step_tangent<k::contact_law::linear, 3, 1>(sa, ya, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, ga);
+    k::rk4_step_tangent<k::contact_law::linear, 3, 1>(sa, ya, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18,
+                                                      c.sc(n), 3, ga);
     k::rk4_tangent_stages<k::contact_law::linear, 3, 1>(sb, yb, c.q, c.t(n), c.t(n) + 9, c.t(n) + 18, 3, gb);
-    if (k::touches_in_step<3>(s0, c.q, l, c.t(n), c.t(n) + 9, c.t(n) + 18, 3)) {
+    if (!k::clear_of_ring<3>(s0, c.q, l, c.sc(n), 3)) {
       ++touching;
       EXPECT_EQ(a.x, b.x) << i;
       EXPECT_EQ(a.vy, b.vy) << i;
@@ -129,6 +145,7 @@ TEST(rk4, contact_free_step_is_the_staged_step) {
       EXPECT_EQ(ya[0].vx, yb[0].vx) << i;
     } else {
       ++free_steps;
+      EXPECT_FALSE(stages_touch(s0, c.q, c.t(n), c.t(n) + 9, c.t(n) + 18)) << i;
       EXPECT_EQ(fa, 0.0);
       EXPECT_EQ(fb, 0.0) << "no force at the start state where no stage touches";
       const double scale_x = std::fabs(s0.x) + std::fabs(s0.y), scale_v = std::fabs(s0.vx) + std::fabs(s0.vy);
@@ -143,3 +160,59 @@ TEST(rk4, contact_free_step_is_the_staged_step) {
   EXPECT_GT(free_steps, 20) << "the states must exercise both paths";
   EXPECT_GT(touching, 20);
 }
+
+namespace {
+
+// The screen on real trajectories (the staged step, every step of 40 revolutions after 10)
+// and on scattered states, in double and float: it must never clear a step at which rhs
+// finds contact, and it must clear most steps at which rhs finds none (else it is useless).
+template <class T>
+void check_screen() {
+  const int N = 256;
+  const auto table = rotorsweep::trig_table<T>::make(N, 3);
+  auto t = [&](int n) { return table.data.data() + k::trig_offset(2 * n, 3); };
+  long touching = 0, free_steps = 0, cleared = 0, wrong = 0;
+  auto check = [&](const k::state4<T>& s, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int n) {
+    const bool touch = stages_touch(s, q, t(n), t(n) + 9, t(n) + 18);
+    const bool clear = k::clear_of_ring<3>(s, q, l, table.data.data() + k::screen_offset(n, N, 3), 3);
+    touching += touch;
+    free_steps += !touch;
+    cleared += clear;
+    if (touch && clear) ++wrong;
+  };
+  std::uint64_t seed = 12345;
+  auto uniform = [&] {  // in [-1, 1)
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1p-52 - 1.0;
+  };
+  for (double omega : {0.2, 0.5, 0.74, 0.9})
+    for (double y0 : {0.0100000048, 0.01000005, 0.0100001, 0.0100002, 0.0098, 0.0105}) {
+      k::model_params p;
+      p.omega = omega;
+      p.y0 = y0;
+      const auto q = k::cast_coeffs<T>(k::make_coeffs(p, N));
+      const auto l = k::make_linear_rk4(q);
+      k::state4<T> s{T(0), T(0), T(0), T(0)};
+      for (int r = 0; r < 50; ++r)
+        for (int n = 0; n < N; ++n) {
+          if (r >= 10) check(s, q, l, n);
+          T f;
+          k::rk4_stages<k::contact_law::linear, 3>(s, q, t(n), t(n) + 9, t(n) + 18, 3, f);
+        }
+      for (int i = 0; i < 2000; ++i) {
+        const double a = std::pow(10.0, -9 + 7.5 * (uniform() + 1) / 2);  // 1e-9 .. 3e-2 m
+        const k::state4<T> z{T(a * uniform()), T(a * uniform()), T(20 * a * uniform()),
+                             T(20 * a * uniform())};
+        check(z, q, l, (i * 37) % N);
+      }
+    }
+  EXPECT_EQ(wrong, 0) << touching << " touching steps";
+  EXPECT_GT(touching, 1000);
+  EXPECT_GT(static_cast<double>(cleared), 0.9 * static_cast<double>(free_steps))
+      << free_steps << " free steps";
+}
+
+}  // namespace
+
+TEST(rk4, screen_never_clears_a_touching_step_double) { check_screen<double>(); }
+TEST(rk4, screen_never_clears_a_touching_step_float) { check_screen<float>(); }

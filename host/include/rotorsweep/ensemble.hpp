@@ -67,12 +67,13 @@ struct ensemble {
   }
 };
 
-/// cos, sin, 1 - sin of every blade at the 2N + 1 stage phases k*pi/N of one revolution.
+/// cos, sin, 1 - sin of every blade at the 2N + 1 stage phases k*pi/N of one revolution,
+/// then the per-step contact screen (kernels/trig.hpp).
 template <class T>
 struct trig_table {
   int steps_per_rev = 0;
   int blades = 0;
-  std::vector<T> data;  // [2N + 1][blades][3]
+  std::vector<T> data;  // [2N + 1][blades][3], then [N][3 blades + 1]
 
   static trig_table make(int steps_per_rev, int blades);
 };

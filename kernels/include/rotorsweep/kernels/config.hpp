@@ -23,6 +23,7 @@ namespace rotorsweep::kernels {
 ROTORSWEEP_HD ROTORSWEEP_INLINE double select(bool m, double a, double b) { return m ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE float select(bool m, float a, float b) { return m ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(bool m) { return m; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool all(bool m) { return m; }
 
 }  // namespace rotorsweep::kernels
 

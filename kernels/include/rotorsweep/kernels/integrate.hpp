@@ -71,12 +71,14 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
                                                      const linear_rk4<T>& lin, const S* table, int blades, int N) {
   const int stride = trig_per_blade * blades;
+  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   ob.contact = T(0);
   const S* t = table;
-  for (int n = 0; n < N; ++n, t += 2 * stride) {
+  const S* sc = table + screen_offset(0, N, blades);
+  for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
     const T r2 = s.x * s.x + s.y * s.y;
     T f0;
-    rk4_step<Law, Blades>(s, p, lin, t, t + stride, t + 2 * stride, blades, f0);
+    rk4_step<Law, Blades>(s, p, lin, t, t + stride, t + 2 * stride, sc, blades, f0);
     observe(ob, f0, r2);
   }
 }
@@ -95,7 +97,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto close_revolution(state4<T>& s, const lane_c
 }
 
 /// Blades > 0: blade count fixed at compile time; 0: taken from `blades`.
-/// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3].
+/// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3], then the screen.
 /// sink(rev, state, observers, ok) runs at each section (phase 2 pi); the observers' contact
 /// count restarts every revolution. Lanes that fail lane_ok become NaN and stay so.
 template <contact_law Law, int Blades, class T, class S, class Sink>
@@ -122,15 +124,17 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
   using std::log;
   using std::sqrt;
   const int stride = trig_per_blade * blades;
+  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     // Base and twin do not interact within a revolution: one after the other keeps each loop
     // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
     base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
     const S* t = table;
-    for (int n = 0; n < N; ++n, t += 2 * stride) {
+    const S* sc = table + screen_offset(0, N, blades);
+    for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
       T fw;
-      rk4_step<Law, Blades>(w, p, lin, t, t + stride, t + 2 * stride, blades, fw);
+      rk4_step<Law, Blades>(w, p, lin, t, t + stride, t + 2 * stride, sc, blades, fw);
     }
     const auto ok = close_revolution(s, p);
     const T dx = (w.x - s.x) * p.inv_dl, dy = (w.y - s.y) * p.inv_dl;
@@ -161,14 +165,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
   using std::log;
   using std::sqrt;
   const int stride = trig_per_blade * blades;
+  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     ob.contact = T(0);
     const S* t = table;
-    for (int n = 0; n < N; ++n, t += 2 * stride) {
+    const S* sc = table + screen_offset(0, N, blades);
+    for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
       const T r2 = s.x * s.x + s.y * s.y;
       T f0;
-      rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t, t + stride, t + 2 * stride, blades, f0);
+      rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t, t + stride, t + 2 * stride, sc, blades, f0);
       observe(ob, f0, r2);
     }
     const auto ok = close_revolution(s, p);

@@ -17,13 +17,27 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> plus(const state4<T>& s, const state4<
 /// The RK4 step of the contact-free part, which is linear with constant coefficients: per
 /// coordinate pair (x, v), with the half-step increment K = [[0, hw], [-k_h, -c_h]], the
 /// stage states are (I + K) s, (I + K + K^2) s, (I + 2K + 2K^2 + 2K^3) s and the step is
-/// s + D s, D = 2K + 2K^2 + 4/3 K^3 + 2/3 K^4. Only the small offsets are stored (never
-/// I + ...), so their rounding does not bias every step of a float lane alike.
+/// s + D s, D = 2K + 2K^2 + 4/3 K^3 + 2/3 K^4. Only the offset D is stored (never I + D), so
+/// its rounding does not bias every step of a float lane alike.
 template <class T>
 struct linear_rk4 {
-  T x3x, x3v;            // stage 3 position offset: x3 = x + x3x x + x3v v (stage 2: x + hw v)
-  T x4x, x4v;            // stage 4 position offset
   T dxx, dxv, dvx, dvv;  // D
+  // For clear_of_ring: every stage position lies within sx |x| + sv |v| of the start one
+  // (per coordinate, rounding included); sm eps-scales the rounding allowance of the key.
+  T sx, sv, sm;
+};
+
+template <class T>
+struct scalar_of {
+  using type = typename T::value_type;  // an xsimd batch
+};
+template <>
+struct scalar_of<double> {
+  using type = double;
+};
+template <>
+struct scalar_of<float> {
+  using type = float;
 };
 
 template <class T>
@@ -42,40 +56,51 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
   const mat2<T> K{zero, p.hw, zero - p.k_h, zero - p.c_h};
   const mat2<T> K2 = product(K, K), K3 = product(K2, K), K4 = product(K3, K);
   linear_rk4<T> l;
-  l.x3x = K2.a;  // K.a = 0
-  l.x3v = K.b + K2.b;
-  l.x4x = two * (K2.a + K3.a);
-  l.x4v = two * (K.b + K2.b + K3.b);
   l.dxx = two * K2.a + c3 * K3.a + c4 * K4.a;
   l.dxv = two * (K.b + K2.b) + c3 * K3.b + c4 * K4.b;
   l.dvx = two * (K.c + K2.c) + c3 * K3.c + c4 * K4.c;
   l.dvv = two * (K.d + K2.d) + c3 * K3.d + c4 * K4.d;
+  // Stage position offsets: x2 = x + hw v, x3 = x + K2.a x + (K.b + K2.b) v,
+  // x4 = x + 2 (K2.a + K3.a) x + 2 (K.b + K2.b + K3.b) v (K.a = 0).
+  using std::abs;
+  using E = typename scalar_of<T>::type;
+  const T eps(E(sizeof(E) == 4 ? 0x1p-23 : 0x1p-52));
+  const T x3x = K2.a, x3v = K.b + K2.b;
+  const T x4x = two * (K2.a + K3.a), x4v = two * (K.b + K2.b + K3.b);
+  l.sx = max(abs(x3x), abs(x4x)) + T(4) * eps;
+  l.sv = max(max(abs(p.hw), abs(x3v)), abs(x4v)) * (T(1) + T(4) * eps);
+  l.sm = T(64) * eps;
   return l;
 }
 
-/// The largest contact key q + 2L w of any blade at one stage position (x, y); > 0 where a
-/// blade reaches the ring. rhs's own test, so both paths agree on contact.
+/// True where no blade can touch at any stage of the step, from a bound that needs none of
+/// the stage states. Every stage has |x| <= X = |x0| + dx and u = y + y0 - delta within dy
+/// of u0; c, s within the step's spreads of their midpoint values. So
+///   D_j = q + 2L w_j <= X^2 + max u (u + 2 delta)
+///         + 2L (x0 c_mid + u0 s_mid - delta min(1 - s) + dx + dy + X c_spread + |u| s_spread)
+/// plus the rounding allowance of the key (64 eps of the largest magnitude in sight): where
+/// it holds, no stage of the step touches (rhs finds no blade in contact). sc: the step's
+/// screen entry.
 template <int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE T stage_key(const T& x, const T& y, const lane_coeffs<T>& p, const S* trig,
-                                            int blades) {
-  const T u = y + p.e;
-  return penetration_key(penetration_shared(x, u, p), farthest_reach<Blades>(x, u, p, trig, blades), p);
-}
-
-/// True where a blade touches at one of the step's four stage states as the contact-free
-/// step would place them; where it is false, that step is the whole RK4 step.
-template <int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE auto touches_in_step(const state4<T>& s, const lane_coeffs<T>& p,
-                                                     const linear_rk4<T>& l, const S* t0, const S* th,
-                                                     const S* t1, int blades) {
-  const T x2 = s.x + p.hw * s.vx, y2 = s.y + p.hw * s.vy;
-  const T x3 = s.x + (l.x3x * s.x + l.x3v * s.vx), y3 = s.y + (l.x3x * s.y + l.x3v * s.vy);
-  const T x4 = s.x + (l.x4x * s.x + l.x4v * s.vx), y4 = s.y + (l.x4x * s.y + l.x4v * s.vy);
-  T key = stage_key<Blades>(s.x, s.y, p, t0, blades);
-  key = max(stage_key<Blades>(x2, y2, p, th, blades), key);
-  key = max(stage_key<Blades>(x3, y3, p, th, blades), key);
-  key = max(stage_key<Blades>(x4, y4, p, t1, blades), key);
-  return key > T(0);
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lane_coeffs<T>& p,
+                                                   const linear_rk4<T>& l, const S* sc, int blades) {
+  using std::abs;
+  const int nb = Blades > 0 ? Blades : blades;
+  const T dx = l.sx * abs(s.x) + l.sv * abs(s.vx);
+  const T dy = l.sx * abs(s.y) + l.sv * abs(s.vy);
+  const T X = abs(s.x) + dx;
+  const T u = s.y + p.e;
+  const T uh = u + dy, ul = u - dy;
+  const T q = X * X + max(uh * (uh + p.two_delta), ul * (ul + p.two_delta));
+  T w = s.x * T(sc[0]) + u * T(sc[1]) - p.delta * T(sc[2]);
+  for (int j = 1; j < nb; ++j) {
+    const S* b = sc + screen_per_blade * j;
+    w = max(s.x * T(b[0]) + u * T(b[1]) - p.delta * T(b[2]), w);
+  }
+  const T au = abs(u) + dy;
+  w += (dx + dy) + X * T(sc[screen_per_blade * nb]) + au * T(sc[screen_per_blade * nb + 1]);
+  const T m = X + au + p.R + p.L;
+  return q + p.two_L * w + l.sm * (m * m) < T(0);
 }
 
 template <class T>
@@ -108,18 +133,18 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
 }
 
-/// The same step, taken as the contact-free matrix step by every lane that touches at no
-/// stage: about half the work of the stages, and the same RK4 step up to rounding. Each
-/// lane's choice is its own (a SIMD batch with one touching lane takes both and selects),
-/// so a lane's bits never depend on its neighbours.
+/// The same step, taken as the contact-free matrix step by every lane that clear_of_ring
+/// clears: about a third of the work of the stages, and the same RK4 step up to rounding.
+/// Each lane's choice is its own (a SIMD batch with one lane not cleared takes both and
+/// selects), so a lane's bits never depend on its neighbours.
 template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
-                                              const S* t0, const S* th, const S* t1, int blades,
+                                              const S* t0, const S* th, const S* t1, const S* sc, int blades,
                                               T& force0_h) {
-  const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
-  if (!any(touch)) {
+  const auto clear = clear_of_ring<Blades>(s, p, l, sc, blades);
+  if (all(clear)) {
     linear_update(s, l);
-    force0_h = T(0);  // the start state touches nowhere
+    force0_h = T(0);  // the start state is a stage: it touches nowhere
     return;
   }
   if constexpr (std::is_arithmetic_v<T>) {
@@ -128,10 +153,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>
   } else {
     state4<T> free = s;
     linear_update(free, l);
-    // A lane that touches nowhere has no force at its start state here either (same test).
+    // A cleared lane has no force at its start state here either (rhs finds no contact).
     rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, force0_h);
-    s = {select(touch, s.x, free.x), select(touch, s.y, free.y), select(touch, s.vx, free.vx),
-         select(touch, s.vy, free.vy)};
+    s = {select(clear, free.x, s.x), select(clear, free.y, s.y), select(clear, free.vx, s.vx),
+         select(clear, free.vy, s.vy)};
   }
 }
 
@@ -176,15 +201,15 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
 }
 
-/// The same with the contact-free step where a lane touches at no stage: there the
+/// The same with the contact-free step where clear_of_ring clears the lane: there the
 /// Jacobian is the constant K at every stage, so the tangents' step is the state's matrix
 /// step too. Each lane's choice is its own, as in rk4_step.
 template <contact_law Law, int Blades, int V, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
                                                       const linear_rk4<T>& l, const S* t0, const S* th,
-                                                      const S* t1, int blades, T& force0_h) {
-  const auto touch = touches_in_step<Blades>(s, p, l, t0, th, t1, blades);
-  if (!any(touch)) {
+                                                      const S* t1, const S* sc, int blades, T& force0_h) {
+  const auto clear = clear_of_ring<Blades>(s, p, l, sc, blades);
+  if (all(clear)) {
     linear_update(s, l);
     for (int v = 0; v < V; ++v) linear_update(y[v], l);
     force0_h = T(0);
@@ -199,8 +224,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y
     for (auto& f : free) linear_update(f, l);
     rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, force0_h);
     auto pick = [&](state4<T>& a, const state4<T>& b) {
-      a = {select(touch, a.x, b.x), select(touch, a.y, b.y), select(touch, a.vx, b.vx),
-           select(touch, a.vy, b.vy)};
+      a = {select(clear, b.x, a.x), select(clear, b.y, a.y), select(clear, b.vx, a.vx),
+           select(clear, b.vy, a.vy)};
     };
     pick(s, free[0]);
     for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "rotorsweep/kernels/config.hpp"
+
 namespace rotorsweep::kernels {
 
 /// Per blade and stage phase: cos, sin and 1 - sin (formed without cancellation, it feeds
@@ -26,8 +28,20 @@ inline void blade_trig_entry(std::int64_t k, int N, int j, int B, long double ou
 }
 
 /// Offset (in scalars) of stage-phase entry k in a table laid out [k][blade][3].
-inline constexpr std::int64_t trig_offset(std::int64_t k, int blades) {
+ROTORSWEEP_HD inline constexpr std::int64_t trig_offset(std::int64_t k, int blades) {
   return k * blades * trig_per_blade;
+}
+
+/// Behind the 2N + 1 stage entries, one screen entry per step n over its three stage phases
+/// (2n, 2n + 1, 2n + 2): per blade cos and sin at the midpoint and min (1 - sin); then the
+/// largest |cos - cos mid| and |sin - sin mid| of any blade. It lets a lane rule out contact
+/// for the whole step with a few operations (see clear_of_ring).
+inline constexpr int screen_per_blade = 3;
+ROTORSWEEP_HD inline constexpr std::int64_t screen_stride(int blades) {
+  return static_cast<std::int64_t>(blades) * screen_per_blade + 2;
+}
+ROTORSWEEP_HD inline constexpr std::int64_t screen_offset(std::int64_t n, int N, int blades) {
+  return trig_offset(2 * static_cast<std::int64_t>(N) + 1, blades) + n * screen_stride(blades);
 }
 
 }  // namespace rotorsweep::kernels
