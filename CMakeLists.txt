@@ -21,7 +21,9 @@ option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-# ISO mode: no implicit FMA contraction, so every backend rounds the same expressions.
+# GCC contracts a * b + c into FMA even in ISO mode where the target has FMA (the AVX2 and
+# AVX-512 translation units, nvcc by default): 11% of the AVX2 map's speed. The scalar
+# reference has no FMA, so backends agree to rounding, not bit for bit (the tests' bounds).
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
