@@ -242,6 +242,30 @@ TEST_P(backend_test, twin_exponent_without_contact_is_minus_c_over_2m) {
   EXPECT_NEAR(mle_at(*be, "omega=0.3:0.3:1", 300, {"y0=0", "xi=0.05"}), -0.5, 2e-3);
 }
 
+// Each pixel's twin rides beside its base (in SIMD batches, in the same batch): for any
+// pixel count, each pixel keeps its own exponent (-c/2m without contact, c varying per pixel)
+// and agrees with the scalar reference, also where blades touch (periodic orbits).
+TEST_P(backend_test, twin_exponents_stay_with_their_pixels_for_any_pixel_count) {
+  auto be = make();
+  auto ref = rs::make_backend(rs::backend_named("scalar"));
+  for (int count : {1, 3, 5, 17}) {
+    const auto a = lyapunov_run(*be, "c=1:3:" + std::to_string(count), 200, method::twin, {"y0=0"});
+    const auto b = lyapunov_run(*ref, "c=1:3:" + std::to_string(count), 200, method::twin, {"y0=0"});
+    ASSERT_EQ(a.mle.size(), static_cast<std::size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      const double c = count == 1 ? 1.0 : 1.0 + 2.0 * i / (count - 1);
+      EXPECT_NEAR(a.mle[i], -c / 2, 2e-3) << count << " " << i;
+      EXPECT_NEAR(a.mle[i], b.mle[i], 1e-9) << count << " " << i;
+    }
+    const auto pa = lyapunov_run(*be, "omega=0.36:0.38:" + std::to_string(count), 200, method::twin, {});
+    const auto pb = lyapunov_run(*ref, "omega=0.36:0.38:" + std::to_string(count), 200, method::twin, {});
+    for (int i = 0; i < count; ++i) {
+      EXPECT_LT(pa.mle[i], -0.01) << count << " " << i;  // periodic
+      EXPECT_NEAR(pa.mle[i], pb.mle[i], 1e-6) << count << " " << i;
+    }
+  }
+}
+
 TEST_P(backend_test, twin_exponent_negative_when_periodic_positive_when_chaotic_and_settles) {
   auto be = make();
   const double p1 = mle_at(*be, "omega=0.37:0.37:1", 200), p2 = mle_at(*be, "omega=0.37:0.37:1", 400),

@@ -112,6 +112,27 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
   }
 }
 
+/// The twin's step at a section: ln(d / eps) into log_sum and w back to distance eps from s
+/// (scaled state x/delta, v/(delta w_n)); a twin that collapsed onto s (d = 0, or NaN) is
+/// re-seeded along u = (1, 1, 1, 1)/2 and adds nothing.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4<T>& w, T& log_sum,
+                                                      const T& inv_dl, const T& inv_dv, const T& eps) {
+  using std::log;
+  using std::sqrt;
+  const T dx = (w.x - s.x) * inv_dl, dy = (w.y - s.y) * inv_dl;
+  const T dvx = (w.vx - s.vx) * inv_dv, dvy = (w.vy - s.vy) * inv_dv;
+  const T d = sqrt(dx * dx + dy * dy + dvx * dvx + dvy * dvy);
+  const auto good = d > T(0);
+  const T k = select(good, eps / d, T(0));
+  const T half = T(0.5) * eps;
+  w.x = s.x + select(good, (w.x - s.x) * k, half / inv_dl);
+  w.y = s.y + select(good, (w.y - s.y) * k, half / inv_dl);
+  w.vx = s.vx + select(good, (w.vx - s.vx) * k, half / inv_dv);
+  w.vy = s.vy + select(good, (w.vy - s.vy) * k, half / inv_dv);
+  log_sum += select(good, log(d / eps), T(0));
+}
+
 /// The twin method of the paper: a second state w = s + eps u integrated beside s in the same
 /// lane and renormalised to distance eps (scaled state x/delta, v/(delta w_n)) at every
 /// section; log_sum accumulates ln(d / eps). A twin that collapses onto its base (d = 0) is
@@ -121,8 +142,6 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
                                                                 step_observers<T>& ob, const lane_coeffs<T>& p,
                                                                 const S* table, int blades, int N, int revs,
                                                                 const T& eps, Sink&& sink) {
-  using std::log;
-  using std::sqrt;
   const int stride = trig_per_blade * blades;
   const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   const auto lin = make_linear_rk4(p);
@@ -137,17 +156,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
       rk4_step<Law, Blades>(w, p, lin, t, t + stride, t + 2 * stride, sc, blades, fw);
     }
     const auto ok = close_revolution(s, p);
-    const T dx = (w.x - s.x) * p.inv_dl, dy = (w.y - s.y) * p.inv_dl;
-    const T dvx = (w.vx - s.vx) * p.inv_dv, dvy = (w.vy - s.vy) * p.inv_dv;
-    const T d = sqrt(dx * dx + dy * dy + dvx * dvx + dvy * dvy);
-    const auto good = d > T(0);
-    const T k = select(good, eps / d, T(0));
-    const T half = T(0.5) * eps;
-    w.x = s.x + select(good, (w.x - s.x) * k, half / p.inv_dl);
-    w.y = s.y + select(good, (w.y - s.y) * k, half / p.inv_dl);
-    w.vx = s.vx + select(good, (w.vx - s.vx) * k, half / p.inv_dv);
-    w.vy = s.vy + select(good, (w.vy - s.vy) * k, half / p.inv_dv);
-    log_sum += select(good, log(d / eps), T(0));
+    renormalise_twin(s, w, log_sum, p.inv_dl, p.inv_dv, eps);
     sink(r, s, ob, ok);
   }
 }
