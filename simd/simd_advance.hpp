@@ -13,7 +13,7 @@ namespace rotorsweep::simd {
 
 /// The twin method with each pixel's base and twin side by side in one batch ([s_i, w_i,
 /// s_i+1, w_i+1, ...]): they touch the ring at the same steps, so a batch takes the stages
-/// about half as often as with bases and twins in batches of their own (1.3x on the maps).
+/// about half as often as with bases and twins in batches of their own (1.2x on the maps).
 /// The step is the kernels' rk4_step lane for lane; the twin's renormalisation at a section
 /// is the kernels' renormalise_twin, per pixel.
 template <class Arch, kernels::contact_law Law, int Blades, class T>
