@@ -10,6 +10,7 @@ add_executable(rotorsweep_tests
   host/test_analysis.cpp
   host/test_map.cpp
   host/test_throughput.cpp
+  host/test_ensemble.cpp
   cuda/test_cuda.cpp)
 target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep::warnings GTest::gtest GTest::gtest_main)
 gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
