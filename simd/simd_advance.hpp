@@ -62,10 +62,7 @@ void advance_twin_pairs(ensemble<T>& e, const trig_table<T>& t, const advance_re
       kernels::base_revolution<Law, Blades>(s, ob, p, lin, t.data.data(), e.blades, t.steps_per_rev);
       // close_revolution for the bases only: a twin is judged by its distance, as in the kernels.
       const auto ok = kernels::lane_ok(s, p);
-      const auto keep = ok | twin_lane;
-      const P nan(T(NAN));
-      s = {xsimd::select(keep, s.x, nan), xsimd::select(keep, s.y, nan), xsimd::select(keep, s.vx, nan),
-           xsimd::select(keep, s.vy, nan)};
+      kernels::poison_lanes(s, ok | twin_lane);
       store();
       ob.contact.store_aligned(sc);
       xsimd::select(ok, P(T(1)), P(T(0))).store_aligned(sok);
@@ -176,7 +173,7 @@ void advance(ensemble<T>& e, const trig_table<T>& t, const advance_request& req,
       kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
         constexpr auto L = std::decay_t<decltype(law)>::value;
         constexpr int B = std::decay_t<decltype(blades)>::value;
-        constexpr auto M = decltype(mode)::value;
+        constexpr auto M = std::decay_t<decltype(mode)>::value;
         if constexpr (M == kernels::lyapunov_mode::twin)
           advance_twin_pairs<Arch, L, B>(e, t, req, b, en);
         else

@@ -83,16 +83,22 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observer
   }
 }
 
+/// Lanes outside `keep` become NaN.
+template <class T, class Mask>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void poison_lanes(state4<T>& s, const Mask& keep) {
+  const T nan(NAN);
+  s.x = select(keep, s.x, nan);
+  s.y = select(keep, s.y, nan);
+  s.vx = select(keep, s.vx, nan);
+  s.vy = select(keep, s.vy, nan);
+}
+
 /// At a section: lanes that are non-finite or ran away become NaN (and stay so); returns
 /// the mask of good lanes.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto close_revolution(state4<T>& s, const lane_coeffs<T>& p) {
   const auto ok = lane_ok(s, p);
-  const T nan(NAN);
-  s.x = select(ok, s.x, nan);
-  s.y = select(ok, s.y, nan);
-  s.vx = select(ok, s.vx, nan);
-  s.vy = select(ok, s.vy, nan);
+  poison_lanes(s, ok);
   return ok;
 }
 

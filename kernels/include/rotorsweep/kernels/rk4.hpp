@@ -86,9 +86,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lan
                                                    const linear_rk4<T>& l, const S* sc, int blades) {
   using std::abs;
   const int nb = Blades > 0 ? Blades : blades;
-  const T dx = l.sx * abs(s.x) + l.sv * abs(s.vx);
+  const T ax = abs(s.x);
+  const T dx = l.sx * ax + l.sv * abs(s.vx);
   const T dy = l.sx * abs(s.y) + l.sv * abs(s.vy);
-  const T X = abs(s.x) + dx;
+  const T X = ax + dx;
   const T u = s.y + p.e;
   const T uh = u + dy, ul = u - dy;
   const T q = X * X + max(uh * (uh + p.two_delta), ul * (ul + p.two_delta));
