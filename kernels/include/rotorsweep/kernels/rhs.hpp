@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "rotorsweep/kernels/config.hpp"
 #include "rotorsweep/kernels/contact.hpp"
@@ -68,39 +69,64 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
   if constexpr (Jac) *A = {-p.k_h, T(0), T(0), -p.k_h};
   const T u = s.y + p.e;
   const T q = penetration_shared(s.x, u, p);
-  // One test on the farthest-reaching blade tells whether any blade of any lane touches;
-  // the contact work is skipped otherwise.
-  if (any(penetration_key(q, farthest_reach<Blades>(s.x, u, p, trig, blades), p) > T(0))) {
+  // Blade j in contact at penetration key D > 0 (where `in`): its force into ax, ay, fsum.
+  auto touch = [&](const T& cj, const T& sj, const T& D, const auto& in) {
+    const T rx = s.x + p.L * cj;
+    const T ry = u + p.delta + p.L * sj;
+    const T rho = sqrt(p.R2 + D);
+    const T dlt = D / (rho + p.R);
+    const T P = select(in, contact_force_h<Law>(dlt, p), T(0));
+    const T g = select(in, P / rho, T(0));
+    // Sign of the tangential contact velocity (tip velocity, rotated radius).
+    const T tvx = s.vx - p.L_omega * sj;
+    const T tvy = s.vy + p.L_omega * cj;
+    const T cross = rx * tvy - ry * tvx;
+    const T ms = select(cross > T(0), p.mu, select(cross < T(0), -p.mu, T(0)));
+    const T mrx = rx - ms * ry, mry = ms * rx + ry;
+    ax -= g * mrx;
+    ay -= g * mry;
+    fsum += P;
+    if constexpr (Jac) {
+      // G = (P/rho) M r: dG/dr = (M r) grad(P/rho)^T + (P/rho) M, grad(P/rho) = (P' rho - P)/rho^3 r.
+      const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) / (rho * rho * rho), T(0));
+      A->xx -= mrx * dg * rx + g;
+      A->xy -= mrx * dg * ry - g * ms;
+      A->yx -= mry * dg * rx + g * ms;
+      A->yy -= mry * dg * ry + g;
+    }
+  };
+  if constexpr (std::is_arithmetic_v<T>) {
+    // One lane (the scalar backend, a CUDA thread): the farthest-reaching blade first, the
+    // others only if they touch too. On a GPU the lanes of a warp that touch with different
+    // blades then share one pass of the contact code instead of one pass per blade.
+    int jm = 0;
+    T wmax = blade_reach(s.x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
+    for (int j = 1; j < nb; ++j) {
+      const S* t = trig + trig_per_blade * j;
+      const T w = blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p);
+      if (w > wmax) wmax = w, jm = j;
+    }
+    const T Dm = penetration_key(q, wmax, p);
+    if (Dm > T(0)) {
+      const S* tm = trig + trig_per_blade * jm;
+      touch(T(tm[0]), T(tm[1]), Dm, true);
+      for (int j = 0; j < nb; ++j) {
+        if (j == jm) continue;
+        const S* t = trig + trig_per_blade * j;
+        const T D = penetration_key(q, blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), p);
+        if (D > T(0)) touch(T(t[0]), T(t[1]), D, true);
+      }
+    }
+  } else if (any(penetration_key(q, farthest_reach<Blades>(s.x, u, p, trig, blades), p) > T(0))) {
+    // One test on the farthest-reaching blade tells whether any blade of any lane touches;
+    // the contact work is skipped otherwise.
     for (int j = 0; j < nb; ++j) {
       const T cj(trig[trig_per_blade * j + 0]);
       const T sj(trig[trig_per_blade * j + 1]);
       const T oj(trig[trig_per_blade * j + 2]);
       const T D = penetration_key(q, blade_reach(s.x, u, cj, sj, oj, p), p);
       const auto in = D > T(0);
-      if (!any(in)) continue;
-      const T rx = s.x + p.L * cj;
-      const T ry = u + p.delta + p.L * sj;
-      const T rho = sqrt(p.R2 + D);
-      const T dlt = D / (rho + p.R);
-      const T P = select(in, contact_force_h<Law>(dlt, p), T(0));
-      const T g = select(in, P / rho, T(0));
-      // Sign of the tangential contact velocity (tip velocity, rotated radius).
-      const T tvx = s.vx - p.L_omega * sj;
-      const T tvy = s.vy + p.L_omega * cj;
-      const T cross = rx * tvy - ry * tvx;
-      const T ms = select(cross > T(0), p.mu, select(cross < T(0), -p.mu, T(0)));
-      const T mrx = rx - ms * ry, mry = ms * rx + ry;
-      ax -= g * mrx;
-      ay -= g * mry;
-      fsum += P;
-      if constexpr (Jac) {
-        // G = (P/rho) M r: dG/dr = (M r) grad(P/rho)^T + (P/rho) M, grad(P/rho) = (P' rho - P)/rho^3 r.
-        const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) / (rho * rho * rho), T(0));
-        A->xx -= mrx * dg * rx + g;
-        A->xy -= mrx * dg * ry - g * ms;
-        A->yx -= mry * dg * rx + g * ms;
-        A->yy -= mry * dg * ry + g;
-      }
+      if (any(in)) touch(cj, sj, D, in);
     }
   }
   ds.x = p.hw * s.vx;
