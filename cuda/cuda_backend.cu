@@ -29,6 +29,25 @@ void check(cudaError_t e, const char* what, const char* file, int line) {
 #define ROTORSWEEP_CUDA(call) check((call), #call, __FILE__, __LINE__)
 
 constexpr int block_size = 128;
+// Blocks of block_size threads per SM that a kernel must fit, so ptxas caps its registers
+// at 65536 / (blocks x block_size). The plain and twin double kernels are latency-bound at
+// the 3 blocks their 150-170 registers allow: capped at 128 (4 blocks, a few spills to L1)
+// they ran 1.15x and 1.13x faster on an H100 and the 1024 x 1024 map 40.9 s -> 37.3 s. The
+// tangent kernels (200-230 registers) are left to ptxas until a cap is measured on them.
+// Set at configure time for occupancy A/B builds (bench/RESULTS.md).
+#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE 4
+#endif
+#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT 1
+#endif
+#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT 1
+#endif
+template <class T, kernels::lyapunov_mode Mode>
+constexpr int min_blocks = sizeof(T) != 8 ? ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT
+                           : kernels::tangents_of(Mode) > 0 ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT
+                                                            : ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE;
 
 template <class T>
 struct device_lanes {
@@ -38,10 +57,66 @@ struct device_lanes {
 };
 
 template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
-__global__ void __launch_bounds__(block_size)
+__global__ void __launch_bounds__(block_size, min_blocks<T, Mode>)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (i < d.lanes) kernels::advance_lane<Law, Blades, Mode>(d.soa, i, table, blades, N, revs, d.out, eps);
+}
+
+// The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
+// the base revolution on their own state (the twin is just another trajectory), and at a
+// section the twin takes its base's state with one shuffle and renormalises. A warp holds 16
+// pixels instead of 32, and a pixel's base and twin meet the ring at the same steps, so fewer
+// of a warp's steps diverge into the stages: on an H100 the twin method ran 1.39x (double) and
+// 1.28x (float) faster than with one thread stepping the base and then the twin, and the
+// 1024 x 1024 map took 42.9 s instead of 63.8 s. Per trajectory the arithmetic is
+// advance_lane's.
+template <kernels::contact_law Law, int Blades, class T>
+__global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mode::twin>)
+    twin_pairs_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
+  const long long t = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  const long long i = t >> 1;
+  const bool twin = (t & 1) != 0;
+  // A pair is active or idle as a whole; the shuffles name only the active threads.
+  const unsigned active = __ballot_sync(0xffffffffu, i < d.lanes);
+  if (i >= d.lanes) return;
+  const auto& s0 = d.soa;
+  kernels::lane_coeffs<T> p;
+  int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = s0.coeffs[f++][i];
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+  kernels::state4<T> s = twin ? kernels::state4<T>{s0.tx[i], s0.ty[i], s0.tvx[i], s0.tvy[i]}
+                              : kernels::state4<T>{s0.x[i], s0.y[i], s0.vx[i], s0.vy[i]};
+  kernels::step_observers<T> ob{s0.max_force_h[i], s0.max_r2[i], T(0)};
+  const auto lin = kernels::make_linear_rk4(p);
+  T logs(0);
+  for (int r = 0; r < revs; ++r) {
+    kernels::base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
+    // close_revolution for the base only: a twin is judged by its distance.
+    const bool ok = kernels::lane_ok(s, p);
+    if (!twin) kernels::poison_lanes(s, ok);
+    const kernels::state4<T> base{__shfl_xor_sync(active, s.x, 1), __shfl_xor_sync(active, s.y, 1),
+                                  __shfl_xor_sync(active, s.vx, 1), __shfl_xor_sync(active, s.vy, 1)};
+    if (twin)
+      kernels::renormalise_twin(base, s, logs, p.inv_dl, p.inv_dv, eps);
+    else
+      d.out.record(i, r, s.x, s.y, s.vx, s.vy, ob.contact, ok);
+  }
+  if (twin) {
+    s0.tx[i] = s.x;
+    s0.ty[i] = s.y;
+    s0.tvx[i] = s.vx;
+    s0.tvy[i] = s.vy;
+    s0.log_sum[i] += static_cast<double>(logs);
+  } else {
+    s0.x[i] = s.x;
+    s0.y[i] = s.y;
+    s0.vx[i] = s.vx;
+    s0.vy[i] = s.vy;
+    s0.max_force_h[i] = ob.max_force_h;
+    s0.max_r2[i] = ob.max_r2;
+  }
 }
 
 // Device memory of one GPU for one precision, grown on demand and kept between calls.
@@ -295,13 +370,23 @@ class cuda_backend final : public backend {
       d.out = {buf.sections_data, buf.counts,    buf.counts + buf.lanes, buf.flag, S,
                t.steps_per_rev,   req.first_rev, req.transient};
       d.lanes = static_cast<long long>(m);
-      const unsigned blocks = static_cast<unsigned>((m + block_size - 1) / block_size);
+      const bool pairs = req.lyapunov == lyapunov_mode::twin;
+      const std::size_t threads = pairs ? 2 * m : m;
+      const unsigned blocks = static_cast<unsigned>((threads + block_size - 1) / block_size);
       ROTORSWEEP_CUDA(cudaEventRecord(sl.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
+        constexpr auto L = decltype(law)::value;
+        constexpr int B = decltype(blades)::value;
+        if (pairs) {
+          twin_pairs_kernel<L, B, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
+                                                                   req.revs, static_cast<T>(req.eps));
+          return;
+        }
         kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
-          advance_kernel<decltype(law)::value, decltype(blades)::value, decltype(mode)::value, T>
-              <<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs,
-                                              static_cast<T>(req.eps));
+          constexpr auto M = decltype(mode)::value;
+          if constexpr (M != lyapunov_mode::twin)
+            advance_kernel<L, B, M, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
+                                                                     req.revs, static_cast<T>(req.eps));
         });
       });
       ROTORSWEEP_CUDA(cudaGetLastError());

@@ -250,7 +250,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr int tangents_of(lyapunov_mode m) {
 }
 
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
-/// backend's loop body and the CUDA thread's whole work).
+/// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
+/// twin in two threads instead, cuda/cuda_backend.cu).
 template <contact_law Law, int Blades, lyapunov_mode Mode, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
                                                   int N, int revs, const lane_outputs<T>& out, T eps) {
