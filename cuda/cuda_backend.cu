@@ -33,21 +33,23 @@ constexpr int block_size = 128;
 // at 65536 / (blocks x block_size). The plain and twin double kernels are latency-bound at
 // the 3 blocks their 150-170 registers allow: capped at 128 (4 blocks, a few spills to L1)
 // they ran 1.15x and 1.13x faster on an H100 and the 1024 x 1024 map 40.9 s -> 37.3 s. The
-// tangent kernels (200-230 registers) are left to ptxas until a cap is measured on them.
+// float ones keep 6 blocks (at most 80 registers; 76 and 80 with no spill worth the name):
+// at 5 blocks (84 registers) the plain one ran 5 % slower than at 6 (79). The tangent
+// kernels are left to ptxas until a cap is measured on them (it would spill 76-712 bytes).
 // Set at configure time for occupancy A/B builds (bench/RESULTS.md).
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE 4
 #endif
-#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT
-#define ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT 1
-#endif
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT
-#define ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT 1
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT 6
+#endif
+#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT 1
 #endif
 template <class T, kernels::lyapunov_mode Mode>
-constexpr int min_blocks = sizeof(T) != 8 ? ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT
-                           : kernels::tangents_of(Mode) > 0 ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE_TANGENT
-                                                            : ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE;
+constexpr int min_blocks = kernels::tangents_of(Mode) > 0 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
+                           : sizeof(T) == 8               ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
+                                                          : ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT;
 
 template <class T>
 struct device_lanes {

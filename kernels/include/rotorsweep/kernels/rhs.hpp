@@ -95,10 +95,12 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
       A->yy -= mry * dg * ry + g;
     }
   };
-  if constexpr (std::is_arithmetic_v<T>) {
-    // One lane (the scalar backend, a CUDA thread): the farthest-reaching blade first, the
-    // others only if they touch too. On a GPU the lanes of a warp that touch with different
-    // blades then share one pass of the contact code instead of one pass per blade.
+  if constexpr (std::is_same_v<T, double>) {
+    // One double lane (the scalar backend, a CUDA thread): the farthest-reaching blade
+    // first, the others only if they touch too. On a GPU the lanes of a warp that touch with
+    // different blades then share one pass of the contact code instead of one pass per blade
+    // (H100, double: 1.085x). In float it cost the kernel a block per SM (79 -> 84
+    // registers) and 5 %, so float lanes keep the loop below.
     int jm = 0;
     T wmax = blade_reach(s.x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
     for (int j = 1; j < nb; ++j) {
