@@ -29,6 +29,12 @@ void check(cudaError_t e, const char* what, const char* file, int line) {
 #define ROTORSWEEP_CUDA(call) check((call), #call, __FILE__, __LINE__)
 
 constexpr int block_size = 128;
+// Steps per screened window on the GPU: 1, every step screened by itself, as measured on the
+// H100; the CPU backends take kernels::window_steps (not yet measured on a GPU).
+#ifndef ROTORSWEEP_CUDA_WINDOW
+#define ROTORSWEEP_CUDA_WINDOW 1
+#endif
+constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 // Blocks of block_size threads per SM that a kernel must fit, so ptxas caps its registers
 // at 65536 / (blocks x block_size). The plain and twin double kernels are latency-bound at
 // the 3 blocks their 150-170 registers allow: capped at 128 (4 blocks, a few spills to L1)
@@ -62,7 +68,7 @@ template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, cla
 __global__ void __launch_bounds__(block_size, min_blocks<T, Mode>)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < d.lanes) kernels::advance_lane<Law, Blades, Mode>(d.soa, i, table, blades, N, revs, d.out, eps);
+  if (i < d.lanes) kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps);
 }
 
 // The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
@@ -94,7 +100,7 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mo
   const auto lin = kernels::make_linear_rk4(p);
   T logs(0);
   for (int r = 0; r < revs; ++r) {
-    kernels::base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
+    kernels::base_revolution<Law, Blades, gpu_window>(s, ob, p, lin, table, blades, N);
     // close_revolution for the base only: a twin is judged by its distance.
     const bool ok = kernels::lane_ok(s, p);
     if (!twin) kernels::poison_lanes(s, ok);

@@ -111,30 +111,39 @@ trig_table<T> trig_table<T>::make(int steps_per_rev, int blades) {
                      static_cast<std::size_t>(j * kernels::trig_per_blade);
       for (int c = 0; c < 3; ++c) t.data[o + c] = static_cast<T>(e[c]);
     }
-  // The screen, from the rounded entries the exact test reads; the spreads rounded up.
-  t.data.resize(static_cast<std::size_t>(kernels::screen_offset(steps_per_rev, steps_per_rev, blades)));
+  // The screens, from the rounded entries the exact test reads; the spreads rounded up. A
+  // step's screen covers its phases 2n..2n + 2, a window's 2 n0..2 n0 + 2 K.
+  const std::int64_t windows = steps_per_rev / kernels::window_steps;
+  t.data.resize(static_cast<std::size_t>(kernels::window_offset(windows, steps_per_rev, blades)));
   auto up = [](long double v) {
     T r = static_cast<T>(v);
     return static_cast<long double>(r) < v ? std::nextafter(r, T(1)) : r;
   };
-  for (std::int64_t n = 0; n < steps_per_rev; ++n) {
-    T* sc = t.data.data() + kernels::screen_offset(n, steps_per_rev, blades);
+  auto screen = [&](T* sc, std::int64_t first_phase, std::int64_t steps) {
     long double cs = 0, ss = 0;
     for (int j = 0; j < blades; ++j) {
-      const T* k0 = t.data.data() + kernels::trig_offset(2 * n, blades) + j * kernels::trig_per_blade;
-      const T* kh = k0 + blades * kernels::trig_per_blade;
-      const T* k1 = kh + blades * kernels::trig_per_blade;
-      sc[3 * j + 0] = kh[0];
-      sc[3 * j + 1] = kh[1];
-      sc[3 * j + 2] = std::min({k0[2], kh[2], k1[2]});
-      for (const T* k : {k0, k1}) {
-        cs = std::max(cs, std::fabs(static_cast<long double>(k[0]) - kh[0]));
-        ss = std::max(ss, std::fabs(static_cast<long double>(k[1]) - kh[1]));
+      auto at = [&](std::int64_t k) {
+        return t.data.data() + kernels::trig_offset(k, blades) + j * kernels::trig_per_blade;
+      };
+      const T* mid = at(first_phase + steps);
+      sc[3 * j + 0] = mid[0];
+      sc[3 * j + 1] = mid[1];
+      T least = mid[2];
+      for (std::int64_t k = first_phase; k <= first_phase + 2 * steps; ++k) {
+        least = std::min(least, at(k)[2]);
+        cs = std::max(cs, std::fabs(static_cast<long double>(at(k)[0]) - mid[0]));
+        ss = std::max(ss, std::fabs(static_cast<long double>(at(k)[1]) - mid[1]));
       }
+      sc[3 * j + 2] = least;
     }
     sc[3 * blades] = up(cs);
     sc[3 * blades + 1] = up(ss);
-  }
+  };
+  for (std::int64_t n = 0; n < steps_per_rev; ++n)
+    screen(t.data.data() + kernels::screen_offset(n, steps_per_rev, blades), 2 * n, 1);
+  for (std::int64_t w = 0; w < windows; ++w)
+    screen(t.data.data() + kernels::window_offset(w, steps_per_rev, blades), 2 * w * kernels::window_steps,
+           kernels::window_steps);
   return t;
 }
 

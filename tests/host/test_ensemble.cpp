@@ -1,5 +1,6 @@
-// The trig table's screen entries against the exact stage trigonometry: midpoint values as
-// stored, spreads at least the true ones (rounded up), the least 1 - sin of the step.
+// The trig table's screen entries (per step and per window of steps) against the exact stage
+// trigonometry: midpoint values as stored, spreads at least the true ones (rounded up), the
+// least 1 - sin of the step or window.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,33 +13,41 @@ namespace k = rotorsweep::kernels;
 
 namespace {
 
+// Entry sc covers `steps` steps from phase 2 n0: 2 steps + 1 stage phases.
+template <class T>
+void check_entry(const T* sc, int n0, int steps, int N, int B) {
+  const int P = 2 * steps + 1;
+  long double e[3];
+  long double cs = 0, ss = 0;
+  for (int j = 0; j < B; ++j) {
+    long double mid[3];
+    k::blade_trig_entry(2 * n0 + steps, N, j, B, mid);
+    EXPECT_EQ(sc[3 * j + 0], static_cast<T>(mid[0])) << n0 << " " << j;
+    EXPECT_EQ(sc[3 * j + 1], static_cast<T>(mid[1])) << n0 << " " << j;
+    T least = static_cast<T>(mid[2]);
+    for (int s = 0; s < P; ++s) {
+      k::blade_trig_entry(2 * n0 + s, N, j, B, e);
+      least = std::min(least, static_cast<T>(e[2]));
+      // Against the stored (rounded) entries, which are what the exact test reads.
+      cs = std::max(cs, std::fabs(static_cast<long double>(static_cast<T>(e[0])) - static_cast<T>(mid[0])));
+      ss = std::max(ss, std::fabs(static_cast<long double>(static_cast<T>(e[1])) - static_cast<T>(mid[1])));
+    }
+    EXPECT_EQ(sc[3 * j + 2], least) << n0 << " " << j;
+  }
+  EXPECT_GE(static_cast<long double>(sc[3 * B]), cs) << n0;
+  EXPECT_GE(static_cast<long double>(sc[3 * B + 1]), ss) << n0;
+  // and not loose: within one rounding of the entry's phase spread (h = 2 pi / N per step)
+  EXPECT_LE(static_cast<long double>(sc[3 * B]), steps * 3.1416L / N * 1.0001L) << n0;
+}
+
 template <class T>
 void check_screen_table(int N, int B) {
   const auto t = rotorsweep::trig_table<T>::make(N, B);
-  ASSERT_EQ(t.data.size(), static_cast<std::size_t>(k::screen_offset(N, N, B)));
-  long double e[3][3];
-  for (int n = 0; n < N; ++n) {
-    const T* sc = t.data.data() + k::screen_offset(n, N, B);
-    long double cs = 0, ss = 0;
-    for (int j = 0; j < B; ++j) {
-      for (int s = 0; s < 3; ++s) k::blade_trig_entry(2 * n + s, N, j, B, e[s]);
-      EXPECT_EQ(sc[3 * j + 0], static_cast<T>(e[1][0])) << n << " " << j;
-      EXPECT_EQ(sc[3 * j + 1], static_cast<T>(e[1][1])) << n << " " << j;
-      EXPECT_EQ(sc[3 * j + 2],
-                std::min({static_cast<T>(e[0][2]), static_cast<T>(e[1][2]), static_cast<T>(e[2][2])}));
-      for (int s : {0, 2}) {
-        // Against the stored (rounded) entries, which are what the exact test reads.
-        cs = std::max(cs,
-                      std::fabs(static_cast<long double>(static_cast<T>(e[s][0])) - static_cast<T>(e[1][0])));
-        ss = std::max(ss,
-                      std::fabs(static_cast<long double>(static_cast<T>(e[s][1])) - static_cast<T>(e[1][1])));
-      }
-    }
-    EXPECT_GE(static_cast<long double>(sc[3 * B]), cs) << n;
-    EXPECT_GE(static_cast<long double>(sc[3 * B + 1]), ss) << n;
-    // and not loose: within one rounding of the step's phase spread (h = 2 pi / N)
-    EXPECT_LE(static_cast<long double>(sc[3 * B]), 3.1416L / N * 1.0001L) << n;
-  }
+  const int W = N / k::window_steps;
+  ASSERT_EQ(t.data.size(), static_cast<std::size_t>(k::window_offset(W, N, B)));
+  for (int n = 0; n < N; ++n) check_entry(t.data.data() + k::screen_offset(n, N, B), n, 1, N, B);
+  for (int w = 0; w < W; ++w)
+    check_entry(t.data.data() + k::window_offset(w, N, B), w * k::window_steps, k::window_steps, N, B);
 }
 
 }  // namespace
@@ -48,4 +57,5 @@ TEST(trig_table, screen_entries_bound_the_stage_trigonometry) {
   check_screen_table<double>(256, 5);
   check_screen_table<float>(64, 3);
   check_screen_table<float>(1024, 3);
+  check_screen_table<double>(70, 3);  // N mod 4 = 2: two steps without a window
 }

@@ -214,5 +214,61 @@ void check_screen() {
 
 }  // namespace
 
+// The window screen: where it clears a window of window_steps steps from s, none of the
+// steps taken as matrix steps from s may touch at any stage.
+template <class T>
+void check_window_screen() {
+  const int N = 256, K = k::window_steps;
+  const auto table = rotorsweep::trig_table<T>::make(N, 3);
+  auto t = [&](int n) { return table.data.data() + k::trig_offset(2 * n, 3); };
+  long touching = 0, free_windows = 0, cleared = 0, wrong = 0;
+  auto check = [&](const k::state4<T>& s0, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int w) {
+    bool touch = false;
+    k::state4<T> s = s0;
+    for (int j = 0; j < K; ++j) {
+      touch |= stages_touch(s, q, t(w * K + j), t(w * K + j) + 9, t(w * K + j) + 18);
+      k::linear_update(s, l);
+    }
+    const bool clear =
+        k::clear_of_ring_for_window<3>(s0, q, l, table.data.data() + k::window_offset(w, N, 3), 3);
+    touching += touch;
+    free_windows += !touch;
+    cleared += clear;
+    if (touch && clear) ++wrong;
+  };
+  std::uint64_t seed = 54321;
+  auto uniform = [&] {  // in [-1, 1)
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1p-52 - 1.0;
+  };
+  for (double omega : {0.2, 0.5, 0.74, 0.9})
+    for (double y0 : {0.0100000048, 0.01000005, 0.0100001, 0.0100002, 0.0098, 0.0105}) {
+      k::model_params p;
+      p.omega = omega;
+      p.y0 = y0;
+      const auto q = k::cast_coeffs<T>(k::make_coeffs(p, N));
+      const auto l = k::make_linear_rk4(q);
+      k::state4<T> s{T(0), T(0), T(0), T(0)};
+      for (int r = 0; r < 50; ++r)
+        for (int n = 0; n < N; ++n) {
+          if (r >= 10 && n % K == 0) check(s, q, l, n / K);
+          T f;
+          k::rk4_stages<k::contact_law::linear, 3>(s, q, t(n), t(n) + 9, t(n) + 18, 3, f);
+        }
+      for (int i = 0; i < 2000; ++i) {
+        const double a = std::pow(10.0, -9 + 7.5 * (uniform() + 1) / 2);  // 1e-9 .. 3e-2 m
+        const k::state4<T> z{T(a * uniform()), T(a * uniform()), T(20 * a * uniform()),
+                             T(20 * a * uniform())};
+        check(z, q, l, (i * 37) % (N / K));
+      }
+    }
+  EXPECT_EQ(wrong, 0) << touching << " touching windows";
+  EXPECT_GT(touching, 500);
+  EXPECT_GT(static_cast<double>(cleared), 0.85 * static_cast<double>(free_windows))
+      << free_windows << " free windows";
+}
+
 TEST(rk4, screen_never_clears_a_touching_step_double) { check_screen<double>(); }
 TEST(rk4, screen_never_clears_a_touching_step_float) { check_screen<float>(); }
+TEST(rk4, window_screen_never_clears_a_touching_window_double) { check_window_screen<double>(); }
+TEST(rk4, window_screen_never_clears_a_touching_window_float) { check_window_screen<float>(); }

@@ -73,7 +73,7 @@ template <class T>
 struct trig_table {
   int steps_per_rev = 0;
   int blades = 0;
-  std::vector<T> data;  // [2N + 1][blades][3], then [N][3 blades + 2]
+  std::vector<T> data;  // [2N + 1][blades][3], then [N][3 blades + 2] steps, [N / 4][3 blades + 2] windows
 
   static trig_table make(int steps_per_rev, int blades);
 };

@@ -29,6 +29,31 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool all(bool m) { return m; }
 
 namespace rotorsweep::kernels {
 ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(int m) { return m != 0; }
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool all(int m) { return m != 0; }
+
+// a * b + c, fused on a GPU and for FMA-capable SIMD batches (xsimd::fma, by argument-
+// dependent lookup), as written on the host. Where one value is computed at several places
+// (the matrix step inside and outside a screened window), a sum of two products written
+// with it leaves the compiler no choice of which product to fuse, so every place gives the
+// same bits.
+ROTORSWEEP_HD ROTORSWEEP_INLINE double mul_add(double a, double b, double c) {
+#if defined(__CUDA_ARCH__)
+  return fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+ROTORSWEEP_HD ROTORSWEEP_INLINE float mul_add(float a, float b, float c) {
+#if defined(__CUDA_ARCH__)
+  return fmaf(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+template <class B>
+ROTORSWEEP_HD ROTORSWEEP_INLINE B mul_add(const B& a, const B& b, const B& c) {
+  return fma(a, b, c);
+}
 // x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
 ROTORSWEEP_HD ROTORSWEEP_INLINE double max(double a, double b) { return a > b ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return a > b ? a : b; }

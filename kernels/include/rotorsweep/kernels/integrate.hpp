@@ -48,10 +48,16 @@ struct lane_outputs {
   }
 };
 
+/// x^2 + y^2, the same bits wherever it is computed (see mul_add).
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T radius2(const state4<T>& s) {
+  return mul_add(s.x, s.x, s.y * s.y);
+}
+
 /// True where the lane is finite and inside the runaway bounds.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coeffs<T>& p) {
-  const T r2 = s.x * s.x + s.y * s.y;
+  const T r2 = radius2(s);
   const T v2 = s.vx * s.vx + s.vy * s.vy;
   // NaN and inf compare false, so they fail here too.
   return (r2 * p.inv_pos2 + v2 * p.inv_vel2) < T(1);
@@ -66,21 +72,68 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0,
   ob.contact += select(f0 > T(0), T(1), T(0));
 }
 
-/// One revolution of N steps of the state alone, observers on.
-template <contact_law Law, int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                     const linear_rk4<T>& lin, const S* table, int blades, int N) {
+/// One revolution of N screened steps, observers on. Window = window_steps: a window of
+/// steps that clear_of_ring_for_window clears (for every lane of a batch) is taken as matrix
+/// steps with no screen per step, about half the cost of a free step; in a window it does not
+/// clear for every lane, a lane it clears still takes the matrix steps, so a lane's path
+/// depends on its own state alone. Window = 1: every step screened by itself.
+/// matrix_step() advances s (and what rides along) by one matrix step; step(t0, th, t1, sc,
+/// f0, cleared) by one step of rk4_step's kind, lanes in `cleared` known clear.
+template <int Blades, int Window, class T, class S, class Matrix, class Step>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_observers<T>& ob,
+                                                         const lane_coeffs<T>& p, const linear_rk4<T>& lin,
+                                                         const S* table, int blades, int N, Matrix&& matrix_step,
+                                                         Step&& step) {
+  static_assert(Window == 1 || Window == window_steps, "the table holds windows of window_steps");
   const int stride = trig_per_blade * blades;
   const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   ob.contact = T(0);
   const S* t = table;
   const S* sc = table + screen_offset(0, N, blades);
-  for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
-    const T r2 = s.x * s.x + s.y * s.y;
+  int n = 0;
+  if constexpr (Window > 1) {
+    const int windows = N / Window;
+    const S* ws = table + window_offset(0, N, blades);
+    for (int w = 0; w < windows; ++w, ws += sstride) {
+      const auto clear = clear_of_ring_for_window<Blades>(s, p, lin, ws, blades);
+      if (all(clear)) {
+        // No stage touches: the force observer and the contact count stay as they are.
+        for (int k = 0; k < Window; ++k) {
+          ob.max_r2 = max(radius2(s), ob.max_r2);
+          matrix_step();
+        }
+      } else {
+        for (int k = 0; k < Window; ++k) {
+          const T r2 = radius2(s);
+          T f0;
+          step(t + 2 * stride * k, t + 2 * stride * k + stride, t + 2 * stride * (k + 1), sc + sstride * k, f0,
+               clear);
+          observe(ob, f0, r2);
+        }
+      }
+      t += 2 * stride * Window;
+      sc += sstride * Window;
+    }
+    n = windows * Window;
+  }
+  const auto none = T(0) != T(0);
+  for (; n < N; ++n, t += 2 * stride, sc += sstride) {
+    const T r2 = radius2(s);
     T f0;
-    rk4_step<Law, Blades>(s, p, lin, t, t + stride, t + 2 * stride, sc, blades, f0);
+    step(t, t + stride, t + 2 * stride, sc, f0, none);
     observe(ob, f0, r2);
   }
+}
+
+/// One revolution of N steps of the state alone, observers on (screened_revolution).
+template <contact_law Law, int Blades, int Window = window_steps, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                     const linear_rk4<T>& lin, const S* table, int blades, int N) {
+  screened_revolution<Blades, Window>(
+      s, ob, p, lin, table, blades, N, [&] { linear_update(s, lin); },
+      [&](const S* t0, const S* th, const S* t1, const S* sc, T& f0, const auto& cleared) {
+        rk4_step<Law, Blades>(s, p, lin, t0, th, t1, sc, blades, f0, cleared);
+      });
 }
 
 /// Lanes outside `keep` become NaN.
@@ -103,16 +156,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto close_revolution(state4<T>& s, const lane_c
 }
 
 /// Blades > 0: blade count fixed at compile time; 0: taken from `blades`.
-/// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3], then the screen.
+/// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3], then the screens.
 /// sink(rev, state, observers, ok) runs at each section (phase 2 pi); the observers' contact
 /// count restarts every revolution. Lanes that fail lane_ok become NaN and stay so.
-template <contact_law Law, int Blades, class T, class S, class Sink>
+template <contact_law Law, int Blades, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_observers<T>& ob,
                                                            const lane_coeffs<T>& p, const S* table,
                                                            int blades, int N, int revs, Sink&& sink) {
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
-    base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
+    base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N);
     const auto ok = close_revolution(s, p);
     sink(r, s, ob, ok);
   }
@@ -143,24 +196,18 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4
 /// lane and renormalised to distance eps (scaled state x/delta, v/(delta w_n)) at every
 /// section; log_sum accumulates ln(d / eps). A twin that collapses onto its base (d = 0) is
 /// re-seeded along u = (1, 1, 1, 1)/2.
-template <contact_law Law, int Blades, class T, class S, class Sink>
+template <contact_law Law, int Blades, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, state4<T>& w, T& log_sum,
                                                                 step_observers<T>& ob, const lane_coeffs<T>& p,
                                                                 const S* table, int blades, int N, int revs,
                                                                 const T& eps, Sink&& sink) {
-  const int stride = trig_per_blade * blades;
-  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     // Base and twin do not interact within a revolution: one after the other keeps each loop
     // as lean as the plain one (interleaved, the scalar loop ran out of registers: 2.7x).
-    base_revolution<Law, Blades>(s, ob, p, lin, table, blades, N);
-    const S* t = table;
-    const S* sc = table + screen_offset(0, N, blades);
-    for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
-      T fw;
-      rk4_step<Law, Blades>(w, p, lin, t, t + stride, t + 2 * stride, sc, blades, fw);
-    }
+    base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N);
+    step_observers<T> twin_ob{T(0), T(0), T(0)};  // the twin's own, not reported
+    base_revolution<Law, Blades, Window>(w, twin_ob, p, lin, table, blades, N);
     const auto ok = close_revolution(s, p);
     renormalise_twin(s, w, log_sum, p.inv_dl, p.inv_dv, eps);
     sink(r, s, ob, ok);
@@ -172,26 +219,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
 /// state); log_r[j] accumulates ln |R_jj|, the spectrum once divided by the time. V = 4
 /// gives the full spectrum; V = 1 only the largest exponent, and the first vector's sum is
 /// the same either way (no other vector enters it).
-template <contact_law Law, int Blades, int V, class T, class S, class Sink>
+template <contact_law Law, int Blades, int V, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>& s, state4<T>* y, T* log_r,
                                                                        step_observers<T>& ob,
                                                                        const lane_coeffs<T>& p, const S* table,
                                                                        int blades, int N, int revs, Sink&& sink) {
   using std::log;
   using std::sqrt;
-  const int stride = trig_per_blade * blades;
-  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
-    ob.contact = T(0);
-    const S* t = table;
-    const S* sc = table + screen_offset(0, N, blades);
-    for (int n = 0; n < N; ++n, t += 2 * stride, sc += sstride) {
-      const T r2 = s.x * s.x + s.y * s.y;
-      T f0;
-      rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t, t + stride, t + 2 * stride, sc, blades, f0);
-      observe(ob, f0, r2);
-    }
+    screened_revolution<Blades, Window>(
+        s, ob, p, lin, table, blades, N,
+        [&] {
+          linear_update(s, lin);
+          for (int v = 0; v < V; ++v) linear_update(y[v], lin);
+        },
+        [&](const S* t0, const S* th, const S* t1, const S* sc, T& f0, const auto& cleared) {
+          rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t0, th, t1, sc, blades, f0, cleared);
+        });
     const auto ok = close_revolution(s, p);
     // Gram-Schmidt in the scaled state: (x, y) / delta, (vx, vy) / (delta w_n).
     const T wl = p.inv_dl * p.inv_dl, wv = p.inv_dv * p.inv_dv;
@@ -252,7 +297,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr int tangents_of(lyapunov_mode m) {
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
 /// twin in two threads instead, cuda/cuda_backend.cu).
-template <contact_law Law, int Blades, lyapunov_mode Mode, class T>
+template <contact_law Law, int Blades, lyapunov_mode Mode, int Window = window_steps, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
                                                   int N, int revs, const lane_outputs<T>& out, T eps) {
   lane_coeffs<T> p;
@@ -268,7 +313,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
   if constexpr (Mode == lyapunov_mode::twin) {
     state4<T> w{d.tx[i], d.ty[i], d.tvx[i], d.tvy[i]};
     T logs(0);
-    integrate_twin_revolutions<Law, Blades>(s, w, logs, ob, p, table, blades, N, revs, eps, sink);
+    integrate_twin_revolutions<Law, Blades, Window>(s, w, logs, ob, p, table, blades, N, revs, eps, sink);
     d.tx[i] = w.x;
     d.ty[i] = w.y;
     d.tvx[i] = w.vx;
@@ -282,7 +327,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
       y[v] = {d.tangent[4 * v][i], d.tangent[4 * v + 1][i], d.tangent[4 * v + 2][i], d.tangent[4 * v + 3][i]};
     T lr[V];
     for (int v = 0; v < V; ++v) lr[v] = T(0);
-    integrate_variational_revolutions<Law, Blades, V>(s, y, lr, ob, p, table, blades, N, revs, sink);
+    integrate_variational_revolutions<Law, Blades, V, Window>(s, y, lr, ob, p, table, blades, N, revs, sink);
     for (int v = 0; v < V; ++v) {
       d.tangent[4 * v][i] = y[v].x;
       d.tangent[4 * v + 1][i] = y[v].y;
@@ -292,7 +337,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
     }
   } else {
     (void)eps;
-    integrate_revolutions<Law, Blades>(s, ob, p, table, blades, N, revs, sink);
+    integrate_revolutions<Law, Blades, Window>(s, ob, p, table, blades, N, revs, sink);
   }
   d.x[i] = s.x;
   d.y[i] = s.y;

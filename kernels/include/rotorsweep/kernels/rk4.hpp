@@ -25,6 +25,8 @@ struct linear_rk4 {
   // For clear_of_ring: every stage position lies within sx |x| + sv |v| of the start one
   // (per coordinate, rounding included); sm eps-scales the rounding allowance of the key.
   T sx, sv, sm;
+  // The same over a window of window_steps matrix steps from its first step's start.
+  T wx, wv;
 };
 
 template <class T>
@@ -70,6 +72,22 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
   l.sx = max(abs(x3x), abs(x4x)) + T(4) * eps;
   l.sv = max(max(abs(p.hw), abs(x3v)), abs(x4v)) * (T(1) + T(4) * eps);
   l.sm = T(64) * eps;
+  // Step k of a window starts at (x_k, v_k) = M^k (x_0, v_0), M = I + D, and its stages lie
+  // within sx |x_k| + sv |v_k| of it: so within wx |x_0| + wv |v_0| of x_0, with the k
+  // steps' rounding (4 eps per step, relative) on top.
+  const T one(1), Mxx = one + l.dxx, Mvv = one + l.dvv;
+  T a = one, b = zero, c = zero, d = one;  // M^k = [[a, b], [c, d]]
+  T wx = zero, wv = zero;
+  for (int k = 0; k < window_steps; ++k) {
+    wx = max(wx, abs(a - one) + l.sx * abs(a) + l.sv * abs(c));
+    wv = max(wv, abs(b) + l.sx * abs(b) + l.sv * abs(d));
+    const T na = Mxx * a + l.dxv * c, nb = Mxx * b + l.dxv * d;
+    const T nc = l.dvx * a + Mvv * c, nd = l.dvx * b + Mvv * d;
+    a = na, b = nb, c = nc, d = nd;
+  }
+  const T kw = T(4 * window_steps) * eps;
+  l.wx = wx + kw * (one + wx);
+  l.wv = wv * (one + T(2) * kw);
   return l;
 }
 
@@ -82,13 +100,14 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
 /// it holds, no stage of the step touches (rhs finds no blade in contact). sc: the step's
 /// screen entry.
 template <int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lane_coeffs<T>& p,
-                                                   const linear_rk4<T>& l, const S* sc, int blades) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, const lane_coeffs<T>& p,
+                                                          const T& kx, const T& kv, const T& sm, const S* sc,
+                                                          int blades) {
   using std::abs;
   const int nb = Blades > 0 ? Blades : blades;
   const T ax = abs(s.x);
-  const T dx = l.sx * ax + l.sv * abs(s.vx);
-  const T dy = l.sx * abs(s.y) + l.sv * abs(s.vy);
+  const T dx = kx * ax + kv * abs(s.vx);
+  const T dy = kx * abs(s.y) + kv * abs(s.vy);
   const T X = ax + dx;
   const T u = s.y + p.e;
   const T uh = u + dy, ul = u - dy;
@@ -101,13 +120,27 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lan
   const T au = abs(u) + dy;
   w += (dx + dy) + X * T(sc[screen_per_blade * nb]) + au * T(sc[screen_per_blade * nb + 1]);
   const T m = X + au + p.R + p.L;
-  return q + p.two_L * w + l.sm * (m * m) < T(0);
+  return q + p.two_L * w + sm * (m * m) < T(0);
+}
+
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lane_coeffs<T>& p,
+                                                   const linear_rk4<T>& l, const S* sc, int blades) {
+  return clear_of_ring_within<Blades>(s, p, l.sx, l.sv, l.sm, sc, blades);
+}
+
+/// The same for a whole window of window_steps steps taken as matrix steps from s (sc: the
+/// window's screen entry): where it holds, no stage of any of those steps touches.
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_for_window(const state4<T>& s, const lane_coeffs<T>& p,
+                                                              const linear_rk4<T>& l, const S* sc, int blades) {
+  return clear_of_ring_within<Blades>(s, p, l.wx, l.wv, l.sm, sc, blades);
 }
 
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void linear_update(state4<T>& s, const linear_rk4<T>& l) {
-  const T dx = l.dxx * s.x + l.dxv * s.vx, dvx = l.dvx * s.x + l.dvv * s.vx;
-  const T dy = l.dxx * s.y + l.dxv * s.vy, dvy = l.dvx * s.y + l.dvv * s.vy;
+  const T dx = mul_add(l.dxx, s.x, l.dxv * s.vx), dvx = mul_add(l.dvx, s.x, l.dvv * s.vx);
+  const T dy = mul_add(l.dxx, s.y, l.dxv * s.vy), dvy = mul_add(l.dvx, s.y, l.dvv * s.vy);
   s.x += dx;
   s.vx += dvx;
   s.y += dy;
@@ -142,7 +175,15 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
                                               const S* t0, const S* th, const S* t1, const S* sc, int blades,
                                               T& force0_h) {
-  const auto clear = clear_of_ring<Blades>(s, p, l, sc, blades);
+  rk4_step<Law, Blades>(s, p, l, t0, th, t1, sc, blades, force0_h, T(0) != T(0));
+}
+
+/// The same where `cleared` lanes are already known clear (by their window's screen).
+template <contact_law Law, int Blades, class T, class S, class Mask>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
+                                              const S* t0, const S* th, const S* t1, const S* sc, int blades,
+                                              T& force0_h, const Mask& cleared) {
+  const auto clear = cleared | clear_of_ring<Blades>(s, p, l, sc, blades);
   if (all(clear)) {
     linear_update(s, l);
     force0_h = T(0);  // the start state is a stage: it touches nowhere
@@ -209,7 +250,16 @@ template <contact_law Law, int Blades, int V, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
                                                       const linear_rk4<T>& l, const S* t0, const S* th,
                                                       const S* t1, const S* sc, int blades, T& force0_h) {
-  const auto clear = clear_of_ring<Blades>(s, p, l, sc, blades);
+  rk4_step_tangent<Law, Blades, V>(s, y, p, l, t0, th, t1, sc, blades, force0_h, T(0) != T(0));
+}
+
+/// The same where `cleared` lanes are already known clear (by their window's screen).
+template <contact_law Law, int Blades, int V, class T, class S, class Mask>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+                                                      const linear_rk4<T>& l, const S* t0, const S* th,
+                                                      const S* t1, const S* sc, int blades, T& force0_h,
+                                                      const Mask& cleared) {
+  const auto clear = cleared | clear_of_ring<Blades>(s, p, l, sc, blades);
   if (all(clear)) {
     linear_update(s, l);
     for (int v = 0; v < V; ++v) linear_update(y[v], l);

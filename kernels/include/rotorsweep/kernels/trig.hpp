@@ -44,4 +44,14 @@ ROTORSWEEP_HD inline constexpr std::int64_t screen_offset(std::int64_t n, int N,
   return trig_offset(2 * static_cast<std::int64_t>(N) + 1, blades) + n * screen_stride(blades);
 }
 
+/// Steps per window: behind the N step screens, one screen entry of the same layout per
+/// window of window_steps consecutive steps (steps 0..3, 4..7, ...; the N mod 4 steps left at
+/// the end of a revolution have none), over the window's 2 window_steps + 1 stage phases and
+/// with the cos and sin of its middle phase. A lane it clears takes the window's steps as
+/// matrix steps without screening each (clear_of_ring_for_window).
+inline constexpr int window_steps = 4;
+ROTORSWEEP_HD inline constexpr std::int64_t window_offset(std::int64_t w, int N, int blades) {
+  return screen_offset(N, N, blades) + w * screen_stride(blades);
+}
+
 }  // namespace rotorsweep::kernels
