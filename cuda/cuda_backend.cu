@@ -68,7 +68,8 @@ template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, cla
 __global__ void __launch_bounds__(block_size, min_blocks<T, Mode>)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < d.lanes) kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps);
+  if (i < d.lanes)
+    kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps);
 }
 
 // The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
@@ -387,14 +388,14 @@ class cuda_backend final : public backend {
         constexpr int B = decltype(blades)::value;
         if (pairs) {
           twin_pairs_kernel<L, B, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
-                                                                   req.revs, static_cast<T>(req.eps));
+                                                                    req.revs, static_cast<T>(req.eps));
           return;
         }
         kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
           constexpr auto M = decltype(mode)::value;
           if constexpr (M != lyapunov_mode::twin)
             advance_kernel<L, B, M, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
-                                                                     req.revs, static_cast<T>(req.eps));
+                                                                      req.revs, static_cast<T>(req.eps));
         });
       });
       ROTORSWEEP_CUDA(cudaGetLastError());

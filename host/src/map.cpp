@@ -681,7 +681,8 @@ struct runner {
     // Up to 4 revolutions, about one backend call's work: on a GPU one revolution of its
     // preferred lanes is mostly transfers and launch (the estimate came out 1.5x long).
     const int revs = std::max(
-        1, int(std::lround(std::min(4.0, be.lane_steps_per_call() / (double(lanes) * s.integ.steps_per_rev)))));
+        1,
+        int(std::lround(std::min(4.0, be.lane_steps_per_call() / (double(lanes) * s.integ.steps_per_rev)))));
     be.advance(e, table,
                advance_request{0, 1, 1 << 30, kernels::lyapunov_mode::none, s.lyapunov.eps});  // warm-up
     auto timed = [&](kernels::lyapunov_mode m) {

@@ -20,14 +20,14 @@ struct step_observers {
 /// pointers.
 template <class T>
 struct lane_outputs {
-  T* sections;              // [lane][sections_per_lane][4]
-  double* contact_steps;    // steps that started in contact, since the last reset
-  double* observed_steps;   // steps since the last reset
-  unsigned char* flag;      // 1 = non-finite or runaway
+  T* sections;             // [lane][sections_per_lane][4]
+  double* contact_steps;   // steps that started in contact, since the last reset
+  double* observed_steps;  // steps since the last reset
+  unsigned char* flag;     // 1 = non-finite or runaway
   int sections_per_lane;
   int steps_per_rev;
-  int first_rev;            // global index of the call's first revolution
-  int transient;            // sections are recorded for global revolutions >= transient
+  int first_rev;  // global index of the call's first revolution
+  int transient;  // sections are recorded for global revolutions >= transient
 
   // The contact counters, like the max observers, count every revolution since the host last
   // reset them (after the transient): `transient` only places the kept sections, which may be
@@ -82,8 +82,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0,
 template <int Blades, int Window, class T, class S, class Matrix, class Step>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_observers<T>& ob,
                                                          const lane_coeffs<T>& p, const linear_rk4<T>& lin,
-                                                         const S* table, int blades, int N, Matrix&& matrix_step,
-                                                         Step&& step) {
+                                                         const S* table, int blades, int N,
+                                                         Matrix&& matrix_step, Step&& step) {
   static_assert(Window == 1 || Window == window_steps, "the table holds windows of window_steps");
   const int stride = trig_per_blade * blades;
   const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
@@ -106,8 +106,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_obse
         for (int k = 0; k < Window; ++k) {
           const T r2 = radius2(s);
           T f0;
-          step(t + 2 * stride * k, t + 2 * stride * k + stride, t + 2 * stride * (k + 1), sc + sstride * k, f0,
-               clear);
+          step(t + 2 * stride * k, t + 2 * stride * k + stride, t + 2 * stride * (k + 1), sc + sstride * k,
+               f0, clear);
           observe(ob, f0, r2);
         }
       }
@@ -127,8 +127,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_obse
 
 /// One revolution of N steps of the state alone, observers on (screened_revolution).
 template <contact_law Law, int Blades, int Window = window_steps, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                     const linear_rk4<T>& lin, const S* table, int blades, int N) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob,
+                                                     const lane_coeffs<T>& p, const linear_rk4<T>& lin,
+                                                     const S* table, int blades, int N) {
   screened_revolution<Blades, Window>(
       s, ob, p, lin, table, blades, N, [&] { linear_update(s, lin); },
       [&](const S* t0, const S* th, const S* t1, const S* sc, T& f0, const auto& cleared) {
@@ -198,9 +199,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4
 /// re-seeded along u = (1, 1, 1, 1)/2.
 template <contact_law Law, int Blades, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, state4<T>& w, T& log_sum,
-                                                                step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                                const S* table, int blades, int N, int revs,
-                                                                const T& eps, Sink&& sink) {
+                                                                step_observers<T>& ob,
+                                                                const lane_coeffs<T>& p, const S* table,
+                                                                int blades, int N, int revs, const T& eps,
+                                                                Sink&& sink) {
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
     // Base and twin do not interact within a revolution: one after the other keeps each loop
@@ -222,8 +224,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
 template <contact_law Law, int Blades, int V, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>& s, state4<T>* y, T* log_r,
                                                                        step_observers<T>& ob,
-                                                                       const lane_coeffs<T>& p, const S* table,
-                                                                       int blades, int N, int revs, Sink&& sink) {
+                                                                       const lane_coeffs<T>& p,
+                                                                       const S* table, int blades, int N,
+                                                                       int revs, Sink&& sink) {
   using std::log;
   using std::sqrt;
   const auto lin = make_linear_rk4(p);
@@ -298,8 +301,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr int tangents_of(lyapunov_mode m) {
 /// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
 /// twin in two threads instead, cuda/cuda_backend.cu).
 template <contact_law Law, int Blades, lyapunov_mode Mode, int Window = window_steps, class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table, int blades,
-                                                  int N, int revs, const lane_outputs<T>& out, T eps) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table,
+                                                  int blades, int N, int revs, const lane_outputs<T>& out,
+                                                  T eps) {
   lane_coeffs<T> p;
   int f = 0;
 #define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
@@ -358,9 +362,15 @@ inline void dispatch_model(contact_law law, int blades, F&& f) {
       f(lc, std::integral_constant<int, 0>{});
   };
   switch (law) {
-    case contact_law::linear: with_law(std::integral_constant<contact_law, contact_law::linear>{}); break;
-    case contact_law::exp: with_law(std::integral_constant<contact_law, contact_law::exp>{}); break;
-    case contact_law::exp0: with_law(std::integral_constant<contact_law, contact_law::exp0>{}); break;
+    case contact_law::linear:
+      with_law(std::integral_constant<contact_law, contact_law::linear>{});
+      break;
+    case contact_law::exp:
+      with_law(std::integral_constant<contact_law, contact_law::exp>{});
+      break;
+    case contact_law::exp0:
+      with_law(std::integral_constant<contact_law, contact_law::exp0>{});
+      break;
   }
 }
 
@@ -368,10 +378,18 @@ inline void dispatch_model(contact_law law, int blades, F&& f) {
 template <class F>
 inline void dispatch_lyapunov(lyapunov_mode mode, F&& f) {
   switch (mode) {
-    case lyapunov_mode::none: f(std::integral_constant<lyapunov_mode, lyapunov_mode::none>{}); break;
-    case lyapunov_mode::twin: f(std::integral_constant<lyapunov_mode, lyapunov_mode::twin>{}); break;
-    case lyapunov_mode::variational: f(std::integral_constant<lyapunov_mode, lyapunov_mode::variational>{}); break;
-    case lyapunov_mode::tangent: f(std::integral_constant<lyapunov_mode, lyapunov_mode::tangent>{}); break;
+    case lyapunov_mode::none:
+      f(std::integral_constant<lyapunov_mode, lyapunov_mode::none>{});
+      break;
+    case lyapunov_mode::twin:
+      f(std::integral_constant<lyapunov_mode, lyapunov_mode::twin>{});
+      break;
+    case lyapunov_mode::variational:
+      f(std::integral_constant<lyapunov_mode, lyapunov_mode::variational>{});
+      break;
+    case lyapunov_mode::tangent:
+      f(std::integral_constant<lyapunov_mode, lyapunov_mode::tangent>{});
+      break;
   }
 }
 

@@ -58,9 +58,8 @@ struct jac2 {
 /// Blades > 0 fixes the blade count at compile time (unrolled); 0 takes `blades`.
 /// With Jac, A receives the position block of the Jacobian.
 template <contact_law Law, int Blades, class T, class S, bool Jac = false>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p,
-                                         const S* trig, int blades, state4<T>& ds, T& force_h,
-                                         jac2<T>* A = nullptr) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p, const S* trig,
+                                         int blades, state4<T>& ds, T& force_h, jac2<T>* A = nullptr) {
   const int nb = Blades > 0 ? Blades : blades;
   using std::sqrt;
   T ax = -(p.c_h * s.vx + p.k_h * s.x);

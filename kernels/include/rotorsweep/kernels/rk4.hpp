@@ -133,7 +133,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring(const state4<T>& s, const lan
 /// window's screen entry): where it holds, no stage of any of those steps touches.
 template <int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_for_window(const state4<T>& s, const lane_coeffs<T>& p,
-                                                              const linear_rk4<T>& l, const S* sc, int blades) {
+                                                              const linear_rk4<T>& l, const S* sc,
+                                                              int blades) {
   return clear_of_ring_within<Blades>(s, p, l.wx, l.wv, l.sm, sc, blades);
 }
 
