@@ -90,11 +90,7 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mo
   const unsigned active = __ballot_sync(0xffffffffu, i < d.lanes);
   if (i >= d.lanes) return;
   const auto& s0 = d.soa;
-  kernels::lane_coeffs<T> p;
-  int f = 0;
-#define ROTORSWEEP_LOAD_FIELD(name) p.name = s0.coeffs[f++][i];
-  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
-#undef ROTORSWEEP_LOAD_FIELD
+  const kernels::lane_coeffs<T> p = kernels::load_lane_coeffs(s0, i);
   kernels::state4<T> s = twin ? kernels::state4<T>{s0.tx[i], s0.ty[i], s0.tvx[i], s0.tvy[i]}
                               : kernels::state4<T>{s0.x[i], s0.y[i], s0.vx[i], s0.vy[i]};
   kernels::step_observers<T> ob{s0.max_force_h[i], s0.max_r2[i], T(0)};

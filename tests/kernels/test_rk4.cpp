@@ -166,21 +166,13 @@ namespace {
 // The screen on real trajectories (the staged step, every step of 40 revolutions after 10)
 // and on scattered states, in double and float: it must never clear a step at which rhs
 // finds contact, and it must clear most steps at which rhs finds none (else it is useless).
-template <class T>
-void check_screen() {
-  const int N = 256;
-  const auto table = rotorsweep::trig_table<T>::make(N, 3);
+// Calls visit(s, q, l, n) on the states the screen tests judge, for 4 Omega x 6 y0 (both
+// sides of the paper's threshold and far from it): the start of every stride-th step of 40
+// revolutions of a real trajectory (after 10), then 2000 scattered states at such steps.
+template <class T, class Visit>
+void for_screen_cases(const rotorsweep::trig_table<T>& table, int stride, std::uint64_t seed, Visit&& visit) {
+  const int N = table.steps_per_rev;
   auto t = [&](int n) { return table.data.data() + k::trig_offset(2 * n, 3); };
-  long touching = 0, free_steps = 0, cleared = 0, wrong = 0;
-  auto check = [&](const k::state4<T>& s, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int n) {
-    const bool touch = stages_touch(s, q, t(n), t(n) + 9, t(n) + 18);
-    const bool clear = k::clear_of_ring<3>(s, q, l, table.data.data() + k::screen_offset(n, N, 3), 3);
-    touching += touch;
-    free_steps += !touch;
-    cleared += clear;
-    if (touch && clear) ++wrong;
-  };
-  std::uint64_t seed = 12345;
   auto uniform = [&] {  // in [-1, 1)
     seed = seed * 6364136223846793005ull + 1442695040888963407ull;
     return static_cast<double>(seed >> 11) * 0x1p-52 - 1.0;
@@ -195,7 +187,7 @@ void check_screen() {
       k::state4<T> s{T(0), T(0), T(0), T(0)};
       for (int r = 0; r < 50; ++r)
         for (int n = 0; n < N; ++n) {
-          if (r >= 10) check(s, q, l, n);
+          if (r >= 10 && n % stride == 0) visit(s, q, l, n);
           T f;
           k::rk4_stages<k::contact_law::linear, 3>(s, q, t(n), t(n) + 9, t(n) + 18, 3, f);
         }
@@ -203,16 +195,32 @@ void check_screen() {
         const double a = std::pow(10.0, -9 + 7.5 * (uniform() + 1) / 2);  // 1e-9 .. 3e-2 m
         const k::state4<T> z{T(a * uniform()), T(a * uniform()), T(20 * a * uniform()),
                              T(20 * a * uniform())};
-        check(z, q, l, (i * 37) % N);
+        visit(z, q, l, (i * 37) % (N / stride) * stride);
       }
     }
+}
+
+template <class T>
+void check_screen() {
+  const int N = 256;
+  const auto table = rotorsweep::trig_table<T>::make(N, 3);
+  auto t = [&](int n) { return table.data.data() + k::trig_offset(2 * n, 3); };
+  long touching = 0, free_steps = 0, cleared = 0, wrong = 0;
+  for_screen_cases(table, 1, 12345,
+                   [&](const k::state4<T>& s, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int n) {
+                     const bool touch = stages_touch(s, q, t(n), t(n) + 9, t(n) + 18);
+                     const bool clear =
+                         k::clear_of_ring<3>(s, q, l, table.data.data() + k::screen_offset(n, N, 3), 3);
+                     touching += touch;
+                     free_steps += !touch;
+                     cleared += clear;
+                     if (touch && clear) ++wrong;
+                   });
   EXPECT_EQ(wrong, 0) << touching << " touching steps";
   EXPECT_GT(touching, 1000);
   EXPECT_GT(static_cast<double>(cleared), 0.9 * static_cast<double>(free_steps))
       << free_steps << " free steps";
 }
-
-}  // namespace
 
 // The window screen: where it clears a window of window_steps steps from s, none of the
 // steps taken as matrix steps from s may touch at any stage.
@@ -222,51 +230,28 @@ void check_window_screen() {
   const auto table = rotorsweep::trig_table<T>::make(N, 3);
   auto t = [&](int n) { return table.data.data() + k::trig_offset(2 * n, 3); };
   long touching = 0, free_windows = 0, cleared = 0, wrong = 0;
-  auto check = [&](const k::state4<T>& s0, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int w) {
-    bool touch = false;
-    k::state4<T> s = s0;
-    for (int j = 0; j < K; ++j) {
-      touch |= stages_touch(s, q, t(w * K + j), t(w * K + j) + 9, t(w * K + j) + 18);
-      k::linear_update(s, l);
-    }
-    const bool clear =
-        k::clear_of_ring_for_window<3>(s0, q, l, table.data.data() + k::window_offset(w, N, 3), 3);
-    touching += touch;
-    free_windows += !touch;
-    cleared += clear;
-    if (touch && clear) ++wrong;
-  };
-  std::uint64_t seed = 54321;
-  auto uniform = [&] {  // in [-1, 1)
-    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(seed >> 11) * 0x1p-52 - 1.0;
-  };
-  for (double omega : {0.2, 0.5, 0.74, 0.9})
-    for (double y0 : {0.0100000048, 0.01000005, 0.0100001, 0.0100002, 0.0098, 0.0105}) {
-      k::model_params p;
-      p.omega = omega;
-      p.y0 = y0;
-      const auto q = k::cast_coeffs<T>(k::make_coeffs(p, N));
-      const auto l = k::make_linear_rk4(q);
-      k::state4<T> s{T(0), T(0), T(0), T(0)};
-      for (int r = 0; r < 50; ++r)
-        for (int n = 0; n < N; ++n) {
-          if (r >= 10 && n % K == 0) check(s, q, l, n / K);
-          T f;
-          k::rk4_stages<k::contact_law::linear, 3>(s, q, t(n), t(n) + 9, t(n) + 18, 3, f);
-        }
-      for (int i = 0; i < 2000; ++i) {
-        const double a = std::pow(10.0, -9 + 7.5 * (uniform() + 1) / 2);  // 1e-9 .. 3e-2 m
-        const k::state4<T> z{T(a * uniform()), T(a * uniform()), T(20 * a * uniform()),
-                             T(20 * a * uniform())};
-        check(z, q, l, (i * 37) % (N / K));
-      }
-    }
+  for_screen_cases(table, K, 54321,
+                   [&](const k::state4<T>& s0, const k::lane_coeffs<T>& q, const k::linear_rk4<T>& l, int n) {
+                     bool touch = false;
+                     k::state4<T> s = s0;
+                     for (int j = 0; j < K; ++j) {
+                       touch |= stages_touch(s, q, t(n + j), t(n + j) + 9, t(n + j) + 18);
+                       k::linear_update(s, l);
+                     }
+                     const bool clear = k::clear_of_ring_for_window<3>(
+                         s0, q, l, table.data.data() + k::window_offset(n / K, N, 3), 3);
+                     touching += touch;
+                     free_windows += !touch;
+                     cleared += clear;
+                     if (touch && clear) ++wrong;
+                   });
   EXPECT_EQ(wrong, 0) << touching << " touching windows";
   EXPECT_GT(touching, 500);
   EXPECT_GT(static_cast<double>(cleared), 0.85 * static_cast<double>(free_windows))
       << free_windows << " free windows";
 }
+
+}  // namespace
 
 TEST(rk4, screen_never_clears_a_touching_step_double) { check_screen<double>(); }
 TEST(rk4, screen_never_clears_a_touching_step_float) { check_screen<float>(); }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #if defined(__CUDACC__)
 #define ROTORSWEEP_HD __host__ __device__
@@ -36,23 +37,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool all(int m) { return m != 0; }
 // (the matrix step inside and outside a screened window), a sum of two products written
 // with it leaves the compiler no choice of which product to fuse, so every place gives the
 // same bits.
-ROTORSWEEP_HD ROTORSWEEP_INLINE double mul_add(double a, double b, double c) {
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE T mul_add(const T& a, const T& b, const T& c) {
 #if defined(__CUDA_ARCH__)
   return fma(a, b, c);
 #else
-  return a * b + c;
+  if constexpr (std::is_floating_point_v<T>)
+    return a * b + c;
+  else
+    return fma(a, b, c);
 #endif
-}
-ROTORSWEEP_HD ROTORSWEEP_INLINE float mul_add(float a, float b, float c) {
-#if defined(__CUDA_ARCH__)
-  return fmaf(a, b, c);
-#else
-  return a * b + c;
-#endif
-}
-template <class B>
-ROTORSWEEP_HD ROTORSWEEP_INLINE B mul_add(const B& a, const B& b, const B& c) {
-  return fma(a, b, c);
 }
 // x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
 ROTORSWEEP_HD ROTORSWEEP_INLINE double max(double a, double b) { return a > b ? a : b; }

@@ -297,6 +297,17 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr int tangents_of(lyapunov_mode m) {
   return m == lyapunov_mode::variational ? 4 : m == lyapunov_mode::tangent ? 1 : 0;
 }
 
+/// Lane i's coefficients from SoA storage.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE lane_coeffs<T> load_lane_coeffs(const soa_lanes<T>& d, long long i) {
+  lane_coeffs<T> p;
+  int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+  return p;
+}
+
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
 /// twin in two threads instead, cuda/cuda_backend.cu).
@@ -304,11 +315,7 @@ template <contact_law Law, int Blades, lyapunov_mode Mode, int Window = window_s
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table,
                                                   int blades, int N, int revs, const lane_outputs<T>& out,
                                                   T eps) {
-  lane_coeffs<T> p;
-  int f = 0;
-#define ROTORSWEEP_LOAD_FIELD(name) p.name = d.coeffs[f++][i];
-  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
-#undef ROTORSWEEP_LOAD_FIELD
+  const lane_coeffs<T> p = load_lane_coeffs(d, i);
   state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
   step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
   auto sink = [&](int r, const state4<T>& st, const step_observers<T>& o, bool ok) {
