@@ -29,10 +29,12 @@ void check(cudaError_t e, const char* what, const char* file, int line) {
 #define ROTORSWEEP_CUDA(call) check((call), #call, __FILE__, __LINE__)
 
 constexpr int block_size = 128;
-// Steps per screened window on the GPU: 1, every step screened by itself, as measured on the
-// H100; the CPU backends take kernels::window_steps (not yet measured on a GPU).
+// Steps per screened window on the GPU: kernels::window_steps, as on the CPU (a thread whose
+// window clears takes its four matrix steps unscreened). On an H100 against one screen per
+// step: plain 1.04x (double) and 1.02x (float), twin 1.09x and 1.07x, the 1024 x 1024 map
+// 37.0 s -> 33.9 s with the same bytes. 1 screens every step by itself (for A/B builds).
 #ifndef ROTORSWEEP_CUDA_WINDOW
-#define ROTORSWEEP_CUDA_WINDOW 1
+#define ROTORSWEEP_CUDA_WINDOW 4
 #endif
 constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 // Blocks of block_size threads per SM that a kernel must fit, so ptxas caps its registers
@@ -40,8 +42,10 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 // the 3 blocks their 150-170 registers allow: capped at 128 (4 blocks, a few spills to L1)
 // they ran 1.15x and 1.13x faster on an H100 and the 1024 x 1024 map 40.9 s -> 37.3 s. The
 // float ones keep 6 blocks (at most 80 registers; 76 and 80 with no spill worth the name):
-// at 5 blocks (84 registers) the plain one ran 5 % slower than at 6 (79). The tangent
-// kernels are left to ptxas until a cap is measured on them (it would spill 76-712 bytes).
+// at 5 blocks (84 registers) the plain one ran 5 % slower than at 6 (79); 5 blocks for
+// double ran 3 % slower than 4. The one-tangent kernels get 4 blocks too (double: 198 -> 128
+// registers, 1.30x; float already fits 4); the four-tangent (variational) ones are left to
+// ptxas (at 4 blocks double ran 0.85x: 230 registers do not fit 128 without heavy spills).
 // Set at configure time for occupancy A/B builds (bench/RESULTS.md).
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE 4
@@ -50,12 +54,16 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT 6
 #endif
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
-#define ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT 1
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT 4
+#endif
+#ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
+#define ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL 1
 #endif
 template <class T, kernels::lyapunov_mode Mode>
-constexpr int min_blocks = kernels::tangents_of(Mode) > 0 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
-                           : sizeof(T) == 8               ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
-                                                          : ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT;
+constexpr int min_blocks = kernels::tangents_of(Mode) == 4 ? ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
+                           : kernels::tangents_of(Mode) == 1 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
+                           : sizeof(T) == 8                  ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
+                                                             : ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT;
 
 template <class T>
 struct device_lanes {

@@ -403,13 +403,15 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
       ++kills;
       const int tiles = saved_tiles(dir);
       partial += tiles > 0 && tiles < 16;
-      // Nothing that looks finished: no output file, only map_job.json and tiles.
-      for (const auto& e : fs::directory_iterator(dir)) {
-        const auto name = e.path().filename().string();
-        EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
-                    fs::exists(ref / name))
-            << name;
-      }
+      // Nothing that looks finished: no output file, only map_job.json and tiles (and no
+      // folder at all when the kill came before the job had checked its input).
+      if (fs::exists(dir))
+        for (const auto& e : fs::directory_iterator(dir)) {
+          const auto name = e.path().filename().string();
+          EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
+                      fs::exists(ref / name))
+              << name;
+        }
     }
     if (!done) {
       const auto last = run(map_job + " --resume --out " + dir.string());

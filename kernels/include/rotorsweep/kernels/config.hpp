@@ -32,11 +32,19 @@ namespace rotorsweep::kernels {
 ROTORSWEEP_HD ROTORSWEEP_INLINE bool any(int m) { return m != 0; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE bool all(int m) { return m != 0; }
 
-// a * b + c, fused on a GPU and for FMA-capable SIMD batches (xsimd::fma, by argument-
-// dependent lookup), as written on the host. Where one value is computed at several places
-// (the matrix step inside and outside a screened window), a sum of two products written
-// with it leaves the compiler no choice of which product to fuse, so every place gives the
-// same bits.
+// The fused a * b + c of a SIMD batch: xsimd::fma by argument-dependent lookup. An
+// instruction-set translation unit whose xsimd computes fma as a plain a * b + c (xsimd 8's
+// AVX-512F does) specialises this with the fused intrinsic: a plain a * b + c is fused by the
+// compiler at one place and not at another, and then mul_add no longer pins the bits.
+template <class T>
+struct fused_multiply_add {
+  ROTORSWEEP_HD ROTORSWEEP_INLINE static T apply(const T& a, const T& b, const T& c) { return fma(a, b, c); }
+};
+
+// a * b + c, fused on a GPU and for FMA-capable SIMD batches, as written on the host. Where
+// one value is computed at several places (the matrix step inside and outside a screened
+// window), a sum of two products written with it leaves the compiler no choice of which
+// product to fuse, so every place gives the same bits.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE T mul_add(const T& a, const T& b, const T& c) {
 #if defined(__CUDA_ARCH__)
@@ -45,7 +53,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T mul_add(const T& a, const T& b, const T& c) {
   if constexpr (std::is_floating_point_v<T>)
     return a * b + c;
   else
-    return fma(a, b, c);
+    return fused_multiply_add<T>::apply(a, b, c);
 #endif
 }
 // x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
