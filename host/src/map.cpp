@@ -495,7 +495,7 @@ struct runner {
     p.lane_steps_total = total;
     const double el = elapsed();
     p.lane_steps_per_second = el > 0 && run_steps > 0 ? run_steps / el : estimate_rate;
-    p.eta_seconds = p.lane_steps_per_second > 0 ? (total - done) / p.lane_steps_per_second : -1;
+    p.eta_seconds = map_eta_seconds(total - done, run_steps, el, estimate_rate);
     p.batch_finished = batch_finished;
     opts.progress(p);
   }
@@ -709,6 +709,16 @@ struct runner {
 };
 
 }  // namespace
+
+double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate) {
+  const double observed = elapsed > 0 && run_steps > 0 ? run_steps / elapsed : 0;
+  if (observed <= 0 && calibration_rate <= 0) return -1;
+  if (lane_steps_left <= 0) return 0;
+  if (observed <= 0) return lane_steps_left / calibration_rate;
+  if (calibration_rate <= 0) return lane_steps_left / observed;
+  const double f = run_steps / (run_steps + lane_steps_left);
+  return lane_steps_left * (f / observed + (1 - f) / calibration_rate);
+}
 
 map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text,
                             bool resume) {

@@ -363,3 +363,21 @@ TEST(plot, map_image_puts_row_zero_at_the_bottom_and_nan_in_magenta) {
   const auto v6 = rs::viridis(0.6);
   EXPECT_EQ(mid.g, v6.g);
 }
+
+TEST(map, eta_weighs_the_calibration_against_the_observed_rate) {
+  // Nothing integrated yet: the calibration alone; nothing known: -1.
+  EXPECT_DOUBLE_EQ(rs::map_eta_seconds(1e10, 0, 0, 1e9), 10.0);
+  EXPECT_EQ(rs::map_eta_seconds(1e10, 0, 0, 0), -1);
+  // No calibration: the observed rate alone.
+  EXPECT_DOUBLE_EQ(rs::map_eta_seconds(1e10, 4e9, 2, 0), 5.0);
+  // Cheap first rows (observed 2e9/s against a calibration of 1e9/s over the whole grid):
+  // at 10 % done the estimate stays near the calibration's 9 s, not the observed 4.5 s...
+  const double early = rs::map_eta_seconds(9e9, 1e9, 0.5, 1e9);
+  EXPECT_NEAR(early, 9e9 * (0.1 / 2e9 + 0.9 / 1e9), 1e-9);
+  EXPECT_GT(early, 8.0);
+  // ...and near the end it follows what was observed.
+  const double late = rs::map_eta_seconds(1e9, 9e9, 4.5, 1e9);
+  EXPECT_NEAR(late, 1e9 * (0.9 / 2e9 + 0.1 / 1e9), 1e-12);
+  EXPECT_LT(late, 0.6);
+  EXPECT_EQ(rs::map_eta_seconds(0, 1e10, 5, 1e9), 0);
+}

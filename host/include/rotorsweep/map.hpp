@@ -79,6 +79,14 @@ struct map_progress {
   bool batch_finished = false;  // true right after tiles were saved
 };
 
+/// Seconds left of a map with `lane_steps_left` to go, after this process integrated
+/// `run_steps` lane-steps in `elapsed` seconds, given the start-up calibration's rate
+/// (0: none). A map's rows differ in cost (contact grows along y0, say), so early on the
+/// rate of the tiles done says little about the rest: the calibration, which sampled the
+/// whole grid, and the observed rate are weighed by the fraction of this run's work done
+/// (harmonic mean, i.e. time per lane-step). -1 when neither rate is known.
+double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate);
+
 /// How run_map treats the output folder and reports.
 struct map_run_options {
   bool resume = false;

@@ -73,9 +73,14 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
     const T rx = s.x + p.L * cj;
     const T ry = u + p.delta + p.L * sj;
     const T rho = sqrt(p.R2 + D);
-    const T dlt = D / (rho + p.R);
+    // One division gives both 1/(rho + R) and 1/rho (a double division is a dozen
+    // instructions on a GPU, and the slowest operation of a SIMD batch).
+    const T rR = rho + p.R;
+    const T inv = T(1) / (rho * rR);
+    const T dlt = D * (rho * inv);
+    const T inv_rho = rR * inv;
     const T P = select(in, contact_force_h<Law>(dlt, p), T(0));
-    const T g = select(in, P / rho, T(0));
+    const T g = select(in, P * inv_rho, T(0));
     // Sign of the tangential contact velocity (tip velocity, rotated radius).
     const T tvx = s.vx - p.L_omega * sj;
     const T tvy = s.vy + p.L_omega * cj;
@@ -87,7 +92,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
     fsum += P;
     if constexpr (Jac) {
       // G = (P/rho) M r: dG/dr = (M r) grad(P/rho)^T + (P/rho) M, grad(P/rho) = (P' rho - P)/rho^3 r.
-      const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) / (rho * rho * rho), T(0));
+      const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) * (inv_rho * inv_rho * inv_rho), T(0));
       A->xx -= mrx * dg * rx + g;
       A->xy -= mrx * dg * ry - g * ms;
       A->yx -= mry * dg * rx + g * ms;
