@@ -60,7 +60,7 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL 1
 #endif
 template <class T, kernels::lyapunov_mode Mode>
-constexpr int min_blocks = kernels::tangents_of(Mode) == 4 ? ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
+constexpr int min_blocks = kernels::tangents_of(Mode) == 4   ? ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
                            : kernels::tangents_of(Mode) == 1 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
                            : sizeof(T) == 8                  ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
                                                              : ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT;

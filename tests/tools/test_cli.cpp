@@ -172,7 +172,8 @@ TEST(cli, bench_prints_the_table_and_writes_json) {
 }
 
 TEST(cli, bench_modes_add_a_block_of_rows_each_and_an_unknown_mode_is_exit_2) {
-  const auto r = run("bench --lanes 32 --steps-per-rev 64 --precision double --backends scalar --modes plain,twin");
+  const auto r =
+      run("bench --lanes 32 --steps-per-rev 64 --precision double --backends scalar --modes plain,twin");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find(" plain "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" twin "), std::string::npos) << r.out;
@@ -227,9 +228,10 @@ TEST(cli, lyapunov_writes_mle_and_its_plot) {
 
 TEST(cli, lyapunov_tangent_method_writes_mle_without_spectrum) {
   const auto dir = work() / "lyap_tangent";
-  const auto r = run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 "
-                     "--method tangent --precision float --out " +
-                     dir.string());
+  const auto r =
+      run("lyapunov --sweep omega=0.3:0.8:4 --transient 5 --periods 20 --steps-per-rev 256 "
+          "--method tangent --precision float --out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "mle.npy"));
   EXPECT_FALSE(fs::exists(dir / "spectrum.npy"));

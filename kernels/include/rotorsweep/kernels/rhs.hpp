@@ -92,7 +92,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
     fsum += P;
     if constexpr (Jac) {
       // G = (P/rho) M r: dG/dr = (M r) grad(P/rho)^T + (P/rho) M, grad(P/rho) = (P' rho - P)/rho^3 r.
-      const T dg = select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) * (inv_rho * inv_rho * inv_rho), T(0));
+      const T dg =
+          select(in, (contact_stiffness_h<Law>(dlt, p) * rho - P) * (inv_rho * inv_rho * inv_rho), T(0));
       A->xx -= mrx * dg * rx + g;
       A->xy -= mrx * dg * ry - g * ms;
       A->yx -= mry * dg * rx + g * ms;
