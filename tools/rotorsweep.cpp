@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -402,9 +403,10 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   std::vector<std::string> bench_modes{"plain"};
-  bench->add_option("--modes", bench_modes,
-                    "Lyapunov modes riding along: plain, twin, variational, tangent (comma-separated; "
-                    "rates count the base lanes' steps)")
+  bench
+      ->add_option("--modes", bench_modes,
+                   "Lyapunov modes riding along: plain, twin, variational, tangent (comma-separated; "
+                   "rates count the base lanes' steps)")
       ->delimiter(',')
       ->capture_default_str()
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
@@ -476,9 +478,15 @@ int main(int argc, char** argv) {
           throw rs::input_error("--lanes " + std::to_string(l) +
                                 " is out of range for this machine's memory");
       if (!bench_json.empty()) rs::ensure_writable_dir(std::filesystem::absolute(bench_json).parent_path());
-      for (const auto& b : bench_backends)
+      const auto present = rs::available_backends();
+      for (const auto& b : bench_backends) {
         if (b != "scalar" && b != "simd" && b != "cuda")
           throw rs::input_error("--backends: unknown backend '" + b + "' (known: scalar, simd, cuda)");
+        // Asked for by name, a backend this machine lacks is an error, not an empty table.
+        if (std::find(present.begin(), present.end(), b) == present.end())
+          throw rs::input_error("--backends " + b + ": not available on this machine" +
+                                (b == "cuda" ? " (no usable CUDA GPU found)" : ""));
+      }
       std::vector<rs::kernels::lyapunov_mode> modes;
       for (const auto& m : bench_modes) modes.push_back(rs::parse_bench_mode(m));
       const auto rows = rs::throughput_table(bench_lanes, bench_steps, bench_revs, precs,

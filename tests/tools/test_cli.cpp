@@ -169,6 +169,19 @@ TEST(cli, bench_prints_the_table_and_writes_json) {
   const auto bad = run("bench --backends quantum");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(lines(bad.err), 1) << bad.err;
+  // A backend asked for by name that this machine lacks: one line, exit 2, no empty table.
+  const auto info = run("info");
+  const bool gpu = info.out.find("backends: cuda") != std::string::npos;
+  const auto cuda = run("bench --backends cuda --lanes 32 --steps-per-rev 64 --precision double");
+  if (gpu) {
+    EXPECT_EQ(cuda.code, 0) << cuda.err;
+    EXPECT_NE(cuda.out.find("cuda"), std::string::npos) << cuda.out;
+  } else {
+    EXPECT_EQ(cuda.code, 2) << cuda.out;
+    EXPECT_EQ(lines(cuda.err), 1) << cuda.err;
+    EXPECT_NE(cuda.err.find("no usable CUDA GPU"), std::string::npos) << cuda.err;
+    EXPECT_EQ(cuda.out.find("lane-steps/s"), std::string::npos) << cuda.out;
+  }
 }
 
 TEST(cli, bench_modes_add_a_block_of_rows_each_and_an_unknown_mode_is_exit_2) {
