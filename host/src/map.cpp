@@ -562,7 +562,7 @@ struct runner {
     return e;
   }
 
-  // Independent pixels: one lane per pixel and start. False when stopped.
+  // Independent pixels: one lane per pixel and start, in patch order. False when stopped.
   template <class T>
   bool run_independent(const std::vector<int>& tiles, const trig_table<T>& table,
                        std::vector<tile_data>& out) {
@@ -573,18 +573,21 @@ struct runner {
     const auto rows = batch_rows(tiles);
     auto e = make_ensemble<T>(lanes, rows.front().front());
     std::vector<std::array<double, 4>> starts(lanes);  // kept for starts.npy
-    std::size_t lane = 0, row = 0;
+    auto first_lane = [&](std::size_t row, std::size_t c) {
+      return map_patch_order(row, c, rows.size(), NX) * K;
+    };
+    std::size_t row = 0;
     for (int t : tiles)
       for (int r = 0; r < L.rows(t); ++r, ++row)
         for (std::size_t c = 0; c < NX; ++c)
-          for (int k = 0; k < K; ++k, ++lane) {
+          for (int k = 0; k < K; ++k) {
+            const std::size_t lane = first_lane(row, c) + k;
             e.set_params(lane, rows[row][c]);
             starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k);
             e.set_state(lane, starts[lane]);
           }
     e.fill_padding();
     if (!pass(e, table)) return false;
-    lane = 0;
     row = 0;
     for (std::size_t i = 0; i < tiles.size(); ++i) {
       auto& d = out[i];
@@ -592,8 +595,8 @@ struct runner {
       std::size_t o = 0;
       for (int r = 0; r < d.rows; ++r, ++row)
         for (std::size_t c = 0; c < NX; ++c) {
-          const std::size_t first = lane;
-          for (int k = 0; k < K; ++k, ++lane, ++o) {
+          const std::size_t first = first_lane(row, c);
+          for (std::size_t k = 0, lane = first; k < std::size_t(K); ++k, ++lane, ++o) {
             gather(e, lane, d, o, rows[row][c]);
             if (L.attractors) std::copy(starts[lane].begin(), starts[lane].end(), d.initial.begin() + o * 4);
           }

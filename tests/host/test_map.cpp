@@ -189,6 +189,35 @@ TEST_P(map_backend_test, stop_and_resume_give_the_uninterrupted_result) {
   EXPECT_EQ(a.initial_states, b.initial_states);
 }
 
+// The lanes of a batch are laid out in patches of rows (map_patch_order): batches of six rows
+// (a patch of four and one of two) with two starts per pixel give every array, starts and
+// attractors included, to the bit as batches of one row each (the plain row order).
+TEST_P(map_backend_test, patch_order_of_the_lanes_changes_no_pixel) {
+  auto be = make(1);
+  auto spec = small_map("omega=0.3:0.9:7", "y0=0.0100000048:0.0100002:6", 256, 10, 30);
+  spec.start.starts = 2;
+  auto opts = quiet();
+  const auto patched = rs::run_map(spec, *be, scratch(GetParam().label + "_patched").string(), opts);
+  ASSERT_EQ(patched.status, rs::map_status::complete);
+  spec.tile_rows = 1;
+  opts.batch_lanes = 14;  // one row per batch
+  const auto rows = rs::run_map(spec, *be, scratch(GetParam().label + "_by_row").string(), opts);
+  ASSERT_EQ(rows.status, rs::map_status::complete);
+  const auto& a = patched.result;
+  const auto& b = rows.result;
+  EXPECT_TRUE(same_bits(a.mle, b.mle));
+  EXPECT_EQ(a.period, b.period);
+  EXPECT_TRUE(same_bits(a.amplitude, b.amplitude));
+  EXPECT_TRUE(same_bits(a.max_force, b.max_force));
+  EXPECT_TRUE(same_bits(a.contact_fraction, b.contact_fraction));
+  EXPECT_EQ(a.flag, b.flag);
+  EXPECT_EQ(a.attractors, b.attractors);
+  EXPECT_EQ(a.initial_states, b.initial_states);
+  int differ = 0;  // the pixels must differ, or a misplaced one would go unseen
+  for (std::size_t i = 1; i < a.mle.size(); ++i) differ += a.amplitude[i] != a.amplitude[i - 1];
+  EXPECT_GT(differ, 30);
+}
+
 INSTANTIATE_TEST_SUITE_P(all, map_backend_test, ::testing::ValuesIn(rs::backend_variants()),
                          rotorsweep::testing::variant_label);
 
@@ -362,6 +391,28 @@ TEST(plot, map_image_puts_row_zero_at_the_bottom_and_nan_in_magenta) {
   const auto mid = img.get(120 + 2 * 150 + 75, 46 + 300);  // row 1, column 2: value 6 of 0..10
   const auto v6 = rs::viridis(0.6);
   EXPECT_EQ(mid.g, v6.g);
+}
+
+TEST(map, patch_order_is_a_permutation_in_patches_of_rows) {
+  for (std::size_t rows : {1u, 3u, 4u, 6u, 9u})
+    for (std::size_t cols : {1u, 5u, 8u}) {
+      std::vector<int> seen(rows * cols, 0);
+      for (std::size_t r = 0; r < rows; ++r)
+        for (std::size_t c = 0; c < cols; ++c) {
+          const std::size_t i = rs::map_patch_order(r, c, rows, cols);
+          ASSERT_LT(i, rows * cols);
+          ++seen[i];
+        }
+      for (int n : seen) EXPECT_EQ(n, 1) << rows << "x" << cols;
+    }
+  // 6 x 8: rows 0-3 column by column, then rows 4-5.
+  EXPECT_EQ(rs::map_patch_order(0, 0, 6, 8), 0u);
+  EXPECT_EQ(rs::map_patch_order(3, 0, 6, 8), 3u);
+  EXPECT_EQ(rs::map_patch_order(0, 1, 6, 8), 4u);
+  EXPECT_EQ(rs::map_patch_order(3, 7, 6, 8), 31u);
+  EXPECT_EQ(rs::map_patch_order(4, 0, 6, 8), 32u);
+  EXPECT_EQ(rs::map_patch_order(5, 0, 6, 8), 33u);
+  EXPECT_EQ(rs::map_patch_order(4, 1, 6, 8), 34u);
 }
 
 TEST(map, eta_weighs_the_calibration_against_the_observed_rate) {

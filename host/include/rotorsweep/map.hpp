@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -86,6 +87,22 @@ struct map_progress {
 /// whole grid, and the observed rate are weighed by the fraction of this run's work done
 /// (harmonic mean, i.e. time per lane-step). -1 when neither rate is known.
 double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate);
+
+/// Rows of a batch that share one patch (see map_patch_order).
+inline constexpr std::size_t map_patch_rows = 4;
+
+/// Position of pixel (row, column) of a batch of `rows` x `columns` pixels in the order its
+/// lanes are laid out: rows in groups of map_patch_rows (the last group may be shorter),
+/// column by column within a group. A SIMD batch or a GPU warp so holds a patch of the map
+/// a few pixels wide in both axes instead of a strip of one row: neighbours in either axis
+/// meet the ring at nearly the same steps, so fewer batches take the contact stages for a
+/// few of their lanes. The order changes no pixel's result (each lane's path is its own).
+inline std::size_t map_patch_order(std::size_t row, std::size_t column, std::size_t rows,
+                                   std::size_t columns) {
+  const std::size_t r0 = row - row % map_patch_rows;
+  const std::size_t height = rows - r0 < map_patch_rows ? rows - r0 : map_patch_rows;
+  return r0 * columns + column * height + (row - r0);
+}
 
 /// How run_map treats the output folder and reports.
 struct map_run_options {
