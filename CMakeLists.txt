@@ -16,6 +16,9 @@ else()
   set(ROTORSWEEP_CUDA_DEFAULT OFF)
 endif()
 option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT})
+# Float kernels on the GPU with nvcc's fast division and square root (--prec-div=false
+# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected).
+option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -116,6 +119,11 @@ if(ROTORSWEEP_ENABLE_CUDA)
   add_library(rotorsweep_cuda STATIC cuda/cuda_backend.cu cuda/cuda_baseline.cu)
   set_target_properties(rotorsweep_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
   target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+  if(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT)
+    # H200, 1M lanes: float plain 1.13x, twin 1.09x, tangent 1.17x (bench/RESULTS.md).
+    target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--prec-div=false --prec-sqrt=false>)
+    target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_FAST_FLOAT=1)
+  endif()
   target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE CUDA::cudart_static)
 else()
   add_library(rotorsweep_cuda STATIC cuda/cuda_stub.cpp)

@@ -248,8 +248,11 @@ class cuda_backend final : public backend {
   std::size_t preferred_lanes() const override { return preferred_lanes_; }
   // About half a second of kernel time per call at the expected rates: transfers amortised.
   double lane_steps_per_call() const override { return 2.5e10 * double(gpus_.size()); }
-  // The same binary gives the same bytes on any sm_90 card and any GPU count.
-  std::string result_identity() const override { return "cuda/sm_" + arch_; }
+  // The same binary gives the same bytes on any sm_90 card and any GPU count; the fast float
+  // build's float bits are its own.
+  std::string result_identity() const override {
+    return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float" : "");
+  }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }
@@ -467,6 +470,12 @@ class cuda_backend final : public backend {
 }  // namespace
 
 bool cuda_built() { return true; }
+
+#ifdef ROTORSWEEP_CUDA_FAST_FLOAT
+bool cuda_fast_float() { return true; }
+#else
+bool cuda_fast_float() { return false; }
+#endif
 
 std::vector<gpu_info> cuda_devices() {
   int n = 0;

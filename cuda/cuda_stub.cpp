@@ -1,12 +1,13 @@
 // Built when ROTORSWEEP_ENABLE_CUDA is off: the same interface, no devices.
+#include <string>
+
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
-
-#include <string>
 
 namespace rotorsweep {
 
 bool cuda_built() { return false; }
+bool cuda_fast_float() { return false; }
 std::vector<gpu_info> cuda_devices() { return {}; }
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t) {
   throw input_error(

@@ -246,6 +246,11 @@ int run_info() {
     for (const auto& g : gpus)
       std::printf("GPU %d: %s, %.1f GiB, %d SMs, compute capability %d.%d\n", g.index, g.name.c_str(),
                   g.memory_gib, g.sm_count, g.major, g.minor);
+  if (rs::cuda_built())
+    std::printf("GPU float kernels: %s\n",
+                rs::cuda_fast_float() ? "fast division and square root (within 2 ulp; "
+                                        "-DROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=OFF for correctly rounded)"
+                                      : "correctly rounded division and square root");
   return 0;
 }
 

@@ -22,6 +22,11 @@ struct gpu_info {
 /// True when this build contains the CUDA backend.
 bool cuda_built();
 
+/// True when the CUDA float kernels divide and take square roots with nvcc's fast,
+/// within-2-ulp instructions (ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT) instead of correctly
+/// rounded ones. Double kernels are correctly rounded either way.
+bool cuda_fast_float();
+
 /// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).
 std::vector<gpu_info> cuda_devices();
 
