@@ -17,8 +17,9 @@ else()
 endif()
 option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT})
 # Float kernels on the GPU with nvcc's fast division and square root (--prec-div=false
-# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected).
-option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
+# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected). Off
+# until the test suite has run with it on a GPU (its A/B bench has, bench/RESULTS.md).
+option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" OFF)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 

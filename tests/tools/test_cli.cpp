@@ -266,6 +266,9 @@ TEST(cli, help_and_info) {
   EXPECT_EQ(i.code, 0);
   EXPECT_NE(i.out.find("scalar"), std::string::npos);
   EXPECT_NE(i.out.find("instruction set"), std::string::npos);
+  // A CUDA build says how its float kernels divide (ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT).
+  const bool cuda = i.out.find("built without CUDA") == std::string::npos;
+  EXPECT_EQ(i.out.find("GPU float kernels: ") != std::string::npos, cuda) << i.out;
   const auto none = run("");
   EXPECT_EQ(none.code, 2);
 }
