@@ -250,7 +250,8 @@ int run_info() {
     std::printf("GPU float kernels: %s\n",
                 rs::cuda_fast_float() ? "fast division and square root (within 2 ulp; "
                                         "-DROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=OFF for correctly rounded)"
-                                      : "correctly rounded division and square root");
+                                      : "correctly rounded division and square root "
+                                        "(-DROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=ON: fast, within 2 ulp)");
   return 0;
 }
 
