@@ -47,6 +47,18 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
+// Every array of two maps, to the bit (NaN included), starts and attractors too.
+void expect_same_map(const rs::map_result& a, const rs::map_result& b) {
+  EXPECT_TRUE(same_bits(a.mle, b.mle));
+  EXPECT_EQ(a.period, b.period);
+  EXPECT_TRUE(same_bits(a.amplitude, b.amplitude));
+  EXPECT_TRUE(same_bits(a.max_force, b.max_force));
+  EXPECT_TRUE(same_bits(a.contact_fraction, b.contact_fraction));
+  EXPECT_EQ(a.flag, b.flag);
+  EXPECT_EQ(a.attractors, b.attractors);
+  EXPECT_EQ(a.initial_states, b.initial_states);
+}
+
 rs::map_run_options quiet() {
   rs::map_run_options o;
   o.calibrate = false;
@@ -177,16 +189,7 @@ TEST_P(map_backend_test, stop_and_resume_give_the_uninterrupted_result) {
   ASSERT_EQ(second.status, rs::map_status::complete);
   EXPECT_EQ(second.tiles_resumed, 2);
   EXPECT_NEAR(second.lane_steps_run, rs::map_lane_steps(spec) * 4 / 6, 1.0);
-  const auto& a = whole.result;
-  const auto& b = second.result;
-  EXPECT_TRUE(same_bits(a.mle, b.mle));
-  EXPECT_EQ(a.period, b.period);
-  EXPECT_TRUE(same_bits(a.amplitude, b.amplitude));
-  EXPECT_TRUE(same_bits(a.max_force, b.max_force));
-  EXPECT_TRUE(same_bits(a.contact_fraction, b.contact_fraction));
-  EXPECT_EQ(a.flag, b.flag);
-  EXPECT_EQ(a.attractors, b.attractors);
-  EXPECT_EQ(a.initial_states, b.initial_states);
+  expect_same_map(whole.result, second.result);
 }
 
 // The lanes of a batch are laid out in patches of rows (map_patch_order): batches of six rows
@@ -203,18 +206,10 @@ TEST_P(map_backend_test, patch_order_of_the_lanes_changes_no_pixel) {
   opts.batch_lanes = 14;  // one row per batch
   const auto rows = rs::run_map(spec, *be, scratch(GetParam().label + "_by_row").string(), opts);
   ASSERT_EQ(rows.status, rs::map_status::complete);
+  expect_same_map(patched.result, rows.result);
   const auto& a = patched.result;
-  const auto& b = rows.result;
-  EXPECT_TRUE(same_bits(a.mle, b.mle));
-  EXPECT_EQ(a.period, b.period);
-  EXPECT_TRUE(same_bits(a.amplitude, b.amplitude));
-  EXPECT_TRUE(same_bits(a.max_force, b.max_force));
-  EXPECT_TRUE(same_bits(a.contact_fraction, b.contact_fraction));
-  EXPECT_EQ(a.flag, b.flag);
-  EXPECT_EQ(a.attractors, b.attractors);
-  EXPECT_EQ(a.initial_states, b.initial_states);
   int differ = 0;  // the pixels must differ, or a misplaced one would go unseen
-  for (std::size_t i = 1; i < a.mle.size(); ++i) differ += a.amplitude[i] != a.amplitude[i - 1];
+  for (std::size_t i = 1; i < a.amplitude.size(); ++i) differ += a.amplitude[i] != a.amplitude[i - 1];
   EXPECT_GT(differ, 30);
 }
 
