@@ -160,6 +160,51 @@ TEST_P(backend_test, a_runaway_lane_is_flagged_and_poisons_no_other) {
   }
 }
 
+// A lane's bits are its own whoever its neighbours are: among 63 rotors that touch the ring
+// at other steps, and among 63 that never touch, a rotor that rubs gives the same sections
+// and twin exponent to the bit (a GPU warp takes its threads' staged steps at other moments
+// then; a SIMD batch blends the two paths per lane).
+TEST_P(backend_test, a_lanes_bits_do_not_depend_on_which_neighbours_touch) {
+  auto be = make();
+  const int N = 256, revs = 12, lanes = 64, probe = 37;
+  const auto table = rs::trig_table<double>::make(N, 3);
+  auto paper = rs::resolve(rs::preset("paper"));
+  auto run = [&](bool touching_neighbours, rs::kernels::lyapunov_mode mode) {
+    rs::ensemble<double> e;
+    e.resize(lanes, revs, N);
+    for (int i = 0; i < lanes; ++i) {
+      auto p = paper;
+      p.omega = i == probe ? 0.62 : 0.3 + 0.6 * i / lanes;
+      if (i != probe && !touching_neighbours) p.y0 = 0.5 * (p.R - p.L);  // well inside the clearance
+      e.set_params(std::size_t(i), p);
+      e.set_state(std::size_t(i), {i == probe || touching_neighbours ? 0.002 : 0.0, 0, 0, 0});
+    }
+    e.fill_padding();
+    if (mode == rs::kernels::lyapunov_mode::twin) e.seed_twins(1e-9);
+    be->advance(e, table, {0, revs, 0, mode, 1e-9});
+    return e;
+  };
+  for (auto mode : {rs::kernels::lyapunov_mode::none, rs::kernels::lyapunov_mode::twin}) {
+    const auto busy = run(true, mode), quiet = run(false, mode);
+    EXPECT_GT(busy.contact_steps[probe], 0) << "the probe must rub";
+    int busy_neighbours = 0, quiet_neighbours = 0;
+    for (int i = 0; i < lanes; ++i) {
+      if (i == probe) continue;
+      busy_neighbours += busy.contact_steps[std::size_t(i)] > 0;
+      quiet_neighbours += quiet.contact_steps[std::size_t(i)] > 0;
+    }
+    EXPECT_GT(busy_neighbours, 8);
+    EXPECT_EQ(quiet_neighbours, 0);
+    for (int k = 0; k < revs * 4; ++k)
+      ASSERT_EQ(busy.section_data[std::size_t(probe * revs * 4 + k)],
+                quiet.section_data[std::size_t(probe * revs * 4 + k)])
+          << "mode " << int(mode) << " value " << k;
+    EXPECT_EQ(busy.contact_steps[probe], quiet.contact_steps[probe]);
+    EXPECT_EQ(busy.max_force_h[probe], quiet.max_force_h[probe]);
+    if (mode == rs::kernels::lyapunov_mode::twin) EXPECT_EQ(busy.log_sum[probe], quiet.log_sum[probe]);
+  }
+}
+
 TEST_P(backend_test, multi_start_keeps_start_zero_and_is_reproducible) {
   auto be = make();
   auto spec = small_spec("omega=0.4:0.8:3", 256, 2, 2);
