@@ -201,7 +201,9 @@ TEST_P(backend_test, a_lanes_bits_do_not_depend_on_which_neighbours_touch) {
           << "mode " << int(mode) << " value " << k;
     EXPECT_EQ(busy.contact_steps[probe], quiet.contact_steps[probe]);
     EXPECT_EQ(busy.max_force_h[probe], quiet.max_force_h[probe]);
-    if (mode == rs::kernels::lyapunov_mode::twin) EXPECT_EQ(busy.log_sum[probe], quiet.log_sum[probe]);
+    if (mode == rs::kernels::lyapunov_mode::twin) {
+      EXPECT_EQ(busy.log_sum[probe], quiet.log_sum[probe]);
+    }
   }
 }
 
