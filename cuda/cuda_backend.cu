@@ -76,8 +76,10 @@ template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, cla
 __global__ void __launch_bounds__(block_size, min_blocks<T, Mode>)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  // The warp's threads with a lane take their steps in batches (kernels::warp_revolution).
+  const unsigned warp = __ballot_sync(0xffffffffu, i < d.lanes);
   if (i < d.lanes)
-    kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps);
+    kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps, warp);
 }
 
 // The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
@@ -105,7 +107,7 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mo
   const auto lin = kernels::make_linear_rk4(p);
   T logs(0);
   for (int r = 0; r < revs; ++r) {
-    kernels::base_revolution<Law, Blades, gpu_window>(s, ob, p, lin, table, blades, N);
+    kernels::base_revolution<Law, Blades, gpu_window>(s, ob, p, lin, table, blades, N, active);
     // close_revolution for the base only: a twin is judged by its distance.
     const bool ok = kernels::lane_ok(s, p);
     if (!twin) kernels::poison_lanes(s, ok);

@@ -72,19 +72,125 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0,
   ob.contact += select(f0 > T(0), T(1), T(0));
 }
 
+#if defined(__CUDACC__)
+// Threads of a warp that wait together for the stages before they take them (0: lockstep,
+// every thread at the same step), the warp's turns after which the first waiting thread goes
+// anyway, and the cleared windows a moving thread takes per turn (bench/RESULTS.md).
+#ifndef ROTORSWEEP_CUDA_BATCH
+#define ROTORSWEEP_CUDA_BATCH 8
+#endif
+#ifndef ROTORSWEEP_CUDA_BATCH_WAIT
+#define ROTORSWEEP_CUDA_BATCH_WAIT 4
+#endif
+#ifndef ROTORSWEEP_CUDA_BATCH_RUN
+#define ROTORSWEEP_CUDA_BATCH_RUN 4
+#endif
+
+/// screened_revolution for the threads of one warp (`warp`: the mask of those that take
+/// part), each at its own step. In lockstep a warp takes the stages whenever one thread needs
+/// them, with the others idle: 4.9 % of the reference case's lane-steps take the stages but
+/// 38 % of its warp-steps do. Here a thread whose next step needs the stages waits while the
+/// others take their cleared windows and screened matrix steps; the waiting threads take the
+/// stages together once ROTORSWEEP_CUDA_BATCH of them wait, or every thread still in the
+/// revolution does, or the first has waited ROTORSWEEP_CUDA_BATCH_WAIT turns. Each thread
+/// takes the same steps on the same values as in lockstep (a window cleared for it is cleared
+/// whatever its neighbours do), so its bits do not change; the revolution ends for the whole
+/// warp at once.
+template <int Blades, int Window, class T, class S, class Matrix, class Stages>
+__device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                const linear_rk4<T>& lin, const S* table, int blades, int N,
+                                                Matrix&& matrix_step, Stages&& stages, unsigned warp) {
+  constexpr int batch = ROTORSWEEP_CUDA_BATCH, wait = ROTORSWEEP_CUDA_BATCH_WAIT;
+  constexpr int run = ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1;
+  const int stride = trig_per_blade * blades;
+  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
+  const int wend = Window > 1 ? (N / Window) * Window : 0;  // steps [wend, N) are screened one by one
+  const S* const screens = table + screen_offset(0, N, blades);
+  const S* const windows = table + window_offset(0, N, blades);
+  ob.contact = T(0);
+  int n = 0;           // this thread's next step
+  int dirty = 0;       // steps left in a window that did not clear: screened one by one
+  bool wants = false;  // step n needs the stages
+  int held = 0;        // the warp's turns since a thread began to wait
+  for (;;) {
+    const unsigned live = __ballot_sync(warp, n < N);
+    if (live == 0) break;
+    const unsigned waiting = __ballot_sync(warp, wants);
+    const int nw = __popc(waiting), nl = __popc(live);
+    if (waiting != 0 && (nw >= (nl < batch ? nl : batch) || waiting == live || held >= wait)) {
+      held = 0;
+      if (wants) {
+        const T r2 = radius2(s);
+        T f0;
+        const S* t0 = table + 2 * stride * n;
+        stages(t0, t0 + stride, t0 + 2 * stride, f0);
+        observe(ob, f0, r2);
+        ++n;
+        if (dirty > 0) --dirty;
+        wants = false;
+      }
+      continue;
+    }
+    if (waiting != 0) ++held;
+    if (wants || n >= N) continue;
+    for (int k = 0;;) {
+      if constexpr (Window > 1) {
+        if (dirty == 0 && n < wend) {
+          if (clear_of_ring_for_window<Blades>(s, p, lin, windows + sstride * (n / Window), blades)) {
+            // No stage touches: the force observer and the contact count stay as they are.
+            for (int j = 0; j < Window; ++j) {
+              ob.max_r2 = max(radius2(s), ob.max_r2);
+              matrix_step();
+            }
+            n += Window;
+            if (++k < run && n < N) continue;
+            break;
+          }
+          dirty = Window;
+        }
+      }
+      const T r2 = radius2(s);
+      if (clear_of_ring<Blades>(s, p, lin, screens + sstride * n, blades)) {
+        matrix_step();
+        observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
+        ++n;
+        if (dirty > 0) --dirty;
+      } else {
+        wants = true;
+      }
+      break;
+    }
+  }
+}
+#endif
+
 /// One revolution of N screened steps, observers on. Window = window_steps: a window of
 /// steps that clear_of_ring_for_window clears (for every lane of a batch) is taken as matrix
 /// steps with no screen per step, about half the cost of a free step; in a window it does not
 /// clear for every lane, a lane it clears still takes the matrix steps, so a lane's path
 /// depends on its own state alone. Window = 1: every step screened by itself.
 /// matrix_step() advances s (and what rides along) by one matrix step; step(t0, th, t1, sc,
-/// f0, cleared) by one step of rk4_step's kind, lanes in `cleared` known clear.
-template <int Blades, int Window, class T, class S, class Matrix, class Step>
+/// f0, cleared) by one step of rk4_step's kind, lanes in `cleared` known clear; stages(t0,
+/// th, t1, f0) by the four stages of that step (a CUDA warp's threads at their own steps:
+/// warp_revolution, when `warp`, the mask of the warp's threads that take part, is not 0).
+template <int Blades, int Window, class T, class S, class Matrix, class Step, class Stages>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_observers<T>& ob,
                                                          const lane_coeffs<T>& p, const linear_rk4<T>& lin,
                                                          const S* table, int blades, int N,
-                                                         Matrix&& matrix_step, Step&& step) {
+                                                         Matrix&& matrix_step, Step&& step, Stages&& stages,
+                                                         unsigned warp) {
   static_assert(Window == 1 || Window == window_steps, "the table holds windows of window_steps");
+#if defined(__CUDA_ARCH__) && ROTORSWEEP_CUDA_BATCH > 0
+  if constexpr (std::is_arithmetic_v<T>) {
+    if (warp != 0) {
+      warp_revolution<Blades, Window>(s, ob, p, lin, table, blades, N, matrix_step, stages, warp);
+      return;
+    }
+  }
+#else
+  (void)stages;
+  (void)warp;
+#endif
   const int stride = trig_per_blade * blades;
   const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
   ob.contact = T(0);
@@ -129,12 +235,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(state4<T>& s, step_obse
 template <contact_law Law, int Blades, int Window = window_steps, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void base_revolution(state4<T>& s, step_observers<T>& ob,
                                                      const lane_coeffs<T>& p, const linear_rk4<T>& lin,
-                                                     const S* table, int blades, int N) {
+                                                     const S* table, int blades, int N, unsigned warp = 0) {
   screened_revolution<Blades, Window>(
       s, ob, p, lin, table, blades, N, [&] { linear_update(s, lin); },
       [&](const S* t0, const S* th, const S* t1, const S* sc, T& f0, const auto& cleared) {
         rk4_step<Law, Blades>(s, p, lin, t0, th, t1, sc, blades, f0, cleared);
-      });
+      },
+      [&](const S* t0, const S* th, const S* t1, T& f0) {
+        rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, f0);
+      },
+      warp);
 }
 
 /// Lanes outside `keep` become NaN.
@@ -159,14 +269,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto close_revolution(state4<T>& s, const lane_c
 /// Blades > 0: blade count fixed at compile time; 0: taken from `blades`.
 /// Advances `revs` revolutions of N steps each. table: [2N + 1][blades][3], then the screens.
 /// sink(rev, state, observers, ok) runs at each section (phase 2 pi); the observers' contact
-/// count restarts every revolution. Lanes that fail lane_ok become NaN and stay so.
+/// count restarts every revolution. Lanes that fail lane_ok become NaN and stay so. warp: a
+/// CUDA warp's mask of the threads that call this together (screened_revolution), else 0.
 template <contact_law Law, int Blades, int Window = window_steps, class T, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_observers<T>& ob,
                                                            const lane_coeffs<T>& p, const S* table,
-                                                           int blades, int N, int revs, Sink&& sink) {
+                                                           int blades, int N, int revs, Sink&& sink,
+                                                           unsigned warp = 0) {
   const auto lin = make_linear_rk4(p);
   for (int r = 0; r < revs; ++r) {
-    base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N);
+    base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N, warp);
     const auto ok = close_revolution(s, p);
     sink(r, s, ob, ok);
   }
@@ -222,11 +334,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
 /// gives the full spectrum; V = 1 only the largest exponent, and the first vector's sum is
 /// the same either way (no other vector enters it).
 template <contact_law Law, int Blades, int V, int Window = window_steps, class T, class S, class Sink>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>& s, state4<T>* y, T* log_r,
-                                                                       step_observers<T>& ob,
-                                                                       const lane_coeffs<T>& p,
-                                                                       const S* table, int blades, int N,
-                                                                       int revs, Sink&& sink) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(
+    state4<T>& s, state4<T>* y, T* log_r, step_observers<T>& ob, const lane_coeffs<T>& p, const S* table,
+    int blades, int N, int revs, Sink&& sink, unsigned warp = 0) {
   using std::log;
   using std::sqrt;
   const auto lin = make_linear_rk4(p);
@@ -239,7 +349,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(state4<T>
         },
         [&](const S* t0, const S* th, const S* t1, const S* sc, T& f0, const auto& cleared) {
           rk4_step_tangent<Law, Blades, V>(s, y, p, lin, t0, th, t1, sc, blades, f0, cleared);
-        });
+        },
+        [&](const S* t0, const S* th, const S* t1, T& f0) {
+          rk4_tangent_stages<Law, Blades, V>(s, y, p, t0, th, t1, blades, f0);
+        },
+        warp);
     const auto ok = close_revolution(s, p);
     // Gram-Schmidt in the scaled state: (x, y) / delta, (vx, vy) / (delta w_n).
     const T wl = p.inv_dl * p.inv_dl, wv = p.inv_dv * p.inv_dv;
@@ -310,11 +424,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE lane_coeffs<T> load_lane_coeffs(const soa_lanes<
 
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
-/// twin in two threads instead, cuda/cuda_backend.cu).
+/// twin in two threads instead, cuda/cuda_backend.cu). warp: as in integrate_revolutions.
 template <contact_law Law, int Blades, lyapunov_mode Mode, int Window = window_steps, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long long i, const T* table,
                                                   int blades, int N, int revs, const lane_outputs<T>& out,
-                                                  T eps) {
+                                                  T eps, unsigned warp = 0) {
   const lane_coeffs<T> p = load_lane_coeffs(d, i);
   state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
   step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
@@ -338,7 +452,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
       y[v] = {d.tangent[4 * v][i], d.tangent[4 * v + 1][i], d.tangent[4 * v + 2][i], d.tangent[4 * v + 3][i]};
     T lr[V];
     for (int v = 0; v < V; ++v) lr[v] = T(0);
-    integrate_variational_revolutions<Law, Blades, V, Window>(s, y, lr, ob, p, table, blades, N, revs, sink);
+    integrate_variational_revolutions<Law, Blades, V, Window>(s, y, lr, ob, p, table, blades, N, revs, sink,
+                                                              warp);
     for (int v = 0; v < V; ++v) {
       d.tangent[4 * v][i] = y[v].x;
       d.tangent[4 * v + 1][i] = y[v].y;
@@ -348,7 +463,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
     }
   } else {
     (void)eps;
-    integrate_revolutions<Law, Blades, Window>(s, ob, p, table, blades, N, revs, sink);
+    integrate_revolutions<Law, Blades, Window>(s, ob, p, table, blades, N, revs, sink, warp);
   }
   d.x[i] = s.x;
   d.y[i] = s.y;
