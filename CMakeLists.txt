@@ -20,6 +20,10 @@ option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT
 # --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected). Off
 # until the test suite has run with it on a GPU (its A/B bench has, bench/RESULTS.md).
 option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" OFF)
+set(ROTORSWEEP_CUDA_BATCH "8" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
+if(NOT ROTORSWEEP_CUDA_BATCH MATCHES "^[0-9]+$")
+  message(FATAL_ERROR "ROTORSWEEP_CUDA_BATCH must be a whole number of threads (0: lockstep), not '${ROTORSWEEP_CUDA_BATCH}'")
+endif()
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -125,6 +129,8 @@ if(ROTORSWEEP_ENABLE_CUDA)
     target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--prec-div=false --prec-sqrt=false>)
     target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_FAST_FLOAT=1)
   endif()
+  # Batched warps (kernels/warp_batch.hpp); 0 builds the lockstep kernels.
+  target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_BATCH=${ROTORSWEEP_CUDA_BATCH})
   target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE CUDA::cudart_static)
 else()
   add_library(rotorsweep_cuda STATIC cuda/cuda_stub.cpp)

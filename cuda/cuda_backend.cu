@@ -479,6 +479,8 @@ bool cuda_fast_float() { return true; }
 bool cuda_fast_float() { return false; }
 #endif
 
+int cuda_warp_batch() { return ROTORSWEEP_CUDA_BATCH; }
+
 std::vector<gpu_info> cuda_devices() {
   int n = 0;
   if (cudaGetDeviceCount(&n) != cudaSuccess) {

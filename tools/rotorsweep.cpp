@@ -252,6 +252,15 @@ int run_info() {
                                         "-DROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=OFF for correctly rounded)"
                                       : "correctly rounded division and square root "
                                         "(-DROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=ON: fast, within 2 ulp)");
+  if (rs::cuda_built()) {
+    if (rs::cuda_warp_batch() > 0)
+      std::printf(
+          "GPU warps: batched, threads take the stages %d together (-DROTORSWEEP_CUDA_BATCH=0 for "
+          "lockstep; same bits)\n",
+          rs::cuda_warp_batch());
+    else
+      std::printf("GPU warps: lockstep (-DROTORSWEEP_CUDA_BATCH=8 batches the stages; same bits)\n");
+  }
   return 0;
 }
 

@@ -27,6 +27,11 @@ bool cuda_built();
 /// rounded ones. Double kernels are correctly rounded either way.
 bool cuda_fast_float();
 
+/// The threads of a CUDA warp that wait for each other and take the RK4 stages together
+/// (ROTORSWEEP_CUDA_BATCH; kernels/warp_batch.hpp), or 0 where the warps run in lockstep.
+/// Each thread's bits are the same either way.
+int cuda_warp_batch();
+
 /// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).
 std::vector<gpu_info> cuda_devices();
 

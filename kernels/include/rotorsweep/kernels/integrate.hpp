@@ -3,17 +3,11 @@
 #pragma once
 
 #include "rotorsweep/kernels/config.hpp"
+#include "rotorsweep/kernels/observers.hpp"
 #include "rotorsweep/kernels/rk4.hpp"
+#include "rotorsweep/kernels/warp_batch.hpp"
 
 namespace rotorsweep::kernels {
-
-/// Running per-lane observers over the steps of a revolution.
-template <class T>
-struct step_observers {
-  T max_force_h;  // max over step starts of sum P g / m (see force_scale)
-  T max_r2;       // max of x^2 + y^2 at step starts
-  T contact;      // steps of this revolution that started in contact
-};
 
 /// Where a backend's lanes put what happens at a section: raw pointers (host or device), so
 /// every backend records the same way whatever owns the memory. Lane i is relative to the
@@ -48,12 +42,6 @@ struct lane_outputs {
   }
 };
 
-/// x^2 + y^2, the same bits wherever it is computed (see mul_add).
-template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE T radius2(const state4<T>& s) {
-  return mul_add(s.x, s.x, s.y * s.y);
-}
-
 /// True where the lane is finite and inside the runaway bounds.
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coeffs<T>& p) {
@@ -62,107 +50,6 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coef
   // NaN and inf compare false, so they fail here too.
   return (r2 * p.inv_pos2 + v2 * p.inv_vel2) < T(1);
 }
-
-/// The per-step observers' update at a step's start state.
-template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void observe(step_observers<T>& ob, const T& f0, const T& r2) {
-  // max(new, old) keeps old when new is NaN.
-  ob.max_force_h = max(f0, ob.max_force_h);
-  ob.max_r2 = max(r2, ob.max_r2);
-  ob.contact += select(f0 > T(0), T(1), T(0));
-}
-
-#if defined(__CUDACC__)
-// Threads of a warp that wait together for the stages before they take them (0: lockstep,
-// every thread at the same step), the warp's turns after which the first waiting thread goes
-// anyway, and the cleared windows a moving thread takes per turn (bench/RESULTS.md).
-#ifndef ROTORSWEEP_CUDA_BATCH
-#define ROTORSWEEP_CUDA_BATCH 8
-#endif
-#ifndef ROTORSWEEP_CUDA_BATCH_WAIT
-#define ROTORSWEEP_CUDA_BATCH_WAIT 4
-#endif
-#ifndef ROTORSWEEP_CUDA_BATCH_RUN
-#define ROTORSWEEP_CUDA_BATCH_RUN 4
-#endif
-
-/// screened_revolution for the threads of one warp (`warp`: the mask of those that take
-/// part), each at its own step. In lockstep a warp takes the stages whenever one thread needs
-/// them, with the others idle: 4.9 % of the reference case's lane-steps take the stages but
-/// 38 % of its warp-steps do. Here a thread whose next step needs the stages waits while the
-/// others take their cleared windows and screened matrix steps; the waiting threads take the
-/// stages together once ROTORSWEEP_CUDA_BATCH of them wait, or every thread still in the
-/// revolution does, or the first has waited ROTORSWEEP_CUDA_BATCH_WAIT turns. Each thread
-/// takes the same steps on the same values as in lockstep (a window cleared for it is cleared
-/// whatever its neighbours do), so its bits do not change; the revolution ends for the whole
-/// warp at once.
-template <int Blades, int Window, class T, class S, class Matrix, class Stages>
-__device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                const linear_rk4<T>& lin, const S* table, int blades, int N,
-                                                Matrix&& matrix_step, Stages&& stages, unsigned warp) {
-  constexpr int batch = ROTORSWEEP_CUDA_BATCH, wait = ROTORSWEEP_CUDA_BATCH_WAIT;
-  constexpr int run = ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1;
-  const int stride = trig_per_blade * blades;
-  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
-  const int wend = Window > 1 ? (N / Window) * Window : 0;  // steps [wend, N) are screened one by one
-  const S* const screens = table + screen_offset(0, N, blades);
-  const S* const windows = table + window_offset(0, N, blades);
-  ob.contact = T(0);
-  int n = 0;           // this thread's next step
-  int dirty = 0;       // steps left in a window that did not clear: screened one by one
-  bool wants = false;  // step n needs the stages
-  int held = 0;        // the warp's turns since a thread began to wait
-  for (;;) {
-    const unsigned live = __ballot_sync(warp, n < N);
-    if (live == 0) break;
-    const unsigned waiting = __ballot_sync(warp, wants);
-    const int nw = __popc(waiting), nl = __popc(live);
-    if (waiting != 0 && (nw >= (nl < batch ? nl : batch) || waiting == live || held >= wait)) {
-      held = 0;
-      if (wants) {
-        const T r2 = radius2(s);
-        T f0;
-        const S* t0 = table + 2 * stride * n;
-        stages(t0, t0 + stride, t0 + 2 * stride, f0);
-        observe(ob, f0, r2);
-        ++n;
-        if (dirty > 0) --dirty;
-        wants = false;
-      }
-      continue;
-    }
-    if (waiting != 0) ++held;
-    if (wants || n >= N) continue;
-    for (int k = 0;;) {
-      if constexpr (Window > 1) {
-        if (dirty == 0 && n < wend) {
-          if (clear_of_ring_for_window<Blades>(s, p, lin, windows + sstride * (n / Window), blades)) {
-            // No stage touches: the force observer and the contact count stay as they are.
-            for (int j = 0; j < Window; ++j) {
-              ob.max_r2 = max(radius2(s), ob.max_r2);
-              matrix_step();
-            }
-            n += Window;
-            if (++k < run && n < N) continue;
-            break;
-          }
-          dirty = Window;
-        }
-      }
-      const T r2 = radius2(s);
-      if (clear_of_ring<Blades>(s, p, lin, screens + sstride * n, blades)) {
-        matrix_step();
-        observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
-        ++n;
-        if (dirty > 0) --dirty;
-      } else {
-        wants = true;
-      }
-      break;
-    }
-  }
-}
-#endif
 
 /// One revolution of N screened steps, observers on. Window = window_steps: a window of
 /// steps that clear_of_ring_for_window clears (for every lane of a batch) is taken as matrix

@@ -1,0 +1,202 @@
+// A cost model of the CUDA warp schedules, run on the CPU: the reference case's lanes (or
+// twin pairs) go through their revolutions in emulated 32-thread warps, in lockstep and
+// batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), and every warp's
+// divergent paths are counted as warp instructions. It leaves out latency, occupancy and
+// memory: it bounds what batching can give and does not predict a rate.
+//   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096]
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "rotorsweep/ensemble.hpp"
+#include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/throughput.hpp"
+
+namespace k = rotorsweep::kernels;
+
+namespace {
+
+// Warp instructions per path (from the ncu instruction totals of the lockstep kernel).
+constexpr double window_screen = 30, matrix_step = 12, step_screen = 30, stages = 420, turn_votes = 20;
+
+struct lane {
+  k::state4<double> s;
+  k::step_observers<double> ob{0, 0, 0};
+  k::lane_coeffs<double> p;
+  k::linear_rk4<double> lin;
+};
+
+struct cost {
+  double warp = 0;    // warp instructions
+  double thread = 0;  // instructions of the threads' own paths (the no-divergence floor x 32)
+  double steps = 0;   // lane-steps
+};
+
+// One lockstep revolution of a warp (screened_revolution's loop, each thread's branch its own).
+void lockstep_revolution(std::vector<lane>& w, const double* table, int N, cost& c) {
+  const int blades = 3, stride = k::trig_per_blade * blades;
+  const int windows = N / k::window_steps;
+  std::vector<char> clear(w.size()), free(w.size());
+  for (int n = 0; n < N;) {
+    const bool windowed = n / k::window_steps < windows;
+    bool any_clear = false, any_dirty = false;
+    if (windowed) {
+      c.warp += window_screen;
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        c.thread += window_screen;
+        clear[i] = k::clear_of_ring_for_window<3>(
+            w[i].s, w[i].p, w[i].lin, table + k::window_offset(n / k::window_steps, N, blades), blades);
+        any_clear |= clear[i] != 0;
+        any_dirty |= clear[i] == 0;
+        if (clear[i]) {
+          c.thread += k::window_steps * matrix_step;
+          for (int j = 0; j < k::window_steps; ++j) {
+            w[i].ob.max_r2 = k::max(k::radius2(w[i].s), w[i].ob.max_r2);
+            k::linear_update(w[i].s, w[i].lin);
+          }
+        }
+      }
+      if (any_clear) c.warp += k::window_steps * matrix_step;
+    } else {
+      std::fill(clear.begin(), clear.end(), 0);
+      any_dirty = true;
+    }
+    const int steps = windowed ? k::window_steps : 1;
+    for (int j = 0; j < steps && any_dirty; ++j) {
+      const int m = n + j;
+      bool any_stage = false, any_free = false;
+      c.warp += step_screen;
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        if (clear[i]) continue;
+        c.thread += step_screen;
+        const double r2 = k::radius2(w[i].s);
+        double f0 = 0;
+        free[i] =
+            k::clear_of_ring<3>(w[i].s, w[i].p, w[i].lin, table + k::screen_offset(m, N, blades), blades);
+        if (free[i]) {
+          c.thread += matrix_step;
+          any_free = true;
+          k::linear_update(w[i].s, w[i].lin);
+        } else {
+          c.thread += stages;
+          any_stage = true;
+          const double* t0 = table + 2 * static_cast<long long>(stride) * m;
+          k::rk4_stages<k::contact_law::linear, 3>(w[i].s, w[i].p, t0, t0 + stride, t0 + 2 * stride, blades,
+                                                   f0);
+        }
+        k::observe(w[i].ob, f0, r2);
+      }
+      c.warp += (any_free ? matrix_step : 0) + (any_stage ? stages : 0);
+    }
+    n += steps;
+  }
+  c.steps += double(w.size()) * N;
+}
+
+// One batched revolution of a warp through the emulation of warp_revolution.
+void batched_revolution(std::vector<lane>& w, const double* table, int N, const k::batch_schedule& b,
+                        cost& c) {
+  std::vector<k::state4<double>> s(w.size());
+  std::vector<k::step_observers<double>> ob(w.size());
+  std::vector<k::lane_coeffs<double>> p(w.size());
+  std::vector<k::linear_rk4<double>> lin(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) s[i] = w[i].s, ob[i] = w[i].ob, p[i] = w[i].p, lin[i] = w[i].lin;
+  k::emulate_warp_revolution<k::contact_law::linear, 3, k::window_steps>(
+      s.data(), ob.data(), p.data(), lin.data(), int(w.size()), table, 3, N, b, [&](const k::batch_turn& t) {
+        c.warp += turn_votes;
+        if (t.stages > 0) {
+          c.warp += stages;
+          c.thread += t.stages * stages;
+          return;
+        }
+        c.warp += t.windows * (window_screen + k::window_steps * matrix_step) +
+                  (t.window_failed ? window_screen : 0) + (t.screened ? step_screen : 0) +
+                  (t.matrix ? matrix_step : 0);
+      });
+  for (std::size_t i = 0; i < w.size(); ++i) w[i].s = s[i], w[i].ob = ob[i];
+  c.steps += double(w.size()) * N;
+}
+
+std::vector<lane> reference_lanes(std::size_t lanes, int N, bool twins, bool quiet) {
+  auto e = rotorsweep::reference_ensemble<double>(lanes, N);
+  if (twins) e.seed_twins(1e-9);
+  std::vector<lane> out;
+  for (std::size_t i = 0; i < lanes; ++i) {
+    lane l;
+    int f = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) l.p.name = e.coeffs[std::size_t(f++)][i];
+    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+    l.lin = k::make_linear_rk4(l.p);
+    l.s = {e.x[i], e.y[i], e.vx[i], e.vy[i]};
+    if (quiet) l.s = {0, 0, 0, 0}, l.p.e = 0;  // the ring centred: no blade ever touches
+    out.push_back(l);
+    if (twins) {
+      l.s = {e.tx[i], e.ty[i], e.tvx[i], e.tvy[i]};
+      out.push_back(l);
+    }
+  }
+  return out;
+}
+
+// Warp instructions per lane-step of every warp of `lanes` over `revs` revolutions.
+template <class Revolution>
+cost run(std::vector<lane> lanes, int revs, Revolution&& revolution) {
+  cost c;
+  for (std::size_t w0 = 0; w0 < lanes.size(); w0 += 32) {
+    std::vector<lane> w(lanes.begin() + long(w0), lanes.begin() + long(std::min(lanes.size(), w0 + 32)));
+    for (int r = 0; r < revs; ++r) {
+      revolution(w, c);
+      for (auto& l : w) k::close_revolution(l.s, l.p);
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::size_t lanes = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 1024;
+  const int revs = argc > 2 ? std::atoi(argv[2]) : 8;
+  const int N = argc > 3 ? std::atoi(argv[3]) : 4096;
+  if (lanes == 0 || lanes % 32 != 0 || revs < 1 || N < 8) {
+    std::fprintf(stderr,
+                 "usage: rotorsweep_warp_schedule [lanes, a multiple of 32] [revs] [steps_per_rev]\n");
+    return 2;
+  }
+  const auto table = rotorsweep::trig_table<double>::make(N, 3);
+  const double* t = table.data.data();
+  std::printf(
+      "reference case, %zu lanes, N = %d, %d revolutions after 20; warp instructions per lane-step\n\n",
+      lanes, N, revs);
+  std::printf(
+      "| warp | schedule (batch, wait, run) | per lane-step | lockstep / this |\n|---|---|---|---|\n");
+  const k::batch_schedule schedules[] = {
+      k::cuda_batch_schedule, {8, 4, 1}, {12, 4, 1}, {12, 4, 2}, {16, 4, 2}, {12, 16, 1}, {4, 4, 4}};
+  for (int kind = 0; kind < 3; ++kind) {
+    const bool twins = kind == 1, quiet = kind == 2;
+    const char* name = twins ? "16 pixels + twins" : quiet ? "32 lanes, no contact" : "32 lanes";
+    const auto start = reference_lanes(twins ? lanes / 2 : lanes, N, twins, quiet);
+    const cost lock =
+        run(start, revs, [&](std::vector<lane>& w, cost& c) { lockstep_revolution(w, t, N, c); });
+    const double base = lock.warp / lock.steps * 32;
+    std::printf("| %s | no divergence (the floor) | %.1f | %.2f |\n", name, lock.thread / lock.steps,
+                base / (lock.thread / lock.steps));
+    std::printf("| %s | lockstep | %.1f | 1 |\n", name, base);
+    for (const auto& b : schedules) {
+      if (quiet && (b.batch != k::cuda_batch_schedule.batch || b.wait != k::cuda_batch_schedule.wait))
+        continue;
+      const cost c =
+          run(start, revs, [&](std::vector<lane>& w, cost& cc) { batched_revolution(w, t, N, b, cc); });
+      const double per = c.warp / c.steps * 32;
+      std::printf("| %s | %d, %d, %d%s | %.1f | %.2f |\n", name, b.batch, b.wait, b.run,
+                  b.batch == k::cuda_batch_schedule.batch && b.wait == k::cuda_batch_schedule.wait &&
+                          b.run == k::cuda_batch_schedule.run
+                      ? " (tuned)"
+                      : "",
+                  per, base / per);
+    }
+    std::fflush(stdout);
+  }
+}

@@ -1,0 +1,201 @@
+// Batched warps: the threads of a CUDA warp each at their own step of a revolution, taking
+// the four RK4 stages together in batches instead of in lockstep. The per-thread moves are
+// written once, for the GPU's warp loop and for its emulation on the CPU (the tests check
+// the emulated warp's bits against lone lanes; bench/warp_schedule counts its work).
+#pragma once
+
+#include "rotorsweep/kernels/config.hpp"
+#include "rotorsweep/kernels/observers.hpp"
+#include "rotorsweep/kernels/rk4.hpp"
+#include "rotorsweep/kernels/trig.hpp"
+
+// The CUDA build's schedule (bench/RESULTS.md): threads that wait together for the stages
+// before they take them (0: lockstep, every thread of a warp at the same step), the warp's
+// turns after which a waiting thread goes anyway, and the cleared windows a moving thread
+// takes in one turn.
+#ifndef ROTORSWEEP_CUDA_BATCH
+#define ROTORSWEEP_CUDA_BATCH 8
+#endif
+#ifndef ROTORSWEEP_CUDA_BATCH_WAIT
+#define ROTORSWEEP_CUDA_BATCH_WAIT 4
+#endif
+#ifndef ROTORSWEEP_CUDA_BATCH_RUN
+#define ROTORSWEEP_CUDA_BATCH_RUN 4
+#endif
+
+namespace rotorsweep::kernels {
+
+/// When a warp's waiting threads take the stages, and how far a moving thread goes per turn.
+struct batch_schedule {
+  int batch;  // go once this many threads wait (or every thread still in the revolution does)
+  int wait;   // go once a thread has waited this many of the warp's turns
+  int run;    // cleared windows a moving thread takes in one turn (at least 1)
+};
+
+inline constexpr batch_schedule cuda_batch_schedule{
+    ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
+    ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1};
+
+/// Where one thread of a batched warp is in its revolution.
+struct batch_place {
+  int n = 0;           // the next step
+  int dirty = 0;       // steps left of a window that did not clear: screened one by one
+  bool wants = false;  // step n needs the stages
+};
+
+/// What one thread did in one move (for the emulation's cost count).
+struct batch_moved {
+  int windows = 0;             // cleared windows taken as matrix steps
+  bool window_failed = false;  // a window screen that did not clear
+  bool screened = false;       // a step screen
+  bool matrix = false;         // a step screen that cleared, and its matrix step
+};
+
+/// Whether the waiting threads take their stages this turn.
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool batch_goes(const batch_schedule& b, int waiting, int live, int held) {
+  return waiting > 0 && (waiting >= (live < b.batch ? live : b.batch) || held >= b.wait);
+}
+
+/// A thread that does not wait moves on: up to b.run cleared windows, or one screened step
+/// (a matrix step where the step's screen clears it, else it waits for the stages from now
+/// on). The same screens and steps on the same values as screened_revolution's lockstep.
+template <int Blades, int Window, class T, class S, class Matrix>
+ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>& s, step_observers<T>& ob,
+                                                       const lane_coeffs<T>& p, const linear_rk4<T>& lin,
+                                                       const S* table, int blades, int N, int run,
+                                                       Matrix&& matrix_step) {
+  batch_moved m;
+  for (;;) {
+    if constexpr (Window > 1) {
+      if (q.dirty == 0 && q.n < (N / Window) * Window) {
+        if (clear_of_ring_for_window<Blades>(s, p, lin, table + window_offset(q.n / Window, N, blades),
+                                             blades)) {
+          // No stage touches: the force observer and the contact count stay as they are.
+          for (int j = 0; j < Window; ++j) {
+            ob.max_r2 = max(radius2(s), ob.max_r2);
+            matrix_step();
+          }
+          q.n += Window;
+          if (++m.windows < run && q.n < N) continue;
+          return m;
+        }
+        q.dirty = Window;
+        m.window_failed = true;
+      }
+    }
+    m.screened = true;
+    const T r2 = radius2(s);
+    if (clear_of_ring<Blades>(s, p, lin, table + screen_offset(q.n, N, blades), blades)) {
+      matrix_step();
+      observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
+      ++q.n;
+      if (q.dirty > 0) --q.dirty;
+      m.matrix = true;
+    } else {
+      q.wants = true;
+    }
+    return m;
+  }
+}
+
+/// A waiting thread takes its step's four stages: stages(t0, th, t1, f0).
+template <class T, class S, class Stages>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_stages(batch_place& q, state4<T>& s, step_observers<T>& ob,
+                                                  const S* table, int blades, Stages&& stages) {
+  const int stride = trig_per_blade * blades;
+  const T r2 = radius2(s);
+  T f0;
+  const S* t0 = table + 2 * static_cast<long long>(stride) * q.n;
+  stages(t0, t0 + stride, t0 + 2 * stride, f0);
+  observe(ob, f0, r2);
+  ++q.n;
+  if (q.dirty > 0) --q.dirty;
+  q.wants = false;
+}
+
+#if defined(__CUDACC__)
+/// screened_revolution for the threads of one warp (`warp`: the mask of those that take
+/// part), each at its own step. In lockstep a warp takes the stages whenever one thread needs
+/// them, the others idle: 4.9 % of the reference case's lane-steps take the stages but 38 %
+/// of its warp-steps do. Here a thread whose next step needs the stages waits while the
+/// others move on (batch_move); the waiting threads take the stages together when
+/// batch_goes. Each thread takes the same steps on the same values as in lockstep, so its
+/// bits do not change; the revolution ends for the whole warp at once.
+template <int Blades, int Window, class T, class S, class Matrix, class Stages>
+__device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                const linear_rk4<T>& lin, const S* table, int blades, int N,
+                                                Matrix&& matrix_step, Stages&& stages, unsigned warp) {
+  constexpr batch_schedule b = cuda_batch_schedule;
+  ob.contact = T(0);
+  batch_place q;
+  int held = 0;  // the warp's turns since its first waiting thread began to wait
+  for (;;) {
+    const unsigned live = __ballot_sync(warp, q.n < N);
+    if (live == 0) break;
+    const unsigned waiting = __ballot_sync(warp, q.wants);
+    if (batch_goes(b, __popc(waiting), __popc(live), held)) {
+      held = 0;
+      if (q.wants) batch_stages(q, s, ob, table, blades, stages);
+    } else {
+      if (waiting != 0) ++held;
+      if (!q.wants && q.n < N)
+        batch_move<Blades, Window>(q, s, ob, p, lin, table, blades, N, b.run, matrix_step);
+    }
+  }
+}
+#endif
+
+/// One turn of an emulated warp, for the cost count.
+struct batch_turn {
+  int live = 0;                // threads still in the revolution
+  int stages = 0;              // threads that took the stages (a go turn)
+  int windows = 0;             // the most cleared windows one thread took
+  bool window_failed = false;  // some thread's window screen did not clear
+  bool screened = false;       // some thread screened a step
+  bool matrix = false;         // some thread took a screened matrix step
+};
+
+/// The CPU's emulation of warp_revolution for one revolution of `lanes` (at most 32)
+/// trajectories of the state alone, schedule b: the same moves in the same order of turns.
+/// on_turn(batch_turn) sees every turn.
+template <contact_law Law, int Blades, int Window, class T, class S, class Turn>
+inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
+                                    const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
+                                    const batch_schedule& b, Turn&& on_turn) {
+  batch_place q[32];
+  for (int i = 0; i < lanes; ++i) ob[i].contact = T(0);
+  int held = 0;
+  for (;;) {
+    batch_turn t;
+    int waiting = 0;
+    for (int i = 0; i < lanes; ++i) {
+      t.live += q[i].n < N;
+      waiting += q[i].wants;
+    }
+    if (t.live == 0) break;
+    if (batch_goes(b, waiting, t.live, held)) {
+      held = 0;
+      for (int i = 0; i < lanes; ++i) {
+        if (!q[i].wants) continue;
+        batch_stages(q[i], s[i], ob[i], table, blades, [&](const S* t0, const S* th, const S* t1, T& f0) {
+          rk4_stages<Law, Blades>(s[i], p[i], t0, th, t1, blades, f0);
+        });
+        ++t.stages;
+      }
+    } else {
+      if (waiting != 0) ++held;
+      for (int i = 0; i < lanes; ++i) {
+        if (q[i].wants || q[i].n >= N) continue;
+        const batch_moved m = batch_move<Blades, Window>(q[i], s[i], ob[i], p[i], lin[i], table, blades, N,
+                                                         b.run, [&] { linear_update(s[i], lin[i]); });
+        t.windows = m.windows > t.windows ? m.windows : t.windows;
+        t.window_failed |= m.window_failed;
+        t.screened |= m.screened;
+        t.matrix |= m.matrix;
+      }
+    }
+    on_turn(t);
+  }
+}
+
+}  // namespace rotorsweep::kernels
