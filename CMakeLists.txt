@@ -20,7 +20,9 @@ option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT
 # --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected). Off
 # until the test suite has run with it on a GPU (its A/B bench has, bench/RESULTS.md).
 option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" OFF)
-set(ROTORSWEEP_CUDA_BATCH "8" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
+# 8 is the cost model's choice (bench/warp_schedule); lockstep stays the default until the
+# batched warps have run on a GPU (bench/RESULTS.md).
+set(ROTORSWEEP_CUDA_BATCH "0" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
 if(NOT ROTORSWEEP_CUDA_BATCH MATCHES "^[0-9]+$")
   message(FATAL_ERROR "ROTORSWEEP_CUDA_BATCH must be a whole number of threads (0: lockstep), not '${ROTORSWEEP_CUDA_BATCH}'")
 endif()

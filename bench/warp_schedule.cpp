@@ -172,8 +172,16 @@ int main(int argc, char** argv) {
       lanes, N, revs);
   std::printf(
       "| warp | schedule (batch, wait, run) | per lane-step | lockstep / this |\n|---|---|---|---|\n");
-  const k::batch_schedule schedules[] = {
-      k::cuda_batch_schedule, {8, 4, 1}, {12, 4, 1}, {12, 4, 2}, {16, 4, 2}, {12, 16, 1}, {4, 4, 4}};
+  const k::batch_schedule schedules[] = {k::tuned_batch_schedule,
+                                         {8, 4, 1},
+                                         {12, 4, 2},
+                                         {16, 4, 2},
+                                         {12, 16, 1},
+                                         {6, 4, 4},
+                                         {4, 4, 4},
+                                         {4, 8, 4},
+                                         {2, 4, 4},
+                                         {4, 4, 8}};
   for (int kind = 0; kind < 3; ++kind) {
     const bool twins = kind == 1, quiet = kind == 2;
     const char* name = twins ? "16 pixels + twins" : quiet ? "32 lanes, no contact" : "32 lanes";
@@ -185,14 +193,14 @@ int main(int argc, char** argv) {
                 base / (lock.thread / lock.steps));
     std::printf("| %s | lockstep | %.1f | 1 |\n", name, base);
     for (const auto& b : schedules) {
-      if (quiet && (b.batch != k::cuda_batch_schedule.batch || b.wait != k::cuda_batch_schedule.wait))
+      if (quiet && (b.batch != k::tuned_batch_schedule.batch || b.wait != k::tuned_batch_schedule.wait))
         continue;
       const cost c =
           run(start, revs, [&](std::vector<lane>& w, cost& cc) { batched_revolution(w, t, N, b, cc); });
       const double per = c.warp / c.steps * 32;
       std::printf("| %s | %d, %d, %d%s | %.1f | %.2f |\n", name, b.batch, b.wait, b.run,
-                  b.batch == k::cuda_batch_schedule.batch && b.wait == k::cuda_batch_schedule.wait &&
-                          b.run == k::cuda_batch_schedule.run
+                  b.batch == k::tuned_batch_schedule.batch && b.wait == k::tuned_batch_schedule.wait &&
+                          b.run == k::tuned_batch_schedule.run
                       ? " (tuned)"
                       : "",
                   per, base / per);

@@ -9,12 +9,12 @@
 #include "rotorsweep/kernels/rk4.hpp"
 #include "rotorsweep/kernels/trig.hpp"
 
-// The CUDA build's schedule (bench/RESULTS.md): threads that wait together for the stages
-// before they take them (0: lockstep, every thread of a warp at the same step), the warp's
-// turns after which a waiting thread goes anyway, and the cleared windows a moving thread
-// takes in one turn.
+// The CUDA build's schedule (CMake's ROTORSWEEP_CUDA_BATCH; bench/RESULTS.md): threads that
+// wait together for the stages before they take them (0: lockstep, every thread of a warp at
+// the same step), the warp's turns after which a waiting thread goes anyway, and the cleared
+// windows a moving thread takes in one turn.
 #ifndef ROTORSWEEP_CUDA_BATCH
-#define ROTORSWEEP_CUDA_BATCH 8
+#define ROTORSWEEP_CUDA_BATCH 0
 #endif
 #ifndef ROTORSWEEP_CUDA_BATCH_WAIT
 #define ROTORSWEEP_CUDA_BATCH_WAIT 4
@@ -31,6 +31,9 @@ struct batch_schedule {
   int wait;   // go once a thread has waited this many of the warp's turns
   int run;    // cleared windows a moving thread takes in one turn (at least 1)
 };
+
+/// The cost model's best schedule for the reference case (bench/warp_schedule).
+inline constexpr batch_schedule tuned_batch_schedule{8, 4, 4};
 
 inline constexpr batch_schedule cuda_batch_schedule{
     ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
