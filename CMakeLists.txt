@@ -17,12 +17,13 @@ else()
 endif()
 option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT})
 # Float kernels on the GPU with nvcc's fast division and square root (--prec-div=false
-# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected). Off
-# until the test suite has run with it on a GPU (its A/B bench has, bench/RESULTS.md).
-option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" OFF)
-# 8 is the cost model's choice (bench/warp_schedule); lockstep stays the default until the
-# batched warps have run on a GPU (bench/RESULTS.md).
-set(ROTORSWEEP_CUDA_BATCH "0" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
+# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected): float
+# plain 1.13x, twin 1.09x, tangent 1.17x on an H200; the whole suite passes with it on an
+# H100 (bench/RESULTS.md).
+option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
+# H100, 1M lanes, against lockstep (0): double plain 1.48x, twin 1.36x, tangent 1.35x; float
+# 1.27x, 1.17x, 1.18x; 4 ran 2-8 % faster than 8 and 16 (bench/RESULTS.md).
+set(ROTORSWEEP_CUDA_BATCH "4" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
 if(NOT ROTORSWEEP_CUDA_BATCH MATCHES "^[0-9]+$")
   message(FATAL_ERROR "ROTORSWEEP_CUDA_BATCH must be a whole number of threads (0: lockstep), not '${ROTORSWEEP_CUDA_BATCH}'")
 endif()

@@ -251,9 +251,11 @@ class cuda_backend final : public backend {
   // About half a second of kernel time per call at the expected rates: transfers amortised.
   double lane_steps_per_call() const override { return 2.5e10 * double(gpus_.size()); }
   // The same binary gives the same bytes on any sm_90 card and any GPU count; the fast float
-  // build's float bits are its own.
+  // build's float bits are its own, and so are the batched warps' (nvcc fuses a few
+  // multiply-adds differently there than in lockstep; any batch size gives the same bytes).
   std::string result_identity() const override {
-    return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float" : "");
+    return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float" : "") +
+           (cuda_warp_batch() > 0 ? "/batched" : "");
   }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);

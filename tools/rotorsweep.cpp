@@ -256,10 +256,10 @@ int run_info() {
     if (rs::cuda_warp_batch() > 0)
       std::printf(
           "GPU warps: batched, threads take the stages %d together (-DROTORSWEEP_CUDA_BATCH=0 for "
-          "lockstep; same bits)\n",
+          "lockstep)\n",
           rs::cuda_warp_batch());
     else
-      std::printf("GPU warps: lockstep (-DROTORSWEEP_CUDA_BATCH=8 batches the stages; same bits)\n");
+      std::printf("GPU warps: lockstep (-DROTORSWEEP_CUDA_BATCH=4 batches the stages: faster)\n");
   }
   return 0;
 }

@@ -99,7 +99,7 @@ void check_schedules(int blades, int lanes = 32) {
   ASSERT_GE(rubbing, c.lanes / 4) << "the case must rub in many lanes";
   ASSERT_LE(rubbing, c.lanes - c.lanes / 4) << "and leave many lanes free";
   for (const k::batch_schedule b :
-       {k::tuned_batch_schedule, k::batch_schedule{4, 4, 4}, k::batch_schedule{1, 0, 1},
+       {k::tuned_batch_schedule, k::batch_schedule{8, 4, 4}, k::batch_schedule{1, 0, 1},
         k::batch_schedule{32, 1 << 20, 1}, k::batch_schedule{12, 16, 2}}) {
     SCOPED_TRACE(testing::Message() << "batch " << b.batch << " wait " << b.wait << " run " << b.run);
     const auto e = c.in_a_warp<Blades, Window>(b);

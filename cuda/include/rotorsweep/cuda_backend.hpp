@@ -29,7 +29,8 @@ bool cuda_fast_float();
 
 /// The threads of a CUDA warp that wait for each other and take the RK4 stages together
 /// (ROTORSWEEP_CUDA_BATCH; kernels/warp_batch.hpp), or 0 where the warps run in lockstep.
-/// Each thread's bits are the same either way.
+/// Each lane's bits depend on its own state alone either way; a batched and a lockstep build
+/// differ at the rounding level (nvcc fuses a few multiply-adds differently in the two).
 int cuda_warp_batch();
 
 /// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).

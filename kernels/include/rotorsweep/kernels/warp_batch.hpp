@@ -14,7 +14,7 @@
 // the same step), the warp's turns after which a waiting thread goes anyway, and the cleared
 // windows a moving thread takes in one turn.
 #ifndef ROTORSWEEP_CUDA_BATCH
-#define ROTORSWEEP_CUDA_BATCH 0
+#define ROTORSWEEP_CUDA_BATCH 4
 #endif
 #ifndef ROTORSWEEP_CUDA_BATCH_WAIT
 #define ROTORSWEEP_CUDA_BATCH_WAIT 4
@@ -32,8 +32,9 @@ struct batch_schedule {
   int run;    // cleared windows a moving thread takes in one turn (at least 1)
 };
 
-/// The cost model's best schedule for the reference case (bench/warp_schedule).
-inline constexpr batch_schedule tuned_batch_schedule{8, 4, 4};
+/// The schedule the CUDA build takes by default: the fastest of those run on an H100, and
+/// near the cost model's best (bench/warp_schedule).
+inline constexpr batch_schedule tuned_batch_schedule{4, 4, 4};
 
 inline constexpr batch_schedule cuda_batch_schedule{
     ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
@@ -122,8 +123,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_stages(batch_place& q, state4<T>& s, 
 /// them, the others idle: 4.9 % of the reference case's lane-steps take the stages but 38 %
 /// of its warp-steps do. Here a thread whose next step needs the stages waits while the
 /// others move on (batch_move); the waiting threads take the stages together when
-/// batch_goes. Each thread takes the same steps on the same values as in lockstep, so its
-/// bits do not change; the revolution ends for the whole warp at once.
+/// batch_goes. Each thread takes the same steps on the same values as in lockstep (the CPU
+/// emulation's tests check it to the bit; on an H100 with nvcc's contraction off the two give
+/// the same bytes, with it on they differ at the rounding level, the multiply-adds fused
+/// differently in the two code layouts); the revolution ends for the whole warp at once.
 template <int Blades, int Window, class T, class S, class Matrix, class Stages>
 __device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
                                                 const linear_rk4<T>& lin, const S* table, int blades, int N,
