@@ -36,6 +36,7 @@ struct batch_schedule {
 /// near the cost model's best (bench/warp_schedule).
 inline constexpr batch_schedule tuned_batch_schedule{4, 4, 4};
 
+/// The schedule this CUDA build compiles in (the macros above).
 inline constexpr batch_schedule cuda_batch_schedule{
     ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
     ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1};
