@@ -11,6 +11,7 @@
 
 #include "rotorsweep/ensemble.hpp"
 #include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/lane_sink.hpp"
 #include "rotorsweep/throughput.hpp"
 
 namespace k = rotorsweep::kernels;
@@ -121,13 +122,11 @@ void batched_revolution(std::vector<lane>& w, const double* table, int N, const 
 std::vector<lane> reference_lanes(std::size_t lanes, int N, bool twins, bool quiet) {
   auto e = rotorsweep::reference_ensemble<double>(lanes, N);
   if (twins) e.seed_twins(1e-9);
+  const auto d = rotorsweep::detail::lanes_of(e);
   std::vector<lane> out;
   for (std::size_t i = 0; i < lanes; ++i) {
     lane l;
-    int f = 0;
-#define ROTORSWEEP_LOAD_FIELD(name) l.p.name = e.coeffs[std::size_t(f++)][i];
-    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
-#undef ROTORSWEEP_LOAD_FIELD
+    l.p = k::load_lane_coeffs(d, static_cast<long long>(i));
     l.lin = k::make_linear_rk4(l.p);
     l.s = {e.x[i], e.y[i], e.vx[i], e.vy[i]};
     if (quiet) l.s = {0, 0, 0, 0}, l.p.e = 0;  // the ring centred: no blade ever touches
