@@ -46,6 +46,16 @@ void check_screen_table(int N, int B) {
   const int W = N / k::window_steps;
   ASSERT_EQ(t.data.size(), static_cast<std::size_t>(k::window_offset(W, N, B)));
   for (int n = 0; n < N; ++n) check_entry(t.data.data() + k::screen_offset(n, N, B), n, 1, N, B);
+  // Every entry starts at a multiple of screen_align scalars (a GPU reads it in 16-byte
+  // pieces) and its padding is zero.
+  const int used = 3 * B + 2;
+  for (int e = 0; e < N + W; ++e) {
+    const auto o = k::screen_offset(e, N, B);
+    ASSERT_EQ(o % k::screen_align, 0) << e;
+    for (int i = used; i < k::screen_stride(B); ++i) ASSERT_EQ(t.data[std::size_t(o + i)], T(0)) << e;
+  }
+  ASSERT_LE(k::trig_offset(2 * N + 1, B), k::screen_offset(0, N, B));
+  ASSERT_LT(k::screen_offset(0, N, B) - k::trig_offset(2 * N + 1, B), k::screen_align);
   for (int w = 0; w < W; ++w)
     check_entry(t.data.data() + k::window_offset(w, N, B), w * k::window_steps, k::window_steps, N, B);
 }

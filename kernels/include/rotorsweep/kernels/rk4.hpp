@@ -99,10 +99,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
 /// plus the rounding allowance of the key (64 eps of the largest magnitude in sight): where
 /// it holds, no stage of the step touches (rhs finds no blade in contact). sc: the step's
 /// screen entry.
-template <int Blades, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, const lane_coeffs<T>& p,
-                                                          const T& kx, const T& kv, const T& sm, const S* sc,
-                                                          int blades) {
+template <int Blades, class T, class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, const lane_coeffs<T>& p,
+                                                        const T& kx, const T& kv, const T& sm, const E& sc,
+                                                        int blades) {
   using std::abs;
   const int nb = Blades > 0 ? Blades : blades;
   const T ax = abs(s.x);
@@ -114,13 +114,56 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, co
   const T q = X * X + max(uh * (uh + p.two_delta), ul * (ul + p.two_delta));
   T w = s.x * T(sc[0]) + u * T(sc[1]) - p.delta * T(sc[2]);
   for (int j = 1; j < nb; ++j) {
-    const S* b = sc + screen_per_blade * j;
-    w = max(s.x * T(b[0]) + u * T(b[1]) - p.delta * T(b[2]), w);
+    const int b = screen_per_blade * j;
+    w = max(s.x * T(sc[b]) + u * T(sc[b + 1]) - p.delta * T(sc[b + 2]), w);
   }
   const T au = abs(u) + dy;
   w += (dx + dy) + X * T(sc[screen_per_blade * nb]) + au * T(sc[screen_per_blade * nb + 1]);
   const T m = X + au + p.R + p.L;
   return q + p.two_L * w + sm * (m * m) < T(0);
+}
+
+/// A screen entry copied into registers, of Stride scalars (a multiple of screen_align): on a
+/// GPU in 16-byte loads (the entries are aligned to them), 3 instead of 11 for three float
+/// blades; elsewhere a plain copy.
+template <int Stride, class S>
+struct screen_entry {
+  S v[Stride];
+  ROTORSWEEP_HD ROTORSWEEP_INLINE explicit screen_entry(const S* sc) {
+    static_assert(Stride % screen_align == 0, "screen entries are padded to screen_align");
+#if defined(__CUDA_ARCH__)
+    if constexpr (std::is_same_v<S, float>) {
+      const float4* q = reinterpret_cast<const float4*>(sc);
+      for (int i = 0; i < Stride / 4; ++i) {
+        const float4 a = __ldg(q + i);
+        v[4 * i] = a.x, v[4 * i + 1] = a.y, v[4 * i + 2] = a.z, v[4 * i + 3] = a.w;
+      }
+    } else {
+      static_assert(std::is_same_v<S, double>, "a GPU table holds float or double");
+      const double2* q = reinterpret_cast<const double2*>(sc);
+      for (int i = 0; i < Stride / 2; ++i) {
+        const double2 a = __ldg(q + i);
+        v[2 * i] = a.x, v[2 * i + 1] = a.y;
+      }
+    }
+#else
+    for (int i = 0; i < Stride; ++i) v[i] = sc[i];
+#endif
+  }
+  ROTORSWEEP_HD ROTORSWEEP_INLINE const S& operator[](int i) const { return v[i]; }
+};
+
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, const lane_coeffs<T>& p,
+                                                          const T& kx, const T& kv, const T& sm,
+                                                          const S* entry, int blades) {
+  // A fixed blade count reads the entry in one go; a runtime one where it is used.
+  if constexpr (Blades > 0) {
+    const screen_entry<static_cast<int>(screen_stride(Blades)), S> sc(entry);
+    return clear_of_ring_from<Blades>(s, p, kx, kv, sm, sc, blades);
+  } else {
+    return clear_of_ring_from<Blades>(s, p, kx, kv, sm, entry, blades);
+  }
 }
 
 template <int Blades, class T, class S>

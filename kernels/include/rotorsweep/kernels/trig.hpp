@@ -36,12 +36,18 @@ ROTORSWEEP_HD inline constexpr std::int64_t trig_offset(std::int64_t k, int blad
 /// (2n, 2n + 1, 2n + 2): per blade cos and sin at the midpoint and min (1 - sin); then the
 /// largest |cos - cos mid| and |sin - sin mid| of any blade. It lets a lane rule out contact
 /// for the whole step with a few operations (see clear_of_ring).
+/// Screen entries start and repeat at multiples of screen_align scalars (the padding is
+/// zero), so that a GPU reads one in 16-byte pieces (load_screen_entry).
 inline constexpr int screen_per_blade = 3;
+inline constexpr int screen_align = 4;
+ROTORSWEEP_HD inline constexpr std::int64_t align_screen(std::int64_t n) {
+  return (n + screen_align - 1) / screen_align * screen_align;
+}
 ROTORSWEEP_HD inline constexpr std::int64_t screen_stride(int blades) {
-  return static_cast<std::int64_t>(blades) * screen_per_blade + 2;
+  return align_screen(static_cast<std::int64_t>(blades) * screen_per_blade + 2);
 }
 ROTORSWEEP_HD inline constexpr std::int64_t screen_offset(std::int64_t n, int N, int blades) {
-  return trig_offset(2 * static_cast<std::int64_t>(N) + 1, blades) + n * screen_stride(blades);
+  return align_screen(trig_offset(2 * static_cast<std::int64_t>(N) + 1, blades)) + n * screen_stride(blades);
 }
 
 /// Steps per window: behind the N step screens, one screen entry of the same layout per

@@ -41,6 +41,24 @@ inline constexpr batch_schedule cuda_batch_schedule{
     ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
     ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1};
 
+/// The parts of a revolution's table a batched thread reads, found once: the threads of a
+/// warp are at different steps, so each forms its own addresses (one multiply from these).
+template <class S>
+struct batch_tables {
+  const S* stages;   // stage phase k at stages + k * stride
+  const S* screens;  // step n's screen at screens + n * sstride
+  const S* windows;  // window w's screen at windows + w * sstride
+  int stride;        // trig_per_blade * blades
+  int sstride;       // screen_stride(blades)
+};
+
+template <int Blades, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE batch_tables<S> make_batch_tables(const S* table, int blades, int N) {
+  const int nb = Blades > 0 ? Blades : blades;
+  return {table, table + screen_offset(0, N, nb), table + window_offset(0, N, nb), trig_per_blade * nb,
+          static_cast<int>(screen_stride(nb))};
+}
+
 /// Where one thread of a batched warp is in its revolution.
 struct batch_place {
   int n = 0;           // the next step
@@ -67,13 +85,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool batch_goes(const batch_schedule& b, int wai
 template <int Blades, int Window, class T, class S, class Matrix>
 ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>& s, step_observers<T>& ob,
                                                        const lane_coeffs<T>& p, const linear_rk4<T>& lin,
-                                                       const S* table, int blades, int N, int run,
+                                                       const batch_tables<S>& tb, int blades, int N, int run,
                                                        Matrix&& matrix_step) {
+  // Strides are compile-time constants where the blade count is.
+  const int sstride = Blades > 0 ? static_cast<int>(screen_stride(Blades)) : tb.sstride;
   batch_moved m;
   for (;;) {
     if constexpr (Window > 1) {
       if (q.dirty == 0 && q.n < (N / Window) * Window) {
-        if (clear_of_ring_for_window<Blades>(s, p, lin, table + window_offset(q.n / Window, N, blades),
+        const int w = static_cast<int>(static_cast<unsigned>(q.n) / Window);
+        if (clear_of_ring_for_window<Blades>(s, p, lin, tb.windows + static_cast<long long>(w) * sstride,
                                              blades)) {
           // No stage touches: the force observer and the contact count stay as they are.
           for (int j = 0; j < Window; ++j) {
@@ -90,7 +111,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>
     }
     m.screened = true;
     const T r2 = radius2(s);
-    if (clear_of_ring<Blades>(s, p, lin, table + screen_offset(q.n, N, blades), blades)) {
+    if (clear_of_ring<Blades>(s, p, lin, tb.screens + static_cast<long long>(q.n) * sstride, blades)) {
       matrix_step();
       observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
       ++q.n;
@@ -104,13 +125,13 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>
 }
 
 /// A waiting thread takes its step's four stages: stages(t0, th, t1, f0).
-template <class T, class S, class Stages>
+template <int Blades, class T, class S, class Stages>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_stages(batch_place& q, state4<T>& s, step_observers<T>& ob,
-                                                  const S* table, int blades, Stages&& stages) {
-  const int stride = trig_per_blade * blades;
+                                                  const batch_tables<S>& tb, Stages&& stages) {
+  const int stride = Blades > 0 ? trig_per_blade * Blades : tb.stride;
   const T r2 = radius2(s);
   T f0;
-  const S* t0 = table + 2 * static_cast<long long>(stride) * q.n;
+  const S* t0 = tb.stages + static_cast<long long>(q.n) * (2 * stride);
   stages(t0, t0 + stride, t0 + 2 * stride, f0);
   observe(ob, f0, r2);
   ++q.n;
@@ -133,6 +154,7 @@ __device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>&
                                                 const linear_rk4<T>& lin, const S* table, int blades, int N,
                                                 Matrix&& matrix_step, Stages&& stages, unsigned warp) {
   constexpr batch_schedule b = cuda_batch_schedule;
+  const batch_tables<S> tb = make_batch_tables<Blades>(table, blades, N);
   ob.contact = T(0);
   batch_place q;
   int held = 0;  // the warp's turns since its first waiting thread began to wait
@@ -142,11 +164,11 @@ __device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>&
     const unsigned waiting = __ballot_sync(warp, q.wants);
     if (batch_goes(b, __popc(waiting), __popc(live), held)) {
       held = 0;
-      if (q.wants) batch_stages(q, s, ob, table, blades, stages);
+      if (q.wants) batch_stages<Blades>(q, s, ob, tb, stages);
     } else {
       if (waiting != 0) ++held;
       if (!q.wants && q.n < N)
-        batch_move<Blades, Window>(q, s, ob, p, lin, table, blades, N, b.run, matrix_step);
+        batch_move<Blades, Window>(q, s, ob, p, lin, tb, blades, N, b.run, matrix_step);
     }
   }
 }
@@ -169,6 +191,7 @@ template <contact_law Law, int Blades, int Window, class T, class S, class Turn>
 inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
                                     const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
                                     const batch_schedule& b, Turn&& on_turn) {
+  const batch_tables<S> tb = make_batch_tables<Blades>(table, blades, N);
   batch_place q[32];
   for (int i = 0; i < lanes; ++i) ob[i].contact = T(0);
   int held = 0;
@@ -184,7 +207,7 @@ inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const l
       held = 0;
       for (int i = 0; i < lanes; ++i) {
         if (!q[i].wants) continue;
-        batch_stages(q[i], s[i], ob[i], table, blades, [&](const S* t0, const S* th, const S* t1, T& f0) {
+        batch_stages<Blades>(q[i], s[i], ob[i], tb, [&](const S* t0, const S* th, const S* t1, T& f0) {
           rk4_stages<Law, Blades>(s[i], p[i], t0, th, t1, blades, f0);
         });
         ++t.stages;
@@ -193,7 +216,7 @@ inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const l
       if (waiting != 0) ++held;
       for (int i = 0; i < lanes; ++i) {
         if (q[i].wants || q[i].n >= N) continue;
-        const batch_moved m = batch_move<Blades, Window>(q[i], s[i], ob[i], p[i], lin[i], table, blades, N,
+        const batch_moved m = batch_move<Blades, Window>(q[i], s[i], ob[i], p[i], lin[i], tb, blades, N,
                                                          b.run, [&] { linear_update(s[i], lin[i]); });
         t.windows = m.windows > t.windows ? m.windows : t.windows;
         t.window_failed |= m.window_failed;
