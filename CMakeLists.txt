@@ -27,6 +27,11 @@ set(ROTORSWEEP_CUDA_BATCH "4" CACHE STRING "CUDA warps: threads that take the RK
 if(NOT ROTORSWEEP_CUDA_BATCH MATCHES "^[0-9]+$")
   message(FATAL_ERROR "ROTORSWEEP_CUDA_BATCH must be a whole number of threads (0: lockstep), not '${ROTORSWEEP_CUDA_BATCH}'")
 endif()
+# Pooled lanes for the plain CUDA kernels (kernels/lane_pool.hpp): a block's lanes in shared
+# memory handed to its threads as work items. More threads per warp do useful work, but the
+# block's barriers cost more than that gains: float 0.93x, double 0.82x of the batched warps
+# on an H100 (bench/RESULTS.md). For experiments.
+option(ROTORSWEEP_ENABLE_CUDA_POOL "CUDA plain kernels with a block's lanes pooled in shared memory" OFF)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -134,6 +139,9 @@ if(ROTORSWEEP_ENABLE_CUDA)
   endif()
   # Batched warps (kernels/warp_batch.hpp); 0 builds the lockstep kernels.
   target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_BATCH=${ROTORSWEEP_CUDA_BATCH})
+  if(ROTORSWEEP_ENABLE_CUDA_POOL)
+    target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_POOL=1)
+  endif()
   target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE CUDA::cudart_static)
 else()
   add_library(rotorsweep_cuda STATIC cuda/cuda_stub.cpp)

@@ -1,8 +1,9 @@
 // A cost model of the CUDA warp schedules, run on the CPU: the reference case's lanes (or
 // twin pairs) go through their revolutions in emulated 32-thread warps, in lockstep and
-// batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), and every warp's
-// divergent paths are counted as warp instructions. It leaves out latency, occupancy and
-// memory: it bounds what batching can give and does not predict a rate.
+// batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), and in pools of a
+// block's lanes (kernels/lane_pool.hpp); every warp's divergent paths are counted as warp
+// instructions. It leaves out latency, occupancy and memory; with the costs below it came
+// within 4 % of the batched float kernel's instruction count on an H100.
 //   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096]
 #include <algorithm>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "rotorsweep/ensemble.hpp"
 #include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/kernels/lane_pool.hpp"
 #include "rotorsweep/lane_sink.hpp"
 #include "rotorsweep/throughput.hpp"
 
@@ -18,8 +20,11 @@ namespace k = rotorsweep::kernels;
 
 namespace {
 
-// Warp instructions per path (from the ncu instruction totals of the lockstep kernel).
-constexpr double window_screen = 30, matrix_step = 12, step_screen = 30, stages = 420, turn_votes = 20;
+// Warp instructions per path: ncu's per-instruction counts of the batched float kernel on an
+// H100 (commit 3f7b064; bench/RESULTS.md). A pool item loads and stores its lane (~50), and
+// a pool round costs each warp of the block its lists and three barriers (~30).
+constexpr double window_screen = 58, matrix_step = 17.75, step_screen = 53, stages = 530, turn_votes = 20,
+                 pool_item = 50, pool_round = 30;
 
 struct lane {
   k::state4<double> s;
@@ -119,6 +124,51 @@ void batched_revolution(std::vector<lane>& w, const double* table, int N, const 
   c.steps += double(w.size()) * N;
 }
 
+// A warp's cost for a group of moves taken together: the longest run of windows, and every
+// path some thread took.
+double moves_cost(const std::vector<k::pool_moved>& items) {
+  int windows = 0;
+  bool failed = false, screened = false, matrix = false;
+  for (const auto& m : items) {
+    windows = std::max(windows, m.move.windows);
+    failed |= m.move.window_failed;
+    screened |= m.move.screened;
+    matrix |= m.move.matrix;
+  }
+  return windows * (window_screen + k::window_steps * matrix_step) + (failed ? window_screen : 0) +
+         (screened ? step_screen : 0) + (matrix ? matrix_step : 0);
+}
+
+// `revs` revolutions of a pool of lanes (one CUDA block: lanes + 32 threads), through the
+// emulation of the pool kernel; each round's items go to whole warps, stage items first.
+void pooled_revolutions(std::vector<lane>& w, const double* table, int N, int revs, const k::pool_schedule& b,
+                        cost& c) {
+  std::vector<k::state4<double>> s(w.size());
+  std::vector<k::step_observers<double>> ob(w.size());
+  std::vector<k::lane_coeffs<double>> p(w.size());
+  std::vector<k::linear_rk4<double>> lin(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) s[i] = w[i].s, ob[i] = w[i].ob, p[i] = w[i].p, lin[i] = w[i].lin;
+  const double warps = double(w.size() + 32 + 31) / 32;
+  k::emulate_pool<k::contact_law::linear, 3, k::window_steps>(
+      s.data(), ob.data(), p.data(), lin.data(), int(w.size()), table, 3, N, revs, b,
+      [](int, int, const k::state4<double>&, const k::step_observers<double>&, bool) {},
+      [&](const std::vector<k::pool_moved>& staged, const std::vector<k::pool_moved>& moving) {
+        c.warp += warps * pool_round;
+        for (const auto* items : {&staged, &moving})
+          for (std::size_t w0 = 0; w0 < items->size(); w0 += 32) {
+            const std::vector<k::pool_moved> g(items->begin() + long(w0),
+                                               items->begin() + long(std::min(items->size(), w0 + 32)));
+            c.warp += pool_item + (items == &staged ? stages : 0) + moves_cost(g);
+            for (const auto& m : g) {
+              const std::vector<k::pool_moved> one{m};
+              c.thread += (m.stages ? stages : 0) + moves_cost(one);
+            }
+          }
+      });
+  for (std::size_t i = 0; i < w.size(); ++i) w[i].s = s[i], w[i].ob = ob[i];
+  c.steps += double(w.size()) * N * revs;
+}
+
 std::vector<lane> reference_lanes(std::size_t lanes, int N, bool twins, bool quiet) {
   auto e = rotorsweep::reference_ensemble<double>(lanes, N);
   if (twins) e.seed_twins(1e-9);
@@ -170,7 +220,8 @@ int main(int argc, char** argv) {
       "reference case, %zu lanes, N = %d, %d revolutions after 20; warp instructions per lane-step\n\n",
       lanes, N, revs);
   std::printf(
-      "| warp | schedule (batch, wait, run) | per lane-step | lockstep / this |\n|---|---|---|---|\n");
+      "| warp | schedule (batch, wait, run; or pool) | per lane-step | lockstep / this "
+      "|\n|---|---|---|---|\n");
   const k::batch_schedule schedules[] = {k::tuned_batch_schedule,
                                          {8, 4, 1},
                                          {12, 4, 2},
@@ -204,6 +255,23 @@ int main(int argc, char** argv) {
                       : "",
                   per, base / per);
     }
+    // Pools of 128 lanes (ROTORSWEEP_ENABLE_CUDA_POOL, plain kernels only).
+    if (!twins)
+      for (const k::pool_schedule b :
+           {k::cuda_pool_schedule, k::pool_schedule{4, 0}, k::pool_schedule{8, 1}, k::pool_schedule{2, 1}}) {
+        if (quiet && (b.run != k::cuda_pool_schedule.run || b.chain != k::cuda_pool_schedule.chain)) continue;
+        cost c;
+        for (std::size_t p0 = 0; p0 < start.size(); p0 += 128) {
+          std::vector<lane> w(start.begin() + long(p0),
+                              start.begin() + long(std::min(start.size(), p0 + 128)));
+          pooled_revolutions(w, t, N, revs, b, c);
+        }
+        const double per = c.warp / c.steps * 32;
+        std::printf(
+            "| %s | pool of 128, run %d, chain %d%s | %.1f | %.2f |\n", name, b.run, b.chain,
+            b.run == k::cuda_pool_schedule.run && b.chain == k::cuda_pool_schedule.chain ? " (CUDA)" : "",
+            per, base / per);
+      }
     std::fflush(stdout);
   }
 }

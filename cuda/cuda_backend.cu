@@ -16,6 +16,7 @@
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/kernels/lane_pool.hpp"
 
 namespace rotorsweep {
 
@@ -133,6 +134,150 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mo
     s0.max_r2[i] = ob.max_r2;
   }
 }
+
+// Pooled lanes (kernels/lane_pool.hpp), for the plain kernels where the build asks for them
+// (ROTORSWEEP_ENABLE_CUDA_POOL): a block's pool_lanes lanes live in shared memory; every round
+// each lane still in its revolutions is one item, those that wait for the stages on the first
+// threads, the others behind them from the next whole warp on (one warp more than lanes, so
+// that an item never waits for a thread). Three barriers a round: the lists are built, the
+// items taken, the lanes written back. On an H100 it ran 21 of 32 threads per warp against the
+// batched warps' 13 and 15 % fewer instructions, but its warps waited at the barriers (36 % of
+// their stall samples) and it was slower, kernel only 1.44e11 against 1.55e11 in float and
+// 7.1e10 against 8.7e10 in double (one barrier a round, with appends by atomics, was slower
+// still; bench/RESULTS.md). Off by default.
+#ifndef ROTORSWEEP_CUDA_POOL
+#define ROTORSWEEP_CUDA_POOL 0
+#endif
+#if ROTORSWEEP_CUDA_POOL
+constexpr int pool_lanes = 128;
+constexpr int pool_threads = pool_lanes + 32;
+constexpr int pool_warps = pool_threads / 32;
+template <class T>
+constexpr int pool_min_blocks = sizeof(T) == 8 ? 3 : 5;
+
+// The lanes of a pool, [field][lane]: state, observers, coefficients, the matrix step.
+template <class T>
+struct pool_storage {
+  T s[4][pool_lanes];
+  T ob[3][pool_lanes];
+  T coeffs[kernels::coeff_count][pool_lanes];
+  T lin[9][pool_lanes];
+  int n[pool_lanes];
+  int meta[pool_lanes];         // dirty | wants << 3 | revolution << 4
+  short list[2][pool_threads];  // lanes that wait for the stages, lanes that move
+  int count[2][pool_warps];
+};
+
+template <kernels::contact_law Law, int Blades, class T>
+__global__ void __launch_bounds__(pool_threads, pool_min_blocks<T>)
+    pool_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs) {
+  __shared__ pool_storage<T> m;
+  constexpr kernels::pool_schedule b = kernels::cuda_pool_schedule;
+  const int t = threadIdx.x;
+  const long long base = static_cast<long long>(blockIdx.x) * pool_lanes;
+  const int nl = static_cast<int>(d.lanes - base < pool_lanes ? d.lanes - base : pool_lanes);
+  const auto tb = kernels::make_batch_tables<Blades>(table, blades, N);
+  if (t < pool_lanes) {
+    if (t < nl) {
+      const long long i = base + t;
+      const kernels::lane_coeffs<T> p = kernels::load_lane_coeffs(d.soa, i);
+      int f = 0;
+#define ROTORSWEEP_POOL_STORE(name) m.coeffs[f++][t] = p.name;
+      ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_POOL_STORE)
+#undef ROTORSWEEP_POOL_STORE
+      const auto l = kernels::make_linear_rk4(p);
+      const T lv[9] = {l.dxx, l.dxv, l.dvx, l.dvv, l.sx, l.sv, l.sm, l.wx, l.wv};
+      for (int k = 0; k < 9; ++k) m.lin[k][t] = lv[k];
+      m.s[0][t] = d.soa.x[i];
+      m.s[1][t] = d.soa.y[i];
+      m.s[2][t] = d.soa.vx[i];
+      m.s[3][t] = d.soa.vy[i];
+      m.ob[0][t] = d.soa.max_force_h[i];
+      m.ob[1][t] = d.soa.max_r2[i];
+      m.ob[2][t] = T(0);
+      m.meta[t] = 0;
+    } else {
+      m.meta[t] = revs << 4;  // no lane: never in its revolutions
+    }
+    m.n[t] = 0;
+  }
+  const int warp = t / 32, bit = t % 32;
+  const unsigned below = (1u << bit) - 1u;
+  for (;;) {
+    __syncthreads();  // the last round's items are written back
+    bool stage = false, move = false;
+    if (t < pool_lanes && (m.meta[t] >> 4) < revs) (((m.meta[t] >> 3) & 1) ? stage : move) = true;
+    const unsigned bs = __ballot_sync(~0u, stage), bm = __ballot_sync(~0u, move);
+    if (bit == 0) {
+      m.count[0][warp] = __popc(bs);
+      m.count[1][warp] = __popc(bm);
+    }
+    __syncthreads();
+    int S = 0, M = 0, so = 0, mo = 0;
+    for (int w = 0; w < pool_warps; ++w) {
+      const int cs = m.count[0][w], cm = m.count[1][w];
+      if (w < warp) so += cs, mo += cm;
+      S += cs;
+      M += cm;
+    }
+    if (stage) m.list[0][so + __popc(bs & below)] = static_cast<short>(t);
+    if (move) m.list[1][mo + __popc(bm & below)] = static_cast<short>(t);
+    __syncthreads();
+    if (S + M == 0) break;
+    const int first_move = (S + 31) / 32 * 32;  // the movers start at a whole warp
+    int j = -1;
+    if (t < S)
+      j = m.list[0][t];
+    else if (t >= first_move && t - first_move < M)
+      j = m.list[1][t - first_move];
+    if (j < 0) continue;
+    const long long i = base + j;
+    kernels::lane_coeffs<T> p;
+    int f = 0;
+#define ROTORSWEEP_POOL_LOAD(name) p.name = m.coeffs[f++][j];
+    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_POOL_LOAD)
+#undef ROTORSWEEP_POOL_LOAD
+    const kernels::linear_rk4<T> l{m.lin[0][j], m.lin[1][j], m.lin[2][j], m.lin[3][j], m.lin[4][j],
+                                   m.lin[5][j], m.lin[6][j], m.lin[7][j], m.lin[8][j]};
+    kernels::state4<T> s{m.s[0][j], m.s[1][j], m.s[2][j], m.s[3][j]};
+    kernels::step_observers<T> ob{m.ob[0][j], m.ob[1][j], m.ob[2][j]};
+    const int meta = m.meta[j];
+    kernels::batch_place q;
+    q.n = m.n[j];
+    q.dirty = meta & 7;
+    q.wants = ((meta >> 3) & 1) != 0;
+    int rev = meta >> 4;
+    if (kernels::pool_item<Blades, gpu_window>(
+            q, s, ob, p, l, tb, blades, N, b, [&] { kernels::linear_update(s, l); },
+            [&](const T* t0, const T* th, const T* t1, T& f0) {
+              kernels::rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, f0);
+            }))
+      kernels::pool_next_revolution(
+          q, rev, s, ob, p,
+          [&](int r, const kernels::state4<T>& st, const kernels::step_observers<T>& o, bool ok) {
+            d.out.record(i, r, st.x, st.y, st.vx, st.vy, o.contact, ok);
+          });
+    m.s[0][j] = s.x;
+    m.s[1][j] = s.y;
+    m.s[2][j] = s.vx;
+    m.s[3][j] = s.vy;
+    m.ob[0][j] = ob.max_force_h;
+    m.ob[1][j] = ob.max_r2;
+    m.ob[2][j] = ob.contact;
+    m.n[j] = q.n;
+    m.meta[j] = q.dirty | (q.wants ? 8 : 0) | (rev << 4);
+  }
+  if (t < nl) {
+    const long long i = base + t;
+    d.soa.x[i] = m.s[0][t];
+    d.soa.y[i] = m.s[1][t];
+    d.soa.vx[i] = m.s[2][t];
+    d.soa.vy[i] = m.s[3][t];
+    d.soa.max_force_h[i] = m.ob[0][t];
+    d.soa.max_r2[i] = m.ob[1][t];
+  }
+}
+#endif
 
 // Device memory of one GPU for one precision, grown on demand and kept between calls.
 template <class T>
@@ -255,7 +400,7 @@ class cuda_backend final : public backend {
   // multiply-adds differently there than in lockstep; any batch size gives the same bytes).
   std::string result_identity() const override {
     return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float" : "") +
-           (cuda_warp_batch() > 0 ? "/batched" : "");
+           (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "");
   }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
@@ -402,6 +547,14 @@ class cuda_backend final : public backend {
                                                                     req.revs, static_cast<T>(req.eps));
           return;
         }
+#if ROTORSWEEP_CUDA_POOL
+        if (req.lyapunov == lyapunov_mode::none) {
+          const auto pool_blocks = static_cast<unsigned>((m + pool_lanes - 1) / pool_lanes);
+          pool_kernel<L, B, T>
+              <<<pool_blocks, pool_threads, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs);
+          return;
+        }
+#endif
         kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
           constexpr auto M = decltype(mode)::value;
           if constexpr (M != lyapunov_mode::twin)
@@ -482,6 +635,8 @@ bool cuda_fast_float() { return false; }
 #endif
 
 int cuda_warp_batch() { return ROTORSWEEP_CUDA_BATCH; }
+
+bool cuda_lane_pool() { return ROTORSWEEP_CUDA_POOL != 0; }
 
 std::vector<gpu_info> cuda_devices() {
   int n = 0;

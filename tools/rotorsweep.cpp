@@ -260,6 +260,10 @@ int run_info() {
           rs::cuda_warp_batch());
     else
       std::printf("GPU warps: lockstep (-DROTORSWEEP_CUDA_BATCH=4 batches the stages: faster)\n");
+    if (rs::cuda_lane_pool())
+      std::printf(
+          "GPU plain kernels: pooled lanes, 128 a block in shared memory (an experiment: slower than "
+          "batched warps; -DROTORSWEEP_ENABLE_CUDA_POOL=OFF)\n");
   }
   return 0;
 }

@@ -3,92 +3,11 @@
 // end each revolution with the bits of the same trajectory run alone, whatever the schedule.
 #include <gtest/gtest.h>
 
-#include <cstring>
-#include <vector>
-
-#include "rotorsweep/ensemble.hpp"
-#include "rotorsweep/kernels/integrate.hpp"
-
-namespace k = rotorsweep::kernels;
+#include "rubbing_lanes.hpp"
 
 namespace {
 
-struct lane_result {
-  std::vector<double> values;  // per revolution: x, y, vx, vy, max force, max r^2, contact
-};
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-struct warp_case {
-  int N = 512, revs = 6, lanes = 32, blades = 3;
-  std::vector<k::lane_coeffs<double>> p;
-  std::vector<k::linear_rk4<double>> lin;
-  std::vector<k::state4<double>> start;
-  rotorsweep::trig_table<double> table;
-
-  explicit warp_case(int blade_count, int lane_count = 32) : lanes(lane_count), blades(blade_count) {
-    table = rotorsweep::trig_table<double>::make(N, blades);
-    for (int i = 0; i < lanes; ++i) {
-      k::model_params m;
-      m.blades = blades;
-      m.omega = 0.3 + 0.6 * i / lanes;
-      // Every third lane sits well inside the clearance and never touches.
-      if (i % 3 == 2) m.y0 = 0.5 * (m.R - m.L);
-      p.push_back(k::make_coeffs(m, N));
-      lin.push_back(k::make_linear_rk4(p.back()));
-      start.push_back({i % 3 == 2 ? 0.0 : 0.002 * (1 + i % 4), 0, 0, 0});
-    }
-  }
-
-  template <int Blades, int Window>
-  std::vector<lane_result> alone() const {
-    std::vector<lane_result> out(static_cast<std::size_t>(lanes));
-    for (int i = 0; i < lanes; ++i) {
-      auto s = start[std::size_t(i)];
-      k::step_observers<double> ob{0, 0, 0};
-      for (int r = 0; r < revs; ++r) {
-        k::base_revolution<k::contact_law::linear, Blades, Window>(
-            s, ob, p[std::size_t(i)], lin[std::size_t(i)], table.data.data(), blades, N);
-        k::close_revolution(s, p[std::size_t(i)]);
-        out[std::size_t(i)].values.insert(out[std::size_t(i)].values.end(),
-                                          {s.x, s.y, s.vx, s.vy, ob.max_force_h, ob.max_r2, ob.contact});
-      }
-    }
-    return out;
-  }
-
-  struct emulated {
-    std::vector<lane_result> lanes;
-    long long turns = 0, go_turns = 0, partial_batches = 0, stage_steps = 0;
-  };
-
-  template <int Blades, int Window>
-  emulated in_a_warp(const k::batch_schedule& b) const {
-    emulated e;
-    e.lanes.resize(std::size_t(lanes));
-    auto s = start;
-    std::vector<k::step_observers<double>> ob(std::size_t(lanes), k::step_observers<double>{0, 0, 0});
-    for (int r = 0; r < revs; ++r) {
-      k::emulate_warp_revolution<k::contact_law::linear, Blades, Window>(
-          s.data(), ob.data(), p.data(), lin.data(), lanes, table.data.data(), blades, N, b,
-          [&](const k::batch_turn& t) {
-            ++e.turns;
-            if (t.stages == 0) return;
-            ++e.go_turns;
-            e.stage_steps += t.stages;
-            if (t.stages < t.live) ++e.partial_batches;
-          });
-      for (int i = 0; i < lanes; ++i) {
-        k::close_revolution(s[std::size_t(i)], p[std::size_t(i)]);
-        const auto& q = s[std::size_t(i)];
-        const auto& o = ob[std::size_t(i)];
-        e.lanes[std::size_t(i)].values.insert(e.lanes[std::size_t(i)].values.end(),
-                                              {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
-      }
-    }
-    return e;
-  }
-};
+using namespace rotorsweep_test;
 
 template <int Blades, int Window>
 void check_schedules(int blades, int lanes = 32) {

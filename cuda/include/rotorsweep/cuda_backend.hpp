@@ -33,6 +33,11 @@ bool cuda_fast_float();
 /// differ at the rounding level (nvcc fuses a few multiply-adds differently in the two).
 int cuda_warp_batch();
 
+/// True when this build's plain CUDA kernels pool a block's lanes in shared memory and hand
+/// them to its threads as work items (ROTORSWEEP_ENABLE_CUDA_POOL; kernels/lane_pool.hpp)
+/// instead of running them as batched warps. Off by default: slower on an H100.
+bool cuda_lane_pool();
+
 /// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).
 std::vector<gpu_info> cuda_devices();
 
