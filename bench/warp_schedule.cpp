@@ -100,16 +100,28 @@ void lockstep_revolution(std::vector<lane>& w, const double* table, int N, cost&
   c.steps += double(w.size()) * N;
 }
 
+// A warp's or pool's lanes as the emulations take them: one array per part.
+struct lane_arrays {
+  std::vector<k::state4<double>> s;
+  std::vector<k::step_observers<double>> ob;
+  std::vector<k::lane_coeffs<double>> p;
+  std::vector<k::linear_rk4<double>> lin;
+  explicit lane_arrays(const std::vector<lane>& w) {
+    for (const auto& l : w) s.push_back(l.s), ob.push_back(l.ob), p.push_back(l.p), lin.push_back(l.lin);
+  }
+  // The states and observers back into the lanes.
+  void back(std::vector<lane>& w) const {
+    for (std::size_t i = 0; i < w.size(); ++i) w[i].s = s[i], w[i].ob = ob[i];
+  }
+};
+
 // One batched revolution of a warp through the emulation of warp_revolution.
 void batched_revolution(std::vector<lane>& w, const double* table, int N, const k::batch_schedule& b,
                         cost& c) {
-  std::vector<k::state4<double>> s(w.size());
-  std::vector<k::step_observers<double>> ob(w.size());
-  std::vector<k::lane_coeffs<double>> p(w.size());
-  std::vector<k::linear_rk4<double>> lin(w.size());
-  for (std::size_t i = 0; i < w.size(); ++i) s[i] = w[i].s, ob[i] = w[i].ob, p[i] = w[i].p, lin[i] = w[i].lin;
+  lane_arrays a(w);
   k::emulate_warp_revolution<k::contact_law::linear, 3, k::window_steps>(
-      s.data(), ob.data(), p.data(), lin.data(), int(w.size()), table, 3, N, b, [&](const k::batch_turn& t) {
+      a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, b,
+      [&](const k::batch_turn& t) {
         c.warp += turn_votes;
         if (t.stages > 0) {
           c.warp += stages;
@@ -120,7 +132,7 @@ void batched_revolution(std::vector<lane>& w, const double* table, int N, const 
                   (t.window_failed ? window_screen : 0) + (t.screened ? step_screen : 0) +
                   (t.matrix ? matrix_step : 0);
       });
-  for (std::size_t i = 0; i < w.size(); ++i) w[i].s = s[i], w[i].ob = ob[i];
+  a.back(w);
   c.steps += double(w.size()) * N;
 }
 
@@ -143,14 +155,10 @@ double moves_cost(const std::vector<k::pool_moved>& items) {
 // emulation of the pool kernel; each round's items go to whole warps, stage items first.
 void pooled_revolutions(std::vector<lane>& w, const double* table, int N, int revs, const k::pool_schedule& b,
                         cost& c) {
-  std::vector<k::state4<double>> s(w.size());
-  std::vector<k::step_observers<double>> ob(w.size());
-  std::vector<k::lane_coeffs<double>> p(w.size());
-  std::vector<k::linear_rk4<double>> lin(w.size());
-  for (std::size_t i = 0; i < w.size(); ++i) s[i] = w[i].s, ob[i] = w[i].ob, p[i] = w[i].p, lin[i] = w[i].lin;
+  lane_arrays a(w);
   const double warps = double(w.size() + 32 + 31) / 32;
   k::emulate_pool<k::contact_law::linear, 3, k::window_steps>(
-      s.data(), ob.data(), p.data(), lin.data(), int(w.size()), table, 3, N, revs, b,
+      a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, revs, b,
       [](int, int, const k::state4<double>&, const k::step_observers<double>&, bool) {},
       [&](const std::vector<k::pool_moved>& staged, const std::vector<k::pool_moved>& moving) {
         c.warp += warps * pool_round;
@@ -165,7 +173,7 @@ void pooled_revolutions(std::vector<lane>& w, const double* table, int N, int re
             }
           }
       });
-  for (std::size_t i = 0; i < w.size(); ++i) w[i].s = s[i], w[i].ob = ob[i];
+  a.back(w);
   c.steps += double(w.size()) * N * revs;
 }
 

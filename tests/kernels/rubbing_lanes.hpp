@@ -18,6 +18,15 @@ struct lane_result {
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// True where between a quarter and three quarters of the lanes touch in their first
+// revolution: a case that both rubs and leaves lanes free.
+inline bool rubs_in_a_mix(const std::vector<lane_result>& ref) {
+  const int lanes = static_cast<int>(ref.size());
+  int rubbing = 0;
+  for (const auto& r : ref) rubbing += r.values[6] > 0;
+  return rubbing >= lanes / 4 && rubbing <= lanes - lanes / 4;
+}
+
 struct warp_case {
   int N = 512, revs = 6, lanes = 32, blades = 3;
   std::vector<k::lane_coeffs<double>> p;

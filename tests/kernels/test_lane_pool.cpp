@@ -52,10 +52,7 @@ template <int Blades, int Window>
 void check_pool(int blades, int lanes) {
   const warp_case c(blades, lanes);
   const auto ref = c.alone<Blades, Window>();
-  int rubbing = 0;
-  for (int i = 0; i < c.lanes; ++i) rubbing += ref[std::size_t(i)].values[6] > 0;
-  ASSERT_GE(rubbing, c.lanes / 4) << "the case must rub in many lanes";
-  ASSERT_LE(rubbing, c.lanes - c.lanes / 4) << "and leave many lanes free";
+  ASSERT_TRUE(rubs_in_a_mix(ref)) << "the case must rub in many lanes and leave many free";
   for (const k::pool_schedule b :
        {k::cuda_pool_schedule, k::pool_schedule{1, 0}, k::pool_schedule{8, 4}, k::pool_schedule{2, 2}}) {
     SCOPED_TRACE(testing::Message() << "run " << b.run << " chain " << b.chain);

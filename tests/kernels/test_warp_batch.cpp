@@ -13,10 +13,7 @@ template <int Blades, int Window>
 void check_schedules(int blades, int lanes = 32) {
   const warp_case c(blades, lanes);
   const auto ref = c.alone<Blades, Window>();
-  int rubbing = 0;
-  for (int i = 0; i < c.lanes; ++i) rubbing += ref[std::size_t(i)].values[6] > 0;
-  ASSERT_GE(rubbing, c.lanes / 4) << "the case must rub in many lanes";
-  ASSERT_LE(rubbing, c.lanes - c.lanes / 4) << "and leave many lanes free";
+  ASSERT_TRUE(rubs_in_a_mix(ref)) << "the case must rub in many lanes and leave many free";
   for (const k::batch_schedule b :
        {k::tuned_batch_schedule, k::batch_schedule{8, 4, 4}, k::batch_schedule{1, 0, 1},
         k::batch_schedule{32, 1 << 20, 1}, k::batch_schedule{12, 16, 2}}) {
