@@ -9,7 +9,6 @@ namespace rotorsweep {
 bool cuda_built() { return false; }
 bool cuda_fast_float() { return false; }
 int cuda_warp_batch() { return 0; }
-
 bool cuda_lane_pool() { return false; }
 std::vector<gpu_info> cuda_devices() { return {}; }
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t) {

@@ -185,6 +185,20 @@ extern "C" void on_stop_signal(int sig) {
   std::signal(sig, SIG_DFL);
 }
 
+// on_stop_signal for SIGINT and SIGTERM while it lives, the default again after.
+struct stop_signals {
+  stop_signals() {
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+  }
+  ~stop_signals() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+  stop_signals(const stop_signals&) = delete;
+  stop_signals& operator=(const stop_signals&) = delete;
+};
+
 std::string map_progress_text(const rs::map_progress& p) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "map: tiles %d/%d  %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s",
@@ -563,23 +577,14 @@ int main(int argc, char** argv) {
           mspec.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
           be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", rs::to_string(mspec.prec).c_str());
       warn_float_twin(mspec.prec, mspec.lyapunov.twin());
-      // The handler stays until the outputs are written: a stop asked for after the last tile
-      // lets them be written (a second signal still stops at once), rather than killing the
-      // process silently between its tiles and its files.
-      std::signal(SIGINT, on_stop_signal);
-      std::signal(SIGTERM, on_stop_signal);
-      auto restore_signals = [] {
-        std::signal(SIGINT, SIG_DFL);
-        std::signal(SIGTERM, SIG_DFL);
-      };
+      // The handler stays until the outputs are written (the guard's scope): a stop asked for
+      // after the last tile lets them be written (a second signal still stops at once), rather
+      // than killing the process silently between its tiles and its files.
+      const stop_signals guard;
       auto outcome = rs::run_map(mspec, *be, common.out, ro);
       printer.end_line();
-      if (outcome.status == rs::map_status::already_complete) {
-        restore_signals();
-        return nothing_to_do();
-      }
+      if (outcome.status == rs::map_status::already_complete) return nothing_to_do();
       if (outcome.status == rs::map_status::interrupted) {
-        restore_signals();
         std::fprintf(stderr,
                      "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
                      "continue\n",
@@ -589,7 +594,6 @@ int main(int argc, char** argv) {
       rs::map_context ctx{joined_command_line(argc, argv), common.preset, map_log};
       rs::write_map_outputs(common.out, mspec, outcome, *be, ctx);
       rs::finish_map_dir(common.out);
-      restore_signals();
       std::size_t flagged = 0;
       for (auto f : outcome.result.flag) flagged += f;
       std::fprintf(

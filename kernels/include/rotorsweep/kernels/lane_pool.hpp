@@ -68,9 +68,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool pool_item(batch_place& q, state4<T>& s, ste
 
 /// A pooled lane at its section: integrate_revolutions' close_revolution and sink, then the
 /// next revolution from its first step with the contact count reset (as screened_revolution
-/// does at its start). Returns whether the lane was good.
+/// does at its start).
 template <class T, class Sink>
-ROTORSWEEP_HD ROTORSWEEP_INLINE bool pool_next_revolution(batch_place& q, int& rev, state4<T>& s,
+ROTORSWEEP_HD ROTORSWEEP_INLINE void pool_next_revolution(batch_place& q, int& rev, state4<T>& s,
                                                           step_observers<T>& ob, const lane_coeffs<T>& p,
                                                           Sink&& sink) {
   const bool ok = close_revolution(s, p);
@@ -78,7 +78,6 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool pool_next_revolution(batch_place& q, int& r
   ob.contact = T(0);
   q = batch_place{};
   ++rev;
-  return ok;
 }
 
 /// The CPU's emulation of the CUDA pool kernel for `lanes` trajectories of the state alone

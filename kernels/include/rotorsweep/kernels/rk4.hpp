@@ -123,15 +123,14 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, cons
   return q + p.two_L * w + sm * (m * m) < T(0);
 }
 
-/// A screen entry copied into registers, of Stride scalars (a multiple of screen_align): on a
-/// GPU in 16-byte loads (the entries are aligned to them), 3 instead of 11 for three float
-/// blades; elsewhere a plain copy.
+#if defined(__CUDA_ARCH__)
+/// A screen entry copied into a GPU thread's registers in 16-byte loads (the entries are
+/// aligned to them: screen_align), 3 instead of 11 for three float blades; Stride scalars.
 template <int Stride, class S>
 struct screen_entry {
+  static_assert(Stride % screen_align == 0, "screen entries are padded to screen_align");
   S v[Stride];
-  ROTORSWEEP_HD ROTORSWEEP_INLINE explicit screen_entry(const S* sc) {
-    static_assert(Stride % screen_align == 0, "screen entries are padded to screen_align");
-#if defined(__CUDA_ARCH__)
+  __device__ __forceinline__ explicit screen_entry(const S* sc) {
     if constexpr (std::is_same_v<S, float>) {
       const float4* q = reinterpret_cast<const float4*>(sc);
       for (int i = 0; i < Stride / 4; ++i) {
@@ -146,19 +145,25 @@ struct screen_entry {
         v[2 * i] = a.x, v[2 * i + 1] = a.y;
       }
     }
-#else
-    for (int i = 0; i < Stride; ++i) v[i] = sc[i];
-#endif
   }
-  ROTORSWEEP_HD ROTORSWEEP_INLINE const S& operator[](int i) const { return v[i]; }
+  __device__ __forceinline__ const S& operator[](int i) const { return v[i]; }
 };
+#else
+template <int Stride, class S>
+struct screen_entry;  // GPU code only (clear_of_ring_within)
+#endif
 
 template <int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, const lane_coeffs<T>& p,
                                                           const T& kx, const T& kv, const T& sm,
                                                           const S* entry, int blades) {
-  // A fixed blade count reads the entry in one go; a runtime one where it is used.
-  if constexpr (Blades > 0) {
+  // On a GPU a fixed blade count reads the entry in one go; elsewhere it is read where used.
+#if defined(__CUDA_ARCH__)
+  constexpr bool at_once = Blades > 0;
+#else
+  constexpr bool at_once = false;
+#endif
+  if constexpr (at_once) {
     const screen_entry<static_cast<int>(screen_stride(Blades)), S> sc(entry);
     return clear_of_ring_from<Blades>(s, p, kx, kv, sm, sc, blades);
   } else {
