@@ -136,12 +136,13 @@ void batched_revolution(std::vector<lane>& w, const double* table, int N, const 
   c.steps += double(w.size()) * N;
 }
 
-// A warp's cost for a group of moves taken together: the longest run of windows, and every
-// path some thread took.
-double moves_cost(const std::vector<k::pool_moved>& items) {
+// A warp's cost for the moves [first, last) taken together: the longest run of windows, and
+// every path some thread took.
+double moves_cost(const k::pool_moved* first, const k::pool_moved* last) {
   int windows = 0;
   bool failed = false, screened = false, matrix = false;
-  for (const auto& m : items) {
+  for (const k::pool_moved* it = first; it != last; ++it) {
+    const k::pool_moved& m = *it;
     windows = std::max(windows, m.move.windows);
     failed |= m.move.window_failed;
     screened |= m.move.screened;
@@ -164,13 +165,11 @@ void pooled_revolutions(std::vector<lane>& w, const double* table, int N, int re
         c.warp += warps * pool_round;
         for (const auto* items : {&staged, &moving})
           for (std::size_t w0 = 0; w0 < items->size(); w0 += 32) {
-            const std::vector<k::pool_moved> g(items->begin() + long(w0),
-                                               items->begin() + long(std::min(items->size(), w0 + 32)));
-            c.warp += pool_item + (items == &staged ? stages : 0) + moves_cost(g);
-            for (const auto& m : g) {
-              const std::vector<k::pool_moved> one{m};
-              c.thread += (m.stages ? stages : 0) + moves_cost(one);
-            }
+            const k::pool_moved* first = items->data() + w0;
+            const k::pool_moved* last = items->data() + std::min(items->size(), w0 + 32);
+            c.warp += pool_item + (items == &staged ? stages : 0) + moves_cost(first, last);
+            for (const k::pool_moved* m = first; m != last; ++m)
+              c.thread += (m->stages ? stages : 0) + moves_cost(m, m + 1);
           }
       });
   a.back(w);
