@@ -19,7 +19,9 @@ option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT
 # Float kernels on the GPU with nvcc's fast division and square root (--prec-div=false
 # --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected): float
 # plain 1.13x, twin 1.09x, tangent 1.17x on an H200; the whole suite passes with it on an
-# H100 (bench/RESULTS.md).
+# H100. With it, subnormal floats flush to zero (-ftz=true), which drops the rescaling around
+# every fast square root and division: plain 1.06x more on an H200, the same bytes in the
+# bifurcation diagram (a float of the model never comes near 1e-38; bench/RESULTS.md).
 option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
 # H100, 1M lanes, against lockstep (0): double plain 1.48x, twin 1.36x, tangent 1.35x; float
 # 1.27x, 1.17x, 1.18x; 4 ran 2-8 % faster than 8 and 16 (bench/RESULTS.md).
@@ -133,8 +135,9 @@ if(ROTORSWEEP_ENABLE_CUDA)
   set_target_properties(rotorsweep_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
   target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
   if(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT)
-    # H200, 1M lanes: float plain 1.13x, twin 1.09x, tangent 1.17x (bench/RESULTS.md).
-    target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--prec-div=false --prec-sqrt=false>)
+    # H200, 1M lanes: float plain 1.13x, twin 1.09x, tangent 1.17x; -ftz=true 1.06x more.
+    target_compile_options(rotorsweep_cuda PRIVATE
+                           $<$<COMPILE_LANGUAGE:CUDA>:--prec-div=false --prec-sqrt=false -ftz=true>)
     target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_FAST_FLOAT=1)
   endif()
   # Batched warps (kernels/warp_batch.hpp); 0 builds the lockstep kernels.

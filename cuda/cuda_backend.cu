@@ -396,10 +396,12 @@ class cuda_backend final : public backend {
   // About half a second of kernel time per call at the expected rates: transfers amortised.
   double lane_steps_per_call() const override { return 2.5e10 * double(gpus_.size()); }
   // The same binary gives the same bytes on any sm_90 card and any GPU count; the fast float
-  // build's float bits are its own, and so are the batched warps' (nvcc fuses a few
-  // multiply-adds differently there than in lockstep; any batch size gives the same bytes).
+  // build's float bits are its own (with subnormals flushed since the farthest-first float
+  // contact code came in: a map begun by an earlier build is not resumed by this one), and so
+  // are the batched warps' (nvcc fuses a few multiply-adds differently there than in
+  // lockstep; any batch size gives the same bytes).
   std::string result_identity() const override {
-    return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float" : "") +
+    return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float-ftz" : "") + "/farthest-first" +
            (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "");
   }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
@@ -412,6 +414,11 @@ class cuda_backend final : public backend {
  private:
   template <class T>
   void run(ensemble<T>& e, const trig_table<T>& t, const advance_request& req) {
+    // The batched warps address the table with 32-bit offsets (kernels::batch_tables).
+    if (t.data.size() >= (std::size_t(1) << 32))
+      throw std::runtime_error("CUDA: the trig table of " + std::to_string(t.data.size()) +
+                               " values is too large for the GPU kernels (at most 2^32 - 1); use fewer "
+                               "steps per revolution or blades");
     // Contiguous lane ranges, one per GPU, in whole warps.
     const std::size_t G = gpus_.size(), n = e.padded;
     const std::size_t warps = (n + 31) / 32;

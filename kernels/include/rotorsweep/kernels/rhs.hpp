@@ -100,28 +100,39 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
       A->yy -= mry * dg * ry + g;
     }
   };
-  if constexpr (std::is_same_v<T, double>) {
-    // One double lane (the scalar backend, a CUDA thread): the farthest-reaching blade
-    // first, the others only if they touch too. On a GPU the lanes of a warp that touch with
-    // different blades then share one pass of the contact code instead of one pass per blade
-    // (H100, double: 1.085x). In float it cost the kernel a block per SM (79 -> 84
-    // registers) and 5 %, so float lanes keep the loop below.
+  if constexpr (std::is_arithmetic_v<T>) {
+    // One lane (the scalar backend, a CUDA thread): the farthest-reaching blade first, picked
+    // by selects so that its trig stays in registers, and the others only where the
+    // runner-up touches too (0.15 % of the reference case's stages). A warp whose lanes touch
+    // with different blades then runs the contact code once per stage instead of once per
+    // blade: H200, 1M lanes, float 1.05x and double 1.03x over a loop over the blades (float)
+    // and an index-chosen farthest blade (double); the same bytes in double (bench/RESULTS.md).
+    // D is monotone in w, so the runner-up's D tells whether a second blade touches.
+    T cm(trig[0]), sm(trig[1]);
+    T wm = blade_reach(s.x, u, cm, sm, T(trig[2]), p);
+    T w2 = -INFINITY;  // the largest reach of the other blades
     int jm = 0;
-    T wmax = blade_reach(s.x, u, T(trig[0]), T(trig[1]), T(trig[2]), p);
     for (int j = 1; j < nb; ++j) {
       const S* t = trig + trig_per_blade * j;
-      const T w = blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p);
-      if (w > wmax) wmax = w, jm = j;
+      const T c(t[0]), sn(t[1]);
+      const T w = blade_reach(s.x, u, c, sn, T(t[2]), p);
+      const bool further = w > wm;  // ties keep the first blade
+      w2 = further ? wm : max(w, w2);
+      cm = further ? c : cm;
+      sm = further ? sn : sm;
+      jm = further ? j : jm;
+      wm = further ? w : wm;
     }
-    const T Dm = penetration_key(q, wmax, p);
+    const T Dm = penetration_key(q, wm, p);
     if (Dm > T(0)) {
-      const S* tm = trig + trig_per_blade * jm;
-      touch(T(tm[0]), T(tm[1]), Dm, true);
-      for (int j = 0; j < nb; ++j) {
-        if (j == jm) continue;
-        const S* t = trig + trig_per_blade * j;
-        const T D = penetration_key(q, blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), p);
-        if (D > T(0)) touch(T(t[0]), T(t[1]), D, true);
+      touch(cm, sm, Dm, true);
+      if (penetration_key(q, w2, p) > T(0)) {
+        for (int j = 0; j < nb; ++j) {
+          if (j == jm) continue;
+          const S* t = trig + trig_per_blade * j;
+          const T D = penetration_key(q, blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), p);
+          if (D > T(0)) touch(T(t[0]), T(t[1]), D, true);
+        }
       }
     }
   } else if (any(penetration_key(q, farthest_reach<Blades>(s.x, u, p, trig, blades), p) > T(0))) {

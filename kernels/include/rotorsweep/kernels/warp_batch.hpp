@@ -41,22 +41,31 @@ inline constexpr batch_schedule cuda_batch_schedule{
     ROTORSWEEP_CUDA_BATCH, ROTORSWEEP_CUDA_BATCH_WAIT,
     ROTORSWEEP_CUDA_BATCH_RUN > 0 ? ROTORSWEEP_CUDA_BATCH_RUN : 1};
 
-/// The parts of a revolution's table a batched thread reads, found once: the threads of a
-/// warp are at different steps, so each forms its own addresses (one multiply from these).
+/// The parts of a revolution's table a batched thread reads: the threads of a warp are at
+/// different steps, so each forms its own addresses. Offsets are unsigned 32-bit element
+/// counts from the table (the CUDA backend refuses a table of 2^32 elements or more): a
+/// thread's address is then one 32-bit multiply-add and one widening multiply-add from the
+/// table pointer, a kernel parameter. (With 64-bit bases, formed again from N under the
+/// register cap, a profiled build spent 13-20 integer instructions before each screen's
+/// loads; this form's speed is not yet measured: bench/RESULTS.md.)
 template <class S>
 struct batch_tables {
-  const S* stages;   // stage phase k at stages + k * stride
-  const S* screens;  // step n's screen at screens + n * sstride
-  const S* windows;  // window w's screen at windows + w * sstride
+  const S* table;    // stage phase k at table + k * stride
+  unsigned screens;  // step n's screen at table + screens + n * sstride
+  unsigned windows;  // window w's screen at table + windows + w * sstride
   int stride;        // trig_per_blade * blades
   int sstride;       // screen_stride(blades)
 };
 
 template <int Blades, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE batch_tables<S> make_batch_tables(const S* table, int blades, int N) {
-  const int nb = Blades > 0 ? Blades : blades;
-  return {table, table + screen_offset(0, N, nb), table + window_offset(0, N, nb), trig_per_blade * nb,
-          static_cast<int>(screen_stride(nb))};
+  // screen_offset(0, N, nb) and window_offset(0, N, nb) in unsigned arithmetic, so that a
+  // register-starved kernel forms them again from N in a few instructions.
+  const unsigned nb = static_cast<unsigned>(Blades > 0 ? Blades : blades), a = screen_align - 1;
+  const unsigned ss = (nb * screen_per_blade + 2 + a) & ~a;
+  const unsigned screens = ((2 * static_cast<unsigned>(N) + 1) * (nb * trig_per_blade) + a) & ~a;
+  return {table, screens, screens + static_cast<unsigned>(N) * ss, static_cast<int>(trig_per_blade * nb),
+          static_cast<int>(ss)};
 }
 
 /// Where one thread of a batched warp is in its revolution.
@@ -92,10 +101,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>
   batch_moved m;
   for (;;) {
     if constexpr (Window > 1) {
-      if (q.dirty == 0 && q.n < (N / Window) * Window) {
+      if (q.dirty == 0 && static_cast<unsigned>(q.n) < static_cast<unsigned>(N) / Window * Window) {
         const int w = static_cast<int>(static_cast<unsigned>(q.n) / Window);
-        if (clear_of_ring_for_window<Blades>(s, p, lin, tb.windows + static_cast<long long>(w) * sstride,
-                                             blades)) {
+        if (clear_of_ring_for_window<Blades>(
+                s, p, lin, tb.table + (tb.windows + static_cast<unsigned>(w) * sstride), blades)) {
           // No stage touches: the force observer and the contact count stay as they are.
           for (int j = 0; j < Window; ++j) {
             ob.max_r2 = max(radius2(s), ob.max_r2);
@@ -111,7 +120,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>
     }
     m.screened = true;
     const T r2 = radius2(s);
-    if (clear_of_ring<Blades>(s, p, lin, tb.screens + static_cast<long long>(q.n) * sstride, blades)) {
+    if (clear_of_ring<Blades>(s, p, lin, tb.table + (tb.screens + static_cast<unsigned>(q.n) * sstride),
+                              blades)) {
       matrix_step();
       observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
       ++q.n;
@@ -131,7 +141,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_stages(batch_place& q, state4<T>& s, 
   const int stride = Blades > 0 ? trig_per_blade * Blades : tb.stride;
   const T r2 = radius2(s);
   T f0;
-  const S* t0 = tb.stages + static_cast<long long>(q.n) * (2 * stride);
+  const S* t0 = tb.table + static_cast<unsigned>(q.n) * (2 * stride);
   stages(t0, t0 + stride, t0 + 2 * stride, f0);
   observe(ob, f0, r2);
   ++q.n;
