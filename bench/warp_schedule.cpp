@@ -1,7 +1,8 @@
 // A cost model of the CUDA warp schedules, run on the CPU: the reference case's lanes (or
 // twin pairs) go through their revolutions in emulated 32-thread warps, in lockstep and
 // batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), and in pools of a
-// block's lanes (kernels/lane_pool.hpp); every warp's divergent paths are counted as warp
+// block's lanes (kernels/lane_pool.hpp), and with K lanes a thread (a schedule of this file
+// only, not built for the GPU); every warp's divergent paths are counted as warp
 // instructions. It leaves out latency, occupancy and memory; with the costs below it came
 // within 4 % of the batched float kernel's instruction count on an H100.
 //   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096]
@@ -25,6 +26,9 @@ namespace {
 // a pool round costs each warp of the block its lists and three barriers (~30).
 constexpr double window_screen = 58, matrix_step = 17.75, step_screen = 53, stages = 530, turn_votes = 20,
                  pool_item = 50, pool_round = 30;
+// Parked lanes (not built for the GPU): a swap stores one lane and loads another (~40 values
+// each way through the thread's own shared-memory slots), a lane's section ~40.
+constexpr double lane_swap = 90, lane_section = 40;
 
 struct lane {
   k::state4<double> s;
@@ -176,6 +180,82 @@ void pooled_revolutions(std::vector<lane>& w, const double* table, int N, int re
   c.steps += double(w.size()) * N * revs;
 }
 
+// K lanes a thread, a schedule not built for the GPU: each thread holds one lane in registers
+// and K - 1 parked in shared-memory slots of its own (no barrier, no other thread's slots).
+// Every turn the warp takes the stages when `go_at` threads hold a waiting lane (or none holds
+// a moving one, or one has waited 4 turns), else moves; a thread whose active lane does not
+// fit swaps it for a parked one that does. A lane that took its stages screens its next step
+// in the same turn; every lane runs its own `revs` revolutions. Lane j of thread t is lane
+// t + 32 j of the group, so that a thread's lanes are far apart in the sweep.
+void parked_lanes(std::vector<lane>& w, const double* table, int N, int revs, int K, int go_at, cost& c) {
+  struct held {
+    lane l;
+    k::batch_place q;
+    int rev = 0;
+  };
+  const int threads = int(w.size()) / K;
+  std::vector<held> L;
+  for (const auto& l : w) L.push_back({l, {}, 0});
+  std::vector<int> active(threads, 0);
+  const auto tb = k::make_batch_tables<3>(table, 3, N);
+  int waited = 0;
+  for (;;) {
+    int waiting = 0, moving = 0;
+    for (int t = 0; t < threads; ++t) {
+      bool wt = false, mv = false;
+      for (int j = 0; j < K; ++j) {
+        const held& h = L[t + j * threads];
+        if (h.rev >= revs) continue;
+        (h.q.wants ? wt : mv) = true;
+      }
+      waiting += wt, moving += mv;
+    }
+    if (waiting + moving == 0) break;
+    const bool go = waiting > 0 && (waiting >= go_at || moving == 0 || waited >= 4);
+    bool swapped = false, sectioned = false;
+    k::pool_moved paths;  // the union of the turn's move paths
+    for (int t = 0; t < threads; ++t) {
+      auto fits = [&](int j) { return L[t + j * threads].rev < revs && L[t + j * threads].q.wants == go; };
+      int a = fits(active[t]) ? active[t] : -1;
+      for (int j = 0; j < K && a < 0; ++j)
+        if (fits(j)) a = j;
+      if (a < 0) continue;
+      if (a != active[t]) swapped = true, c.thread += lane_swap, active[t] = a;
+      held& h = L[t + a * threads];
+      auto move = [&](int run) {
+        const k::pool_moved m{
+            false, k::batch_move<3, k::window_steps>(h.q, h.l.s, h.l.ob, h.l.p, h.l.lin, tb, 3, N, run,
+                                                     [&] { k::linear_update(h.l.s, h.l.lin); })};
+        c.thread += moves_cost(&m, &m + 1);
+        paths.move.windows = std::max(paths.move.windows, m.move.windows);
+        paths.move.window_failed |= m.move.window_failed;
+        paths.move.screened |= m.move.screened;
+        paths.move.matrix |= m.move.matrix;
+      };
+      if (go) {
+        k::batch_stages<3>(h.q, h.l.s, h.l.ob, tb,
+                           [&](const double* t0, const double* th, const double* t1, double& f0) {
+                             k::rk4_stages<k::contact_law::linear, 3>(h.l.s, h.l.p, t0, th, t1, 3, f0);
+                           });
+        c.thread += stages;
+        if (h.q.n < N) move(1);
+      } else {
+        move(2);
+      }
+      if (h.q.n >= N) {
+        k::close_revolution(h.l.s, h.l.p);
+        h.q = {}, h.l.ob.contact = 0, ++h.rev;
+        sectioned = true, c.thread += lane_section;
+      }
+    }
+    waited = go ? 0 : waited + (waiting > 0);
+    c.warp += turn_votes + (go ? stages : 0) + moves_cost(&paths, &paths + 1) + (swapped ? lane_swap : 0) +
+              (sectioned ? lane_section : 0);
+  }
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = L[i].l;
+  c.steps += double(w.size()) * N * revs;
+}
+
 std::vector<lane> reference_lanes(std::size_t lanes, int N, bool twins, bool quiet) {
   auto e = rotorsweep::reference_ensemble<double>(lanes, N);
   if (twins) e.seed_twins(1e-9);
@@ -262,6 +342,18 @@ int main(int argc, char** argv) {
                       : "",
                   per, base / per);
     }
+    // K lanes a thread, the others parked (a model only).
+    if (!twins && !quiet)
+      for (int K = 1; K <= 4; ++K) {
+        cost c;
+        for (std::size_t p0 = 0; p0 + 32 * K <= start.size(); p0 += 32 * K) {
+          std::vector<lane> w(start.begin() + long(p0), start.begin() + long(p0 + 32 * K));
+          parked_lanes(w, t, N, revs, K, 24, c);
+        }
+        const double per = c.warp / c.steps * 32;
+        std::printf("| %s | %d lane%s a thread (%d parked), go at 24, run 2 (model only) | %.1f | %.2f |\n",
+                    name, K, K > 1 ? "s" : "", K - 1, per, base / per);
+      }
     // Pools of 128 lanes (ROTORSWEEP_ENABLE_CUDA_POOL, plain kernels only).
     if (!twins)
       for (const k::pool_schedule b :
