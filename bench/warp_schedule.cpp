@@ -213,7 +213,7 @@ void parked_lanes(std::vector<lane>& w, const double* table, int N, int revs, in
     if (waiting + moving == 0) break;
     const bool go = waiting > 0 && (waiting >= go_at || moving == 0 || waited >= 4);
     bool swapped = false, sectioned = false;
-    k::pool_moved paths;  // the union of the turn's move paths
+    std::vector<k::pool_moved> moves;  // the turn's, costed together
     for (int t = 0; t < threads; ++t) {
       auto fits = [&](int j) { return L[t + j * threads].rev < revs && L[t + j * threads].q.wants == go; };
       int a = fits(active[t]) ? active[t] : -1;
@@ -227,10 +227,7 @@ void parked_lanes(std::vector<lane>& w, const double* table, int N, int revs, in
             false, k::batch_move<3, k::window_steps>(h.q, h.l.s, h.l.ob, h.l.p, h.l.lin, tb, 3, N, run,
                                                      [&] { k::linear_update(h.l.s, h.l.lin); })};
         c.thread += moves_cost(&m, &m + 1);
-        paths.move.windows = std::max(paths.move.windows, m.move.windows);
-        paths.move.window_failed |= m.move.window_failed;
-        paths.move.screened |= m.move.screened;
-        paths.move.matrix |= m.move.matrix;
+        moves.push_back(m);
       };
       if (go) {
         k::batch_stages<3>(h.q, h.l.s, h.l.ob, tb,
@@ -249,8 +246,8 @@ void parked_lanes(std::vector<lane>& w, const double* table, int N, int revs, in
       }
     }
     waited = go ? 0 : waited + (waiting > 0);
-    c.warp += turn_votes + (go ? stages : 0) + moves_cost(&paths, &paths + 1) + (swapped ? lane_swap : 0) +
-              (sectioned ? lane_section : 0);
+    c.warp += turn_votes + (go ? stages : 0) + moves_cost(moves.data(), moves.data() + moves.size()) +
+              (swapped ? lane_swap : 0) + (sectioned ? lane_section : 0);
   }
   for (std::size_t i = 0; i < w.size(); ++i) w[i] = L[i].l;
   c.steps += double(w.size()) * N * revs;

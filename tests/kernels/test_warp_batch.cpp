@@ -47,23 +47,6 @@ TEST(warp_batch, emulated_warp_keeps_every_lanes_bits_with_a_runtime_blade_count
 
 TEST(warp_batch, emulated_partial_warp_keeps_every_lanes_bits) { check_schedules<3, k::window_steps>(3, 19); }
 
-TEST(warp_batch, table_offsets_are_the_table_layouts) {
-  // make_batch_tables forms the offsets in unsigned 32-bit arithmetic of its own, for the
-  // tables under 2^32 scalars that the CUDA backend takes.
-  for (int N : {4, 7, 1024, 4096, 1 << 20, 1 << 24})
-    for (int b : {1, 2, 3, 5, 64}) {
-      if (k::window_offset(N / k::window_steps, N, b) >= (std::int64_t(1) << 32)) continue;
-      const auto tb = k::make_batch_tables<0>(static_cast<const double*>(nullptr), b, N);
-      EXPECT_EQ(tb.screens, k::screen_offset(0, N, b)) << N << " steps, " << b << " blades";
-      EXPECT_EQ(tb.windows, k::window_offset(0, N, b)) << N << " steps, " << b << " blades";
-      EXPECT_EQ(tb.sstride, k::screen_stride(b));
-      EXPECT_EQ(tb.stride, k::trig_per_blade * b);
-    }
-  const auto t3 = k::make_batch_tables<3>(static_cast<const float*>(nullptr), 0, 4096);
-  EXPECT_EQ(t3.screens, k::screen_offset(0, 4096, 3));
-  EXPECT_EQ(t3.windows, k::window_offset(0, 4096, 3));
-}
-
 TEST(warp_batch, waiting_threads_go_at_the_batch_size_or_the_wait_limit) {
   const k::batch_schedule b{8, 4, 4};
   EXPECT_FALSE(k::batch_goes(b, 0, 32, 100)) << "no one waits";

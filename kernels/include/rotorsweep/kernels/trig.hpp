@@ -40,8 +40,10 @@ ROTORSWEEP_HD inline constexpr std::int64_t trig_offset(std::int64_t k, int blad
 /// zero), so that a GPU reads one in 16-byte pieces (load_screen_entry).
 inline constexpr int screen_per_blade = 3;
 inline constexpr int screen_align = 4;
+// A mask, not a signed division: a GPU thread that forms a screen's offset again from N (a
+// register-starved kernel does) then needs no sign fix-ups. n is never negative.
 ROTORSWEEP_HD inline constexpr std::int64_t align_screen(std::int64_t n) {
-  return (n + screen_align - 1) / screen_align * screen_align;
+  return (n + screen_align - 1) & ~std::int64_t(screen_align - 1);
 }
 ROTORSWEEP_HD inline constexpr std::int64_t screen_stride(int blades) {
   return align_screen(static_cast<std::int64_t>(blades) * screen_per_blade + 2);

@@ -59,13 +59,10 @@ struct batch_tables {
 
 template <int Blades, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE batch_tables<S> make_batch_tables(const S* table, int blades, int N) {
-  // screen_offset(0, N, nb) and window_offset(0, N, nb) in unsigned arithmetic, so that a
-  // register-starved kernel forms them again from N in a few instructions.
-  const unsigned nb = static_cast<unsigned>(Blades > 0 ? Blades : blades), a = screen_align - 1;
-  const unsigned ss = (nb * screen_per_blade + 2 + a) & ~a;
-  const unsigned screens = ((2 * static_cast<unsigned>(N) + 1) * (nb * trig_per_blade) + a) & ~a;
-  return {table, screens, screens + static_cast<unsigned>(N) * ss, static_cast<int>(trig_per_blade * nb),
-          static_cast<int>(ss)};
+  const int nb = Blades > 0 ? Blades : blades;
+  return {table, static_cast<unsigned>(screen_offset(0, N, nb)),
+          static_cast<unsigned>(window_offset(0, N, nb)), trig_per_blade * nb,
+          static_cast<int>(screen_stride(nb))};
 }
 
 /// Where one thread of a batched warp is in its revolution.
