@@ -119,25 +119,41 @@ struct lane_arrays {
   }
 };
 
+// A batched warp's turn: the votes, and the stages or every path of the moves.
+void cost_turn(const k::batch_turn& t, cost& c) {
+  c.warp += turn_votes;
+  if (t.stages > 0) {
+    c.warp += stages;
+    c.thread += t.stages * stages;
+    return;
+  }
+  c.warp += t.windows * (window_screen + k::window_steps * matrix_step) +
+            (t.window_failed ? window_screen : 0) + (t.screened ? step_screen : 0) +
+            (t.matrix ? matrix_step : 0);
+}
+
 // One batched revolution of a warp through the emulation of warp_revolution.
 void batched_revolution(std::vector<lane>& w, const double* table, int N, const k::batch_schedule& b,
                         cost& c) {
   lane_arrays a(w);
   k::emulate_warp_revolution<k::contact_law::linear, 3, k::window_steps>(
       a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, b,
-      [&](const k::batch_turn& t) {
-        c.warp += turn_votes;
-        if (t.stages > 0) {
-          c.warp += stages;
-          c.thread += t.stages * stages;
-          return;
-        }
-        c.warp += t.windows * (window_screen + k::window_steps * matrix_step) +
-                  (t.window_failed ? window_screen : 0) + (t.screened ? step_screen : 0) +
-                  (t.matrix ? matrix_step : 0);
-      });
+      [&](const k::batch_turn& t) { cost_turn(t, c); });
   a.back(w);
   c.steps += double(w.size()) * N;
+}
+
+// `revs` batched revolutions of a warp back to back (warp_revolutions: each lane closes its
+// own revolution and goes on, as in the GPU's plain kernels).
+void batched_revolutions(std::vector<lane>& w, const double* table, int N, int revs,
+                         const k::batch_schedule& b, cost& c) {
+  lane_arrays a(w);
+  k::emulate_warp_revolutions<k::contact_law::linear, 3, k::window_steps>(
+      a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, revs, b,
+      [&](int i, int) { k::close_revolution(a.s[std::size_t(i)], a.p[std::size_t(i)]); },
+      [&](const k::batch_turn& t) { cost_turn(t, c); });
+  a.back(w);
+  c.steps += double(w.size()) * N * revs;
 }
 
 // A warp's cost for the moves [first, last) taken together: the longest run of windows, and
@@ -339,6 +355,21 @@ int main(int argc, char** argv) {
                       : "",
                   per, base / per);
     }
+    // The same warps over all revolutions back to back (the GPU's plain kernels; the twin
+    // pairs meet at every section).
+    if (!twins)
+      for (const auto& b : {k::tuned_batch_schedule, k::batch_schedule{2, 4, 4}}) {
+        cost c;
+        for (std::size_t w0 = 0; w0 < start.size(); w0 += 32) {
+          std::vector<lane> w(start.begin() + long(w0),
+                              start.begin() + long(std::min(start.size(), w0 + 32)));
+          batched_revolutions(w, t, N, revs, b, c);
+        }
+        const double per = c.warp / c.steps * 32;
+        std::printf("| %s | %d, %d, %d%s, %d revolutions back to back (CUDA plain) | %.1f | %.2f |\n", name,
+                    b.batch, b.wait, b.run, b.batch == k::tuned_batch_schedule.batch ? " (tuned)" : "", revs,
+                    per, base / per);
+      }
     // K lanes a thread, the others parked (a model only).
     if (!twins && !quiet)
       for (int K = 1; K <= 4; ++K) {

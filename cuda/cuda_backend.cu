@@ -402,8 +402,21 @@ class cuda_backend final : public backend {
   // lockstep; any batch size gives the same bytes).
   std::string result_identity() const override {
     return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float-ftz" : "") + "/farthest-first" +
-           (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "");
+           (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "") + ab_switches;
   }
+  // The A/B builds' switches of kernels/ that give other bits (bench/RESULTS.md).
+  static constexpr const char* ab_switches =
+      ""
+#if defined(ROTORSWEEP_CUDA_FMAX)
+      "/fmax"
+#endif
+#if defined(ROTORSWEEP_CUDA_FUSED_MATRIX_STEP)
+      "/fused-matrix-step"
+#endif
+#if defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
+      "/screen-square"
+#endif
+      ;
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }

@@ -96,6 +96,38 @@ struct warp_case {
     }
     return e;
   }
+
+  // The same warp over all revolutions back to back (emulate_warp_revolutions): each lane
+  // closes its own revolution at its section and goes on. ahead counts the sections a lane
+  // reached while another lane was still a whole revolution behind it.
+  template <int Blades, int Window>
+  emulated back_to_back(const k::batch_schedule& b, long long& ahead) const {
+    emulated e;
+    e.lanes.resize(std::size_t(lanes));
+    auto s = start;
+    std::vector<k::step_observers<double>> ob(std::size_t(lanes), k::step_observers<double>{0, 0, 0});
+    std::vector<int> done(std::size_t(lanes), 0);
+    ahead = 0;
+    k::emulate_warp_revolutions<k::contact_law::linear, Blades, Window>(
+        s.data(), ob.data(), p.data(), lin.data(), lanes, table.data.data(), blades, N, revs, b,
+        [&](int i, int r) {
+          for (int j = 0; j < lanes; ++j) ahead += done[std::size_t(j)] < r;
+          done[std::size_t(i)] = r + 1;
+          k::close_revolution(s[std::size_t(i)], p[std::size_t(i)]);
+          const auto& q = s[std::size_t(i)];
+          const auto& o = ob[std::size_t(i)];
+          e.lanes[std::size_t(i)].values.insert(e.lanes[std::size_t(i)].values.end(),
+                                                {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
+        },
+        [&](const k::batch_turn& t) {
+          ++e.turns;
+          if (t.stages == 0) return;
+          ++e.go_turns;
+          e.stage_steps += t.stages;
+          if (t.stages < t.live) ++e.partial_batches;
+        });
+    return e;
+  }
 };
 
 }  // namespace rotorsweep_test

@@ -35,7 +35,39 @@ void check_schedules(int blades, int lanes = 32) {
   }
 }
 
+// Revolutions back to back (the GPU's plain kernels): every lane's sections carry the bits of
+// the same lane run alone, although lanes are revolutions apart at times.
+template <int Blades, int Window>
+void check_back_to_back(int blades, int lanes = 32) {
+  const warp_case c(blades, lanes);
+  const auto ref = c.alone<Blades, Window>();
+  ASSERT_TRUE(rubs_in_a_mix(ref));
+  for (const k::batch_schedule b :
+       {k::tuned_batch_schedule, k::batch_schedule{1, 0, 1}, k::batch_schedule{32, 1 << 20, 1}}) {
+    SCOPED_TRACE(testing::Message() << "batch " << b.batch << " wait " << b.wait << " run " << b.run);
+    long long ahead = 0;
+    const auto e = c.back_to_back<Blades, Window>(b, ahead);
+    EXPECT_GT(ahead, 0) << "no lane ever got a revolution ahead of another";
+    for (int i = 0; i < c.lanes; ++i) {
+      ASSERT_EQ(e.lanes[std::size_t(i)].values.size(), ref[std::size_t(i)].values.size()) << "lane " << i;
+      for (std::size_t v = 0; v < ref[std::size_t(i)].values.size(); ++v)
+        ASSERT_TRUE(same_bits(ref[std::size_t(i)].values[v], e.lanes[std::size_t(i)].values[v]))
+            << "lane " << i << " revolution " << v / 7 << " value " << v % 7 << ": "
+            << ref[std::size_t(i)].values[v] << " alone, " << e.lanes[std::size_t(i)].values[v]
+            << " in the warp";
+    }
+  }
+}
+
 }  // namespace
+
+TEST(warp_batch, emulated_warp_over_revolutions_back_to_back_keeps_every_lanes_bits) {
+  check_back_to_back<3, k::window_steps>(3);
+}
+
+TEST(warp_batch, emulated_partial_warp_over_revolutions_back_to_back_keeps_every_lanes_bits) {
+  check_back_to_back<0, k::window_steps>(4, 19);
+}
 
 TEST(warp_batch, emulated_warp_keeps_every_lanes_bits) { check_schedules<3, k::window_steps>(3); }
 

@@ -58,7 +58,15 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T mul_add(const T& a, const T& b, const T& c) {
 }
 // x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
 ROTORSWEEP_HD ROTORSWEEP_INLINE double max(double a, double b) { return a > b ? a : b; }
+#if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_FMAX)
+// An A/B build's (bench/RESULTS.md): one FMNMX instead of a compare and a select. It differs
+// from the above only where b is NaN and a is not, which no max of the kernels meets (the
+// observers' running maxima start finite and keep a NaN first operand out either way; a
+// screen's operands are NaN together).
+ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return fmaxf(a, b); }
+#else
 ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return a > b ? a : b; }
+#endif
 ROTORSWEEP_HD ROTORSWEEP_INLINE double select(int m, double a, double b) { return m ? a : b; }
 ROTORSWEEP_HD ROTORSWEEP_INLINE float select(int m, float a, float b) { return m ? a : b; }
 }  // namespace rotorsweep::kernels

@@ -164,6 +164,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
                                                            int blades, int N, int revs, Sink&& sink,
                                                            unsigned warp = 0) {
   const auto lin = make_linear_rk4(p);
+#if defined(__CUDA_ARCH__) && ROTORSWEEP_CUDA_BATCH > 0
+  if constexpr (std::is_arithmetic_v<T>) {
+    if (warp != 0) {
+      // A warp's threads go from one revolution to the next each on its own (the same steps).
+      warp_revolutions<Blades, Window>(
+          s, ob, p, lin, table, blades, N, revs, [&] { linear_update(s, lin); },
+          [&](const S* t0, const S* th, const S* t1, T& f0) {
+            rk4_stages<Law, Blades>(s, p, t0, th, t1, blades, f0);
+          },
+          [&](int r) {
+            const auto ok = close_revolution(s, p);
+            sink(r, s, ob, ok);
+          },
+          warp);
+      return;
+    }
+  }
+#endif
   for (int r = 0; r < revs; ++r) {
     base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N, warp);
     const auto ok = close_revolution(s, p);

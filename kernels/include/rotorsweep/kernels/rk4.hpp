@@ -110,8 +110,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, cons
   const T dy = kx * abs(s.y) + kv * abs(s.vy);
   const T X = ax + dx;
   const T u = s.y + p.e;
+#if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
+  // An A/B build's (bench/RESULTS.md): max over |u' - u| <= dy of u' (u' + 2 delta) is
+  // (|u + delta| + dy)^2 - delta^2, one square instead of two products and a max (the same
+  // bound up to rounding, which sm covers).
+  const T v = abs(u + p.delta) + dy;
+  const T q = X * X + (v * v - p.delta * p.delta);
+#else
   const T uh = u + dy, ul = u - dy;
   const T q = X * X + max(uh * (uh + p.two_delta), ul * (ul + p.two_delta));
+#endif
   T w = s.x * T(sc[0]) + u * T(sc[1]) - p.delta * T(sc[2]);
   for (int j = 1; j < nb; ++j) {
     const int b = screen_per_blade * j;
@@ -188,6 +196,19 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_for_window(const state4<T>& s
 
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void linear_update(state4<T>& s, const linear_rk4<T>& l) {
+#if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_FUSED_MATRIX_STEP)
+  if constexpr (std::is_same_v<T, float>) {
+    // An A/B build's (bench/RESULTS.md): x + D x as two multiply-adds a coordinate, 8
+    // instructions a step instead of 12, one rounding at the state's scale instead of one at
+    // the offset's; float GPU threads only.
+    const T x = s.x, vx = s.vx, y = s.y, vy = s.vy;
+    s.x = fmaf(l.dxx, x, fmaf(l.dxv, vx, x));
+    s.vx = fmaf(l.dvx, x, fmaf(l.dvv, vx, vx));
+    s.y = fmaf(l.dxx, y, fmaf(l.dxv, vy, y));
+    s.vy = fmaf(l.dvx, y, fmaf(l.dvv, vy, vy));
+    return;
+  }
+#endif
   const T dx = mul_add(l.dxx, s.x, l.dxv * s.vx), dvx = mul_add(l.dvx, s.x, l.dvv * s.vx);
   const T dy = mul_add(l.dxx, s.y, l.dxv * s.vy), dvy = mul_add(l.dvx, s.y, l.dvv * s.vy);
   s.x += dx;

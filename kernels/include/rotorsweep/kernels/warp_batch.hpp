@@ -146,27 +146,49 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_stages(batch_place& q, state4<T>& s, 
   q.wants = false;
 }
 
+/// At a thread's section in a batched warp: section(r) (its close and sink), then, while
+/// revolutions are left, the next one from its first step with the contact count reset (as
+/// screened_revolution does at its start). After the last one the place is left at N, so that
+/// a caller of one revolution still reads its contact count.
+template <class T, class Section>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void batch_section(batch_place& q, int& rev, int revs, step_observers<T>& ob,
+                                                   Section&& section) {
+  section(rev);
+  if (++rev < revs) {
+    ob.contact = T(0);
+    q = batch_place{};
+  }
+}
+
 #if defined(__CUDACC__)
 /// screened_revolution for the threads of one warp (`warp`: the mask of those that take
-/// part), each at its own step. In lockstep a warp takes the stages whenever one thread needs
-/// them, the others idle: 4.9 % of the reference case's lane-steps take the stages but 38 %
-/// of its warp-steps do. Here a thread whose next step needs the stages waits while the
-/// others move on (batch_move); the waiting threads take the stages together when
-/// batch_goes. Each thread takes the same steps on the same values as in lockstep (the CPU
-/// emulation's tests check it to the bit; on an H100 with nvcc's contraction off the two give
-/// the same bytes, with it on they differ at the rounding level, the multiply-adds fused
-/// differently in the two code layouts); the revolution ends for the whole warp at once.
-template <int Blades, int Window, class T, class S, class Matrix, class Stages>
-__device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
-                                                const linear_rk4<T>& lin, const S* table, int blades, int N,
-                                                Matrix&& matrix_step, Stages&& stages, unsigned warp) {
+/// part), each at its own step, over `revs` revolutions back to back. In lockstep a warp takes
+/// the stages whenever one thread needs them, the others idle: 4.9 % of the reference case's
+/// lane-steps take the stages but 38 % of its warp-steps do. Here a thread whose next step
+/// needs the stages waits while the others move on (batch_move); the waiting threads take
+/// the stages together when batch_goes. A thread whose revolution ends runs section(r) (its
+/// close and sink) and goes on with its next revolution at once: in the cost model
+/// (bench/warp_schedule), 45 % of a warp's turns came after some of its threads had ended the
+/// revolution and waited for the slowest, and 8 revolutions back to back cost 0.93x the
+/// warp instructions of 8 ended together. Each thread takes the same steps on the same values as in lockstep
+/// (the CPU emulation's tests check it to the bit; on an H100 with nvcc's contraction off the
+/// two give the same bytes, with it on they differ at the rounding level, the multiply-adds
+/// fused differently in the two code layouts).
+template <int Blades, int Window, class T, class S, class Matrix, class Stages, class Section>
+__device__ __forceinline__ void warp_revolutions(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                 const linear_rk4<T>& lin, const S* table, int blades, int N,
+                                                 int revs, Matrix&& matrix_step, Stages&& stages,
+                                                 Section&& section, unsigned warp) {
   constexpr batch_schedule b = cuda_batch_schedule;
   const batch_tables<S> tb = make_batch_tables<Blades>(table, blades, N);
   ob.contact = T(0);
   batch_place q;
+  int rev = 0;
   int held = 0;  // the warp's turns since its first waiting thread began to wait
   for (;;) {
-    const unsigned live = __ballot_sync(warp, q.n < N);
+    if (q.n >= N && rev < revs) batch_section(q, rev, revs, ob, section);
+    const bool in = rev < revs;
+    const unsigned live = __ballot_sync(warp, in);
     if (live == 0) break;
     const unsigned waiting = __ballot_sync(warp, q.wants);
     if (batch_goes(b, __popc(waiting), __popc(live), held)) {
@@ -174,16 +196,24 @@ __device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>&
       if (q.wants) batch_stages<Blades>(q, s, ob, tb, stages);
     } else {
       if (waiting != 0) ++held;
-      if (!q.wants && q.n < N)
-        batch_move<Blades, Window>(q, s, ob, p, lin, tb, blades, N, b.run, matrix_step);
+      if (in && !q.wants) batch_move<Blades, Window>(q, s, ob, p, lin, tb, blades, N, b.run, matrix_step);
     }
   }
+}
+
+/// One revolution of warp_revolutions, nothing done at the section (the caller closes it).
+template <int Blades, int Window, class T, class S, class Matrix, class Stages>
+__device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                const linear_rk4<T>& lin, const S* table, int blades, int N,
+                                                Matrix&& matrix_step, Stages&& stages, unsigned warp) {
+  warp_revolutions<Blades, Window>(
+      s, ob, p, lin, table, blades, N, 1, matrix_step, stages, [](int) {}, warp);
 }
 #endif
 
 /// One turn of an emulated warp, for the cost count.
 struct batch_turn {
-  int live = 0;                // threads still in the revolution
+  int live = 0;                // threads with revolutions left
   int stages = 0;              // threads that took the stages (a go turn)
   int windows = 0;             // the most cleared windows one thread took
   bool window_failed = false;  // some thread's window screen did not clear
@@ -191,22 +221,26 @@ struct batch_turn {
   bool matrix = false;         // some thread took a screened matrix step
 };
 
-/// The CPU's emulation of warp_revolution for one revolution of `lanes` (at most 32)
-/// trajectories of the state alone, schedule b: the same moves in the same order of turns.
-/// on_turn(batch_turn) sees every turn.
-template <contact_law Law, int Blades, int Window, class T, class S, class Turn>
-inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
-                                    const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
-                                    const batch_schedule& b, Turn&& on_turn) {
+/// The CPU's emulation of warp_revolutions for `lanes` (at most 32) trajectories of the
+/// state alone over `revs` revolutions, schedule b: the same moves in the same order of turns.
+/// section(lane, rev) runs at each lane's section, as the GPU thread's does; on_turn(batch_turn)
+/// sees every turn.
+template <contact_law Law, int Blades, int Window, class T, class S, class Section, class Turn>
+inline void emulate_warp_revolutions(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
+                                     const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
+                                     int revs, const batch_schedule& b, Section&& section, Turn&& on_turn) {
   const batch_tables<S> tb = make_batch_tables<Blades>(table, blades, N);
   batch_place q[32];
+  int rev[32] = {};
   for (int i = 0; i < lanes; ++i) ob[i].contact = T(0);
   int held = 0;
   for (;;) {
     batch_turn t;
     int waiting = 0;
     for (int i = 0; i < lanes; ++i) {
-      t.live += q[i].n < N;
+      if (q[i].n >= N && rev[i] < revs)
+        batch_section(q[i], rev[i], revs, ob[i], [&](int r) { section(i, r); });
+      t.live += rev[i] < revs;
       waiting += q[i].wants;
     }
     if (t.live == 0) break;
@@ -222,7 +256,7 @@ inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const l
     } else {
       if (waiting != 0) ++held;
       for (int i = 0; i < lanes; ++i) {
-        if (q[i].wants || q[i].n >= N) continue;
+        if (q[i].wants || rev[i] >= revs) continue;
         const batch_moved m = batch_move<Blades, Window>(q[i], s[i], ob[i], p[i], lin[i], tb, blades, N,
                                                          b.run, [&] { linear_update(s[i], lin[i]); });
         t.windows = m.windows > t.windows ? m.windows : t.windows;
@@ -233,6 +267,15 @@ inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const l
     }
     on_turn(t);
   }
+}
+
+/// One revolution of emulate_warp_revolutions, nothing done at the section.
+template <contact_law Law, int Blades, int Window, class T, class S, class Turn>
+inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
+                                    const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
+                                    const batch_schedule& b, Turn&& on_turn) {
+  emulate_warp_revolutions<Law, Blades, Window>(
+      s, ob, p, lin, lanes, table, blades, N, 1, b, [](int, int) {}, on_turn);
 }
 
 }  // namespace rotorsweep::kernels
