@@ -290,16 +290,25 @@ std::vector<lane> reference_lanes(std::size_t lanes, int N, bool twins, bool qui
 }
 
 // Warp instructions per lane-step of every warp of `lanes` over `revs` revolutions.
+// f(group) for copies of consecutive groups of `size` lanes: the last one partial, or left
+// out where `whole`.
+template <class F>
+void in_groups(const std::vector<lane>& lanes, std::size_t size, bool whole, F&& f) {
+  for (std::size_t g0 = 0; whole ? g0 + size <= lanes.size() : g0 < lanes.size(); g0 += size) {
+    std::vector<lane> g(lanes.begin() + long(g0), lanes.begin() + long(std::min(lanes.size(), g0 + size)));
+    f(g);
+  }
+}
+
 template <class Revolution>
-cost run(std::vector<lane> lanes, int revs, Revolution&& revolution) {
+cost run(const std::vector<lane>& lanes, int revs, Revolution&& revolution) {
   cost c;
-  for (std::size_t w0 = 0; w0 < lanes.size(); w0 += 32) {
-    std::vector<lane> w(lanes.begin() + long(w0), lanes.begin() + long(std::min(lanes.size(), w0 + 32)));
+  in_groups(lanes, 32, false, [&](std::vector<lane>& w) {
     for (int r = 0; r < revs; ++r) {
       revolution(w, c);
       for (auto& l : w) k::close_revolution(l.s, l.p);
     }
-  }
+  });
   return c;
 }
 
@@ -360,11 +369,7 @@ int main(int argc, char** argv) {
     if (!twins)
       for (const auto& b : {k::tuned_batch_schedule, k::batch_schedule{2, 4, 4}}) {
         cost c;
-        for (std::size_t w0 = 0; w0 < start.size(); w0 += 32) {
-          std::vector<lane> w(start.begin() + long(w0),
-                              start.begin() + long(std::min(start.size(), w0 + 32)));
-          batched_revolutions(w, t, N, revs, b, c);
-        }
+        in_groups(start, 32, false, [&](std::vector<lane>& w) { batched_revolutions(w, t, N, revs, b, c); });
         const double per = c.warp / c.steps * 32;
         std::printf("| %s | %d, %d, %d%s, %d revolutions back to back (CUDA plain) | %.1f | %.2f |\n", name,
                     b.batch, b.wait, b.run, b.batch == k::tuned_batch_schedule.batch ? " (tuned)" : "", revs,
@@ -374,10 +379,8 @@ int main(int argc, char** argv) {
     if (!twins && !quiet)
       for (int K = 1; K <= 4; ++K) {
         cost c;
-        for (std::size_t p0 = 0; p0 + 32 * K <= start.size(); p0 += 32 * K) {
-          std::vector<lane> w(start.begin() + long(p0), start.begin() + long(p0 + 32 * K));
-          parked_lanes(w, t, N, revs, K, 24, c);
-        }
+        in_groups(start, std::size_t(32 * K), true,
+                  [&](std::vector<lane>& w) { parked_lanes(w, t, N, revs, K, 24, c); });
         const double per = c.warp / c.steps * 32;
         std::printf("| %s | %d lane%s a thread (%d parked), go at 24, run 2 (model only) | %.1f | %.2f |\n",
                     name, K, K > 1 ? "s" : "", K - 1, per, base / per);
@@ -388,11 +391,7 @@ int main(int argc, char** argv) {
            {k::cuda_pool_schedule, k::pool_schedule{4, 0}, k::pool_schedule{8, 1}, k::pool_schedule{2, 1}}) {
         if (quiet && (b.run != k::cuda_pool_schedule.run || b.chain != k::cuda_pool_schedule.chain)) continue;
         cost c;
-        for (std::size_t p0 = 0; p0 < start.size(); p0 += 128) {
-          std::vector<lane> w(start.begin() + long(p0),
-                              start.begin() + long(std::min(start.size(), p0 + 128)));
-          pooled_revolutions(w, t, N, revs, b, c);
-        }
+        in_groups(start, 128, false, [&](std::vector<lane>& w) { pooled_revolutions(w, t, N, revs, b, c); });
         const double per = c.warp / c.steps * 32;
         std::printf(
             "| %s | pool of 128, run %d, chain %d%s | %.1f | %.2f |\n", name, b.run, b.chain,

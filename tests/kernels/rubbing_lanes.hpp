@@ -16,6 +16,12 @@ struct lane_result {
   std::vector<double> values;  // per revolution: x, y, vx, vy, max force, max r^2, contact
 };
 
+// A lane's values at the end of a revolution.
+inline void append_revolution(lane_result& r, const k::state4<double>& q,
+                              const k::step_observers<double>& o) {
+  r.values.insert(r.values.end(), {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
+}
+
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // True where between a quarter and three quarters of the lanes touch in their first
@@ -58,8 +64,7 @@ struct warp_case {
         k::base_revolution<k::contact_law::linear, Blades, Window>(
             s, ob, p[std::size_t(i)], lin[std::size_t(i)], table.data.data(), blades, N);
         k::close_revolution(s, p[std::size_t(i)]);
-        out[std::size_t(i)].values.insert(out[std::size_t(i)].values.end(),
-                                          {s.x, s.y, s.vx, s.vy, ob.max_force_h, ob.max_r2, ob.contact});
+        append_revolution(out[std::size_t(i)], s, ob);
       }
     }
     return out;
@@ -68,6 +73,14 @@ struct warp_case {
   struct emulated {
     std::vector<lane_result> lanes;
     long long turns = 0, go_turns = 0, partial_batches = 0, stage_steps = 0;
+
+    void count(const k::batch_turn& t) {
+      ++turns;
+      if (t.stages == 0) return;
+      ++go_turns;
+      stage_steps += t.stages;
+      if (t.stages < t.live) ++partial_batches;
+    }
   };
 
   template <int Blades, int Window>
@@ -79,19 +92,10 @@ struct warp_case {
     for (int r = 0; r < revs; ++r) {
       k::emulate_warp_revolution<k::contact_law::linear, Blades, Window>(
           s.data(), ob.data(), p.data(), lin.data(), lanes, table.data.data(), blades, N, b,
-          [&](const k::batch_turn& t) {
-            ++e.turns;
-            if (t.stages == 0) return;
-            ++e.go_turns;
-            e.stage_steps += t.stages;
-            if (t.stages < t.live) ++e.partial_batches;
-          });
+          [&](const k::batch_turn& t) { e.count(t); });
       for (int i = 0; i < lanes; ++i) {
         k::close_revolution(s[std::size_t(i)], p[std::size_t(i)]);
-        const auto& q = s[std::size_t(i)];
-        const auto& o = ob[std::size_t(i)];
-        e.lanes[std::size_t(i)].values.insert(e.lanes[std::size_t(i)].values.end(),
-                                              {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
+        append_revolution(e.lanes[std::size_t(i)], s[std::size_t(i)], ob[std::size_t(i)]);
       }
     }
     return e;
@@ -114,18 +118,9 @@ struct warp_case {
           for (int j = 0; j < lanes; ++j) ahead += done[std::size_t(j)] < r;
           done[std::size_t(i)] = r + 1;
           k::close_revolution(s[std::size_t(i)], p[std::size_t(i)]);
-          const auto& q = s[std::size_t(i)];
-          const auto& o = ob[std::size_t(i)];
-          e.lanes[std::size_t(i)].values.insert(e.lanes[std::size_t(i)].values.end(),
-                                                {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
+          append_revolution(e.lanes[std::size_t(i)], s[std::size_t(i)], ob[std::size_t(i)]);
         },
-        [&](const k::batch_turn& t) {
-          ++e.turns;
-          if (t.stages == 0) return;
-          ++e.go_turns;
-          e.stage_steps += t.stages;
-          if (t.stages < t.live) ++e.partial_batches;
-        });
+        [&](const k::batch_turn& t) { e.count(t); });
     return e;
   }
 };

@@ -33,8 +33,7 @@ pooled in_a_pool(const warp_case& c, const k::pool_schedule& b) {
         done[std::size_t(i)] = r + 1;
         e.most_revolutions_apart =
             std::max(e.most_revolutions_apart, r + 1 - *std::min_element(done.begin(), done.end()));
-        e.lanes[std::size_t(i)].values.insert(e.lanes[std::size_t(i)].values.end(),
-                                              {q.x, q.y, q.vx, q.vy, o.max_force_h, o.max_r2, o.contact});
+        append_revolution(e.lanes[std::size_t(i)], q, o);
       },
       [&](const std::vector<k::pool_moved>& stage_items, const std::vector<k::pool_moved>& move_items) {
         ++e.rounds;
