@@ -417,6 +417,8 @@ class cuda_backend final : public backend {
       "/screen-square"
 #endif
       ;
+  // The batched warps address the table with 32-bit offsets (kernels::batch_tables).
+  std::int64_t max_table_values() const override { return (std::int64_t(1) << 32) - 1; }
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }
@@ -427,8 +429,8 @@ class cuda_backend final : public backend {
  private:
   template <class T>
   void run(ensemble<T>& e, const trig_table<T>& t, const advance_request& req) {
-    // The batched warps address the table with 32-bit offsets (kernels::batch_tables).
-    if (t.data.size() >= (std::size_t(1) << 32))
+    // The CLI checks jobs up front (check_table_fits); this guards other callers.
+    if (static_cast<std::int64_t>(t.data.size()) > max_table_values())
       throw std::runtime_error("CUDA: the trig table of " + std::to_string(t.data.size()) +
                                " values is too large for the GPU kernels (at most 2^32 - 1); use fewer "
                                "steps per revolution or blades");

@@ -548,6 +548,7 @@ int main(int argc, char** argv) {
       parse_starts(initial, box, seed, mspec.start);
       rs::check_map_spec(mspec);
       auto be = backend_from(common);
+      rs::check_table_fits(*be, mspec.integ.steps_per_rev, mspec.params.base.blades);
       rs::ensure_writable_dir(common.out);
       auto nothing_to_do = [&] {
         std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
@@ -623,7 +624,19 @@ int main(int argc, char** argv) {
       throw rs::input_error("--period-tol must be a positive number");
     if (period_max < 1) throw rs::input_error("--period-max must be >= 1");
     rs::check_spec(spec);
+    // The convergence run at 2N is checked now, not after the first run has taken its time.
+    auto fine = spec;
+    fine.integ.steps_per_rev *= 2;
+    if (check_convergence) {
+      try {
+        rs::check_spec(fine);
+      } catch (const rs::input_error& e) {
+        throw rs::input_error(std::string("--check-convergence runs again at N = ") +
+                              std::to_string(fine.integ.steps_per_rev) + ": " + e.what());
+      }
+    }
     auto be = backend_from(common);
+    rs::check_table_fits(*be, (check_convergence ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
     rs::ensure_writable_dir(common.out);
 
     warn_float_twin(spec.prec, spec.lyapunov.twin());
@@ -633,8 +646,6 @@ int main(int argc, char** argv) {
     ctx.period_tol = period_tol;
     ctx.period_max = period_max;
     if (check_convergence) {
-      auto fine = spec;
-      fine.integ.steps_per_rev *= 2;
       std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
       progress_line p2;
       const auto r2 = rs::run_bifurcation(fine, *be, std::ref(p2));

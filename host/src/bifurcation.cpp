@@ -173,6 +173,10 @@ double ensemble_lane_bytes(precision p, int kept_sections) {
   return elem * (26 + kernels::coeff_count + 4.0 * kept_sections) + 88;
 }
 
+double table_bytes(precision p, int steps_per_rev, int blades) {
+  return (p == precision::float64 ? 8.0 : 4.0) * double(kernels::table_values(steps_per_rev, blades));
+}
+
 void check_run_settings(const integrator_settings& in, const start_settings& st,
                         const lyapunov_settings& ly) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
@@ -198,7 +202,8 @@ void check_spec(const bifurcation_spec& spec) {
   const double lanes_out = double(spec.axis.count) * spec.start.starts;
   const int kept = spec.keep_sections ? in.sections : 0;
   const double bytes = lanes_out * (double(kept) * 4 * 8.0 + 9 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
-                       double(lanes_of(spec)) * ensemble_lane_bytes(spec.prec, kept);
+                       double(lanes_of(spec)) * ensemble_lane_bytes(spec.prec, kept) +
+                       table_bytes(spec.prec, in.steps_per_rev, spec.params.base.blades);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +

@@ -114,7 +114,7 @@ trig_table<T> trig_table<T>::make(int steps_per_rev, int blades) {
   // The screens, from the rounded entries the exact test reads; the spreads rounded up. A
   // step's screen covers its phases 2n..2n + 2, a window's 2 n0..2 n0 + 2 K.
   const std::int64_t windows = steps_per_rev / kernels::window_steps;
-  t.data.resize(static_cast<std::size_t>(kernels::window_offset(windows, steps_per_rev, blades)));
+  t.data.resize(static_cast<std::size_t>(kernels::table_values(steps_per_rev, blades)));
   auto up = [](long double v) {
     T r = static_cast<T>(v);
     return static_cast<long double>(r) < v ? std::nextafter(r, T(1)) : r;

@@ -147,8 +147,9 @@ void check_map_spec(const map_spec& s) {
                 (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
   const double tile_lanes =
       double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
-  const double bytes =
-      out_bytes * 2 + tile_lanes * (ensemble_lane_bytes(s.prec, s.keeps_sections() ? s.window() : 0) + 80);
+  const double bytes = out_bytes * 2 +
+                       tile_lanes * (ensemble_lane_bytes(s.prec, s.keeps_sections() ? s.window() : 0) + 80) +
+                       table_bytes(s.prec, in.steps_per_rev, s.params.base.blades);
   const double avail = available_memory_bytes();
   if (bytes > 0.8 * avail)
     throw input_error("the map needs about " + format_number(bytes / 1073741824.0) +

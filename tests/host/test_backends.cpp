@@ -6,6 +6,7 @@
 #include "backend_fixture.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/error.hpp"
 #include "rotorsweep/kernels/model.hpp"
 
 namespace rs = rotorsweep;
@@ -402,3 +403,33 @@ TEST_P(backend_test, one_tangent_vector_follows_the_first_of_four) {
 
 INSTANTIATE_TEST_SUITE_P(all, backend_test, ::testing::ValuesIn(rs::backend_variants()),
                          rotorsweep::testing::variant_label);
+
+namespace {
+
+// A backend that takes tables of at most 1000 values and advances nothing.
+struct small_table_backend final : rs::backend {
+  std::string name() const override { return "tiny"; }
+  std::string instruction_set() const override { return "none"; }
+  int threads() const override { return 1; }
+  void advance(rs::ensemble<double>&, const rs::trig_table<double>&, const rs::advance_request&) override {}
+  void advance(rs::ensemble<float>&, const rs::trig_table<float>&, const rs::advance_request&) override {}
+  std::int64_t max_table_values() const override { return 1000; }
+};
+
+}  // namespace
+
+TEST(check_table_fits, refuses_a_table_beyond_the_backends_limit_naming_the_options) {
+  const small_table_backend tiny;
+  EXPECT_NO_THROW(rs::check_table_fits(tiny, 16, 3));  // 540 values
+  try {
+    rs::check_table_fits(tiny, 64, 3);  // 1161 stage values alone
+    FAIL() << "a 64-step table was taken";
+  } catch (const rs::input_error& e) {
+    const std::string m = e.what();
+    for (const char* w : {"--steps-per-rev 64", "3 blades", "tiny", "1000"})
+      EXPECT_NE(m.find(w), std::string::npos) << w << " not in: " << m;
+  }
+  // The CPU backends take any table the options allow.
+  const auto cpu = rs::make_scalar_backend(1);
+  EXPECT_NO_THROW(rs::check_table_fits(*cpu, 1 << 24, 64));
+}

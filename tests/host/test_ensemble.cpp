@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include "rotorsweep/ensemble.hpp"
 #include "rotorsweep/kernels/trig.hpp"
@@ -68,4 +70,17 @@ TEST(trig_table, screen_entries_bound_the_stage_trigonometry) {
   check_screen_table<float>(64, 3);
   check_screen_table<float>(1024, 3);
   check_screen_table<double>(70, 3);  // N mod 4 = 2: two steps without a window
+}
+
+TEST(trig_table, table_values_counts_every_scalar_the_table_holds) {
+  // N = 16, 3 blades by hand: 33 stage phases x 9 = 297, padded to 300; 16 step screens and
+  // 4 window screens of 3 x 3 + 2 = 11 scalars, padded to 12.
+  EXPECT_EQ(k::table_values(16, 3), 300 + 16 * 12 + 4 * 12);
+  for (auto [N, B] : {std::pair{4, 1}, {7, 3}, {70, 3}, {256, 5}, {1001, 64}})
+    EXPECT_EQ(static_cast<std::size_t>(k::table_values(N, B)),
+              rotorsweep::trig_table<float>::make(N, B).data.size())
+        << N << " steps, " << B << " blades";
+  // The largest job the options allow, in 64 bits: 2^24 steps, 64 blades.
+  const std::int64_t N = 1 << 24;
+  EXPECT_EQ(k::table_values(1 << 24, 64), (2 * N + 1) * 192 + N * 196 + N / 4 * 196);
 }

@@ -121,8 +121,19 @@ TEST(cli, bad_input_gets_one_line_and_exit_2_before_any_work) {
       {"unknown simd arch", "bifurcation " + sweep + " --simd-arch mmx"},
       {"simd arch on scalar", "bifurcation " + sweep + " --backend scalar --simd-arch sse4.2"},
       {"gpus on simd", "bifurcation " + sweep + " --backend simd --gpus 0"},
+      // Refused before the first run at N, not after it.
+      {"convergence run beyond 2^24 steps",
+       "bifurcation --sweep omega=0.3:0.6:4 --transient 2 --sections 3 --steps-per-rev 16777216 "
+       "--check-convergence"},
   };
   expect_refused(cases, "bad-");
+  // 2^24 steps with 32 blades: a table past the CUDA kernels' 32-bit offsets.
+  if (run("info").out.find("backends: cuda") != std::string::npos)
+    expect_refused({{"table beyond the GPU's offsets",
+                     "bifurcation --sweep omega=0.3:0.6:4 --transient 2 --sections 3"
+                     " --backend cuda --precision float --set blades=32 "
+                     "--steps-per-rev 16777216"}},
+                   "bad-gputable-");
   // Naming GPUs on a machine without one is refused, not run quietly on the CPU.
   if (run("info").out.find("GPUs: none") != std::string::npos) {
     expect_refused({{"gpus without a GPU", "bifurcation " + sweep + " --gpus 0"}}, "bad-nogpu-");

@@ -2,6 +2,7 @@
 /// The backend interface: something that advances an ensemble by whole revolutions.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -65,7 +66,14 @@ class backend {
   /// What makes results of this backend differ from another's by roundoff: the backend and
   /// its instruction set, never its thread or GPU count (results do not depend on those).
   virtual std::string result_identity() const { return name() + "/" + instruction_set(); }
+  /// Largest trig table (kernels::table_values) advance() takes; the CUDA kernels address
+  /// theirs with 32-bit offsets. check_table_fits tells a job before it starts.
+  virtual std::int64_t max_table_values() const { return INT64_MAX; }
 };
+
+/// input_error, naming the options to change, when N steps per revolution with `blades`
+/// blades need a larger trig table than the backend takes.
+void check_table_fits(const backend& be, int steps_per_rev, int blades);
 
 /// Builds the backend named in opts; input_error for an unknown or unavailable one.
 std::unique_ptr<backend> make_backend(const backend_options& opts);

@@ -100,6 +100,9 @@ using progress_fn = std::function<void(double done, double total)>;
 /// `kept_sections` recorded sections.
 double ensemble_lane_bytes(precision p, int kept_sections);
 
+/// Bytes of the trig table (kernels::table_values) of N steps per revolution.
+double table_bytes(precision p, int steps_per_rev, int blades);
+
 /// Checks the integrator, start and Lyapunov settings (eps only when enabled) that sweeps
 /// and maps share; input_error naming the option on the first problem.
 void check_run_settings(const integrator_settings& integ, const start_settings& start,

@@ -62,4 +62,10 @@ ROTORSWEEP_HD inline constexpr std::int64_t window_offset(std::int64_t w, int N,
   return screen_offset(N, N, blades) + w * screen_stride(blades);
 }
 
+/// Scalars in the whole table of N steps per revolution: stage entries, step screens,
+/// window screens.
+ROTORSWEEP_HD inline constexpr std::int64_t table_values(int N, int blades) {
+  return window_offset(N / window_steps, N, blades);
+}
+
 }  // namespace rotorsweep::kernels
