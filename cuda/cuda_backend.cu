@@ -432,8 +432,9 @@ class cuda_backend final : public backend {
     // The CLI checks jobs up front (check_table_fits); this guards other callers.
     if (static_cast<std::int64_t>(t.data.size()) > max_table_values())
       throw std::runtime_error("CUDA: the trig table of " + std::to_string(t.data.size()) +
-                               " values is too large for the GPU kernels (at most 2^32 - 1); use fewer "
-                               "steps per revolution or blades");
+                               " values is too large for the GPU kernels (at most " +
+                               std::to_string(max_table_values()) +
+                               "); use fewer steps per revolution or blades");
     // Contiguous lane ranges, one per GPU, in whole warps.
     const std::size_t G = gpus_.size(), n = e.padded;
     const std::size_t warps = (n + 31) / 32;
