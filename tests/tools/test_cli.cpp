@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -287,10 +288,11 @@ TEST(cli, help_and_info) {
 
 namespace {
 
-// Runs the CLI and sends `sig` after `delay_s` if it is still running. Returns the exit code
-// (128 + signal when a signal ended it) and whether the signal was sent.
-std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int sig,
-                                    std::string* err_text = nullptr) {
+// Runs the CLI and sends `sig` once `due(seconds since the start)` says so, if it is still
+// running. Returns the exit code (128 + signal when a signal ended it) and whether the signal
+// was sent.
+std::pair<int, bool> run_and_signal_when(const std::string& args, const std::function<bool(double)>& due,
+                                         int sig, std::string* err_text = nullptr) {
   const auto err = work() / "signal_stderr.txt";
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -305,7 +307,7 @@ std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int
   for (;;) {
     const pid_t w = ::waitpid(pid, &status, WNOHANG);
     if (w == pid) break;
-    if (!sent && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= delay_s) {
+    if (!sent && due(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())) {
       ::kill(pid, sig);
       sent = true;
     }
@@ -314,6 +316,13 @@ std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int
   if (err_text) *err_text = slurp(err);
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return {code, sent};
+}
+
+// The same, the signal sent after `delay_s`.
+std::pair<int, bool> run_and_signal(const std::string& args, double delay_s, int sig,
+                                    std::string* err_text = nullptr) {
+  return run_and_signal_when(
+      args, [delay_s](double t) { return t >= delay_s; }, sig, err_text);
 }
 
 int saved_tiles(const fs::path& dir) {
@@ -415,15 +424,19 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
   const double fractions[] = {0.08, 0.3, 0.23, 0.41, 0.17, 0.35, 0.29};
   int kills = 0, partial = 0;
   // A loaded machine can make the reference run slow and the later ones fast, so that the
-  // kills come too late; then the whole sequence starts again on a shorter clock.
+  // kills come too late; then the whole sequence starts again on a shorter clock. The first
+  // kill of each sequence waits for the first saved tile instead of a clock, so that one kill
+  // lands between tiles however the machine's load goes.
   for (int attempt = 0; attempt < 4 && (kills < 2 || partial < 1); ++attempt) {
     const double clock = T * std::pow(0.5, attempt);
     fs::remove_all(dir);
     kills = partial = 0;
     bool done = false;
-    for (double f : fractions) {
-      const auto [code, sent] =
-          run_and_signal(map_job + " --resume --out " + dir.string(), f * clock, SIGKILL);
+    for (int i = -1; i < int(std::size(fractions)); ++i) {
+      const auto job = map_job + " --resume --out " + dir.string();
+      const auto [code, sent] = i < 0 ? run_and_signal_when(
+                                            job, [&](double) { return saved_tiles(dir) > 0; }, SIGKILL)
+                                      : run_and_signal(job, fractions[i] * clock, SIGKILL);
       if (!sent || code == 0) {
         done = code == 0;
         if (done) break;
