@@ -422,6 +422,7 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
   ASSERT_EQ(whole.code, 0) << whole.err;
   const double T = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double fractions[] = {0.08, 0.3, 0.23, 0.41, 0.17, 0.35, 0.29};
+  const auto job = map_job + " --resume --out " + dir.string();
   int kills = 0, partial = 0;
   // A loaded machine can make the reference run slow and the later ones fast, so that the
   // kills come too late; then the whole sequence starts again on a shorter clock. The first
@@ -433,7 +434,6 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
     kills = partial = 0;
     bool done = false;
     for (int i = -1; i < int(std::size(fractions)); ++i) {
-      const auto job = map_job + " --resume --out " + dir.string();
       const auto [code, sent] = i < 0 ? run_and_signal_when(
                                             job, [&](double) { return saved_tiles(dir) > 0; }, SIGKILL)
                                       : run_and_signal(job, fractions[i] * clock, SIGKILL);
@@ -457,7 +457,7 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
         }
     }
     if (!done) {
-      const auto last = run(map_job + " --resume --out " + dir.string());
+      const auto last = run(job);
       ASSERT_EQ(last.code, 0) << last.err;
     }
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
