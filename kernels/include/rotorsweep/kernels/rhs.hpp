@@ -53,17 +53,18 @@ struct jac2 {
   T xx, xy, yx, yy;
 };
 
-/// Half-step increment (h/2) ds/dphi at state s; trig points at this stage's
-/// [blade][cos, sin, 1 - sin]. force_h receives sum_j P_j g / m over the blades in contact.
-/// Blades > 0 fixes the blade count at compile time (unrolled); 0 takes `blades`.
-/// With Jac, A receives the position block of the Jacobian.
-template <contact_law Law, int Blades, class T, class S, bool Jac = false>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p, const S* trig,
-                                         int blades, state4<T>& ds, T& force_h, jac2<T>* A = nullptr) {
+/// rhs with this stage's trig from anything indexed like its pointer (trig[3 j + 0..2]): a GPU
+/// thread passes the values it loaded into registers (stage_entry).
+template <contact_law Law, int Blades, bool Jac, class T, class Trig>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_at(const state4<T>& s, const lane_coeffs<T>& p, const Trig& trig,
+                                            int blades, state4<T>& ds, T& force_h, jac2<T>* A = nullptr) {
   const int nb = Blades > 0 ? Blades : blades;
   using std::sqrt;
-  T ax = -(p.c_h * s.vx + p.k_h * s.x);
-  T ay = -(p.c_h * s.vy + p.k_h * s.y);
+  // -(c v + k x) with the signs on the coefficients: the same bits (negation is exact), and a
+  // GPU folds them into its multiply-adds instead of negating the sums (2 instructions a stage).
+  const T mc = -p.c_h, mk = -p.k_h;
+  T ax = mc * s.vx + mk * s.x;
+  T ay = mc * s.vy + mk * s.y;
   T fsum(0);
   if constexpr (Jac) *A = {-p.k_h, T(0), T(0), -p.k_h};
   const T u = s.y + p.e;
@@ -113,9 +114,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
     T w2 = -INFINITY;  // the largest reach of the other blades
     int jm = 0;
     for (int j = 1; j < nb; ++j) {
-      const S* t = trig + trig_per_blade * j;
-      const T c(t[0]), sn(t[1]);
-      const T w = blade_reach(s.x, u, c, sn, T(t[2]), p);
+      const int b = trig_per_blade * j;
+      const T c(trig[b]), sn(trig[b + 1]);
+      const T w = blade_reach(s.x, u, c, sn, T(trig[b + 2]), p);
       const bool further = w > wm;  // ties keep the first blade
       w2 = further ? wm : max(w, w2);
       cm = further ? c : cm;
@@ -129,9 +130,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
       if (penetration_key(q, w2, p) > T(0)) {
         for (int j = 0; j < nb; ++j) {
           if (j == jm) continue;
-          const S* t = trig + trig_per_blade * j;
-          const T D = penetration_key(q, blade_reach(s.x, u, T(t[0]), T(t[1]), T(t[2]), p), p);
-          if (D > T(0)) touch(T(t[0]), T(t[1]), D, true);
+          const int b = trig_per_blade * j;
+          const T D =
+              penetration_key(q, blade_reach(s.x, u, T(trig[b]), T(trig[b + 1]), T(trig[b + 2]), p), p);
+          if (D > T(0)) touch(T(trig[b]), T(trig[b + 1]), D, true);
         }
       }
     }
@@ -152,6 +154,16 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T
   ds.vx = ax;
   ds.vy = ay;
   force_h = fsum;
+}
+
+/// Half-step increment (h/2) ds/dphi at state s; trig points at this stage's
+/// [blade][cos, sin, 1 - sin]. force_h receives sum_j P_j g / m over the blades in contact.
+/// Blades > 0 fixes the blade count at compile time (unrolled); 0 takes `blades`.
+/// With Jac, A receives the position block of the Jacobian.
+template <contact_law Law, int Blades, class T, class S, bool Jac = false>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs(const state4<T>& s, const lane_coeffs<T>& p, const S* trig,
+                                         int blades, state4<T>& ds, T& force_h, jac2<T>* A = nullptr) {
+  rhs_at<Law, Blades, Jac>(s, p, trig, blades, ds, force_h, A);
 }
 
 }  // namespace rotorsweep::kernels

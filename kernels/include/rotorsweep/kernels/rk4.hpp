@@ -2,6 +2,8 @@
 // the stepper sees values, the backend owns the layout).
 #pragma once
 
+#include <cassert>
+#include <cstdint>
 #include <type_traits>
 
 #include "rotorsweep/kernels/config.hpp"
@@ -156,10 +158,50 @@ struct screen_entry {
   }
   __device__ __forceinline__ const S& operator[](int i) const { return v[i]; }
 };
+
+/// A stage's trig ([blade][cos, sin, 1 - sin]) copied into a GPU thread's registers in 8-byte
+/// (float) or 16-byte (double) loads: 5 instead of 9 for three blades. Step n's stages start
+/// at table + 6 Blades n (t0 and t1: even offsets) and table + 6 Blades n + 3 Blades (th: odd
+/// where Blades is), and the table starts 256-byte aligned (cudaMalloc): Odd says which, and
+/// an odd entry's first value is read alone.
+template <int Blades, bool Odd, class S>
+struct stage_entry {
+  static constexpr int n = trig_per_blade * Blades;
+  S v[n];
+  __device__ __forceinline__ explicit stage_entry(const S* t) {
+    using pair = std::conditional_t<std::is_same_v<S, float>, float2, double2>;
+    constexpr int first = Odd ? 1 : 0;
+    assert(reinterpret_cast<std::uintptr_t>(t + first) % sizeof(pair) == 0);
+    if constexpr (Odd) v[0] = __ldg(t);
+    const pair* q = reinterpret_cast<const pair*>(t + first);
+    for (int k = 0; k < (n - first) / 2; ++k) {
+      const pair a = __ldg(q + k);
+      v[first + 2 * k] = a.x, v[first + 2 * k + 1] = a.y;
+    }
+    if constexpr ((n - first) % 2 == 1) v[n - 1] = __ldg(t + n - 1);
+  }
+  __device__ __forceinline__ const S& operator[](int i) const { return v[i]; }
+};
 #else
 template <int Stride, class S>
 struct screen_entry;  // GPU code only (clear_of_ring_within)
 #endif
+
+/// A stage's trig for rhs_at: in a float GPU thread with a fixed blade count its values in
+/// registers (stage_entry; RK4's stages read step n's t0, th and t1 at table + 6 Blades n + 0,
+/// 3 Blades and 6 Blades), elsewhere the table pointer itself. (In double the exponential
+/// laws' kernels then spilled more: bench/RESULTS.md.)
+template <int Blades, bool Odd, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto stage_trig(const S* t) {
+#if defined(__CUDA_ARCH__)
+  if constexpr (Blades > 0 && std::is_same_v<S, float>)
+    return stage_entry<Blades, Odd, S>(t);
+  else
+    return t;
+#else
+  return t;
+#endif
+}
 
 template <int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_within(const state4<T>& s, const lane_coeffs<T>& p,
@@ -225,12 +267,14 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0, const S* th,
                                               const S* t1, int blades, T& force0_h) {
   const T third(1.0 / 3.0);
+  constexpr bool odd = Blades % 2 == 1;  // th's offset from t0, 3 Blades
   state4<T> k1, k2, k3, k4;
   T f;
-  rhs<Law, Blades>(s, p, t0, blades, k1, force0_h);
-  rhs<Law, Blades>(plus(s, k1), p, th, blades, k2, f);
-  rhs<Law, Blades>(plus(s, k2), p, th, blades, k3, f);
-  rhs<Law, Blades>(plus(s, plus(k3, k3)), p, t1, blades, k4, f);
+  rhs_at<Law, Blades, false>(s, p, stage_trig<Blades, false>(t0), blades, k1, force0_h);
+  const auto h = stage_trig<Blades, odd>(th);
+  rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f);
+  rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f);
+  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, stage_trig<Blades, false>(t1), blades, k4, f);
   s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
@@ -290,13 +334,15 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   state4<T> k1, k2, k3, k4;
   jac2<T> A1, A2, A3, A4;
   T f;
-  rhs<Law, Blades, T, S, true>(s, p, t0, blades, k1, force0_h, &A1);
+  constexpr bool odd = Blades % 2 == 1;
+  rhs_at<Law, Blades, true>(s, p, stage_trig<Blades, false>(t0), blades, k1, force0_h, &A1);
   const state4<T> s2 = plus(s, k1);
-  rhs<Law, Blades, T, S, true>(s2, p, th, blades, k2, f, &A2);
+  const auto h = stage_trig<Blades, odd>(th);
+  rhs_at<Law, Blades, true>(s2, p, h, blades, k2, f, &A2);
   const state4<T> s3 = plus(s, k2);
-  rhs<Law, Blades, T, S, true>(s3, p, th, blades, k3, f, &A3);
+  rhs_at<Law, Blades, true>(s3, p, h, blades, k3, f, &A3);
   const state4<T> s4 = plus(s, plus(k3, k3));
-  rhs<Law, Blades, T, S, true>(s4, p, t1, blades, k4, f, &A4);
+  rhs_at<Law, Blades, true>(s4, p, stage_trig<Blades, false>(t1), blades, k4, f, &A4);
   for (int v = 0; v < V; ++v) {
     const state4<T> l1 = jac_times(A1, p, y[v]);
     const state4<T> l2 = jac_times(A2, p, plus(y[v], l1));
