@@ -66,7 +66,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_at(const state4<T>& s, const lane_coeff
   T ax = mc * s.vx + mk * s.x;
   T ay = mc * s.vy + mk * s.y;
   T fsum(0);
-  if constexpr (Jac) *A = {-p.k_h, T(0), T(0), -p.k_h};
+  if constexpr (Jac) *A = {mk, T(0), T(0), mk};
   const T u = s.y + p.e;
   const T q = penetration_shared(s.x, u, p);
   // Blade j in contact at penetration key D > 0 (where `in`): its force into ax, ay, fsum.

@@ -187,15 +187,15 @@ template <int Stride, class S>
 struct screen_entry;  // GPU code only (clear_of_ring_within)
 #endif
 
-/// A stage's trig for rhs_at: in a float GPU thread with a fixed blade count its values in
-/// registers (stage_entry; RK4's stages read step n's t0, th and t1 at table + 6 Blades n + 0,
-/// 3 Blades and 6 Blades), elsewhere the table pointer itself. (In double the exponential
-/// laws' kernels then spilled more: bench/RESULTS.md.)
-template <int Blades, bool Odd, class S>
+/// Stage phase k of a step for rhs_at (0: t0, 1: th, 2: t1, at table + 6 Blades n + 3 Blades k):
+/// in a float GPU thread with a fixed blade count its values in registers (stage_entry; odd
+/// where 3 Blades k is), elsewhere the table pointer itself. (In double the exponential laws'
+/// kernels then spilled more: bench/RESULTS.md.)
+template <int Blades, int Phase, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE auto stage_trig(const S* t) {
 #if defined(__CUDA_ARCH__)
   if constexpr (Blades > 0 && std::is_same_v<S, float>)
-    return stage_entry<Blades, Odd, S>(t);
+    return stage_entry<Blades, (trig_per_blade * Blades * Phase) % 2 == 1, S>(t);
   else
     return t;
 #else
@@ -267,14 +267,13 @@ template <contact_law Law, int Blades, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0, const S* th,
                                               const S* t1, int blades, T& force0_h) {
   const T third(1.0 / 3.0);
-  constexpr bool odd = Blades % 2 == 1;  // th's offset from t0, 3 Blades
   state4<T> k1, k2, k3, k4;
   T f;
-  rhs_at<Law, Blades, false>(s, p, stage_trig<Blades, false>(t0), blades, k1, force0_h);
-  const auto h = stage_trig<Blades, odd>(th);
+  rhs_at<Law, Blades, false>(s, p, stage_trig<Blades, 0>(t0), blades, k1, force0_h);
+  const auto h = stage_trig<Blades, 1>(th);
   rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f);
   rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f);
-  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, stage_trig<Blades, false>(t1), blades, k4, f);
+  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, stage_trig<Blades, 2>(t1), blades, k4, f);
   s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
@@ -334,15 +333,14 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   state4<T> k1, k2, k3, k4;
   jac2<T> A1, A2, A3, A4;
   T f;
-  constexpr bool odd = Blades % 2 == 1;
-  rhs_at<Law, Blades, true>(s, p, stage_trig<Blades, false>(t0), blades, k1, force0_h, &A1);
+  rhs_at<Law, Blades, true>(s, p, stage_trig<Blades, 0>(t0), blades, k1, force0_h, &A1);
   const state4<T> s2 = plus(s, k1);
-  const auto h = stage_trig<Blades, odd>(th);
+  const auto h = stage_trig<Blades, 1>(th);
   rhs_at<Law, Blades, true>(s2, p, h, blades, k2, f, &A2);
   const state4<T> s3 = plus(s, k2);
   rhs_at<Law, Blades, true>(s3, p, h, blades, k3, f, &A3);
   const state4<T> s4 = plus(s, plus(k3, k3));
-  rhs_at<Law, Blades, true>(s4, p, stage_trig<Blades, false>(t1), blades, k4, f, &A4);
+  rhs_at<Law, Blades, true>(s4, p, stage_trig<Blades, 2>(t1), blades, k4, f, &A4);
   for (int v = 0; v < V; ++v) {
     const state4<T> l1 = jac_times(A1, p, y[v]);
     const state4<T> l2 = jac_times(A2, p, plus(y[v], l1));
