@@ -23,16 +23,16 @@ def disassemble(cubin, old):
     tool = os.environ.get("NVDISASM") or shutil.which("nvdisasm")
     if not tool:
         sys.exit("sass_stats: no nvdisasm (set NVDISASM)")
-    path = cubin
     if old:
         data = bytearray(open(cubin, "rb").read())
         data[8] = 7  # EI_ABIVERSION
         struct.pack_into("<I", data, 0x30, 0x005A055A)  # sm_90, virtual sm_90, 64-bit, unified textures
-        tmp = tempfile.NamedTemporaryFile(suffix=".cubin", delete=False)
-        tmp.write(data)
-        tmp.close()
-        path = tmp.name
-    out = subprocess.run([tool, "-c", path], capture_output=True, text=True)
+        with tempfile.NamedTemporaryFile(suffix=".cubin") as tmp:
+            tmp.write(data)
+            tmp.flush()
+            out = subprocess.run([tool, "-c", tmp.name], capture_output=True, text=True)
+    else:
+        out = subprocess.run([tool, "-c", cubin], capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit("sass_stats: nvdisasm failed: " + out.stderr.strip())
     return out.stdout
@@ -65,9 +65,11 @@ def main():
     ap.add_argument("--kernel", default="", help="only kernels whose name contains this")
     ap.add_argument("--old-nvdisasm", action="store_true", help="patch the ELF header for an nvdisasm before CUDA 12.8")
     a = ap.parse_args()
-    runs = [stats(disassemble(c, a.old_nvdisasm)) for c in a.cubins[:2]]
+    if len(a.cubins) > 2:
+        ap.error("one cubin, or two side by side")
+    runs = [stats(disassemble(c, a.old_nvdisasm)) for c in a.cubins]
     print("| kernel <law, blades, mode, precision> | " + " | ".join(
-        "instructions, local, loads: " + os.path.basename(c) for c in a.cubins[:2]) + " |")
+        "instructions, local, loads: " + os.path.basename(c) for c in a.cubins) + " |")
     print("|---" * (1 + len(runs)) + "|")
     for n in runs[0]:
         s = short(n)
