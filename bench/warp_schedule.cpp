@@ -1,8 +1,9 @@
 // A cost model of the CUDA warp schedules, run on the CPU: the reference case's lanes (or
 // twin pairs) go through their revolutions in emulated 32-thread warps, in lockstep and
-// batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), and in pools of a
-// block's lanes (kernels/lane_pool.hpp), and with K lanes a thread (a schedule of this file
-// only, not built for the GPU); every warp's divergent paths are counted as warp
+// batched (kernels/warp_batch.hpp, the same moves as the GPU's warp loop), in turns of one
+// probe (kernels/warp_turns.hpp), and in pools of a block's lanes (kernels/lane_pool.hpp),
+// with K lanes a thread and with a queue of lanes a warp's threads take from (schedules of
+// this file only, not built for the GPU); every warp's divergent paths are counted as warp
 // instructions. It leaves out latency, occupancy and memory; with the costs below it came
 // within 4 % of the batched float kernel's instruction count on an H100.
 //   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096]
@@ -14,6 +15,7 @@
 #include "rotorsweep/ensemble.hpp"
 #include "rotorsweep/kernels/integrate.hpp"
 #include "rotorsweep/kernels/lane_pool.hpp"
+#include "rotorsweep/kernels/warp_turns.hpp"
 #include "rotorsweep/lane_sink.hpp"
 #include "rotorsweep/throughput.hpp"
 
@@ -26,6 +28,13 @@ namespace {
 // a pool round costs each warp of the block its lists and three barriers (~30).
 constexpr double window_screen = 58, matrix_step = 17.75, step_screen = 53, stages = 530, turn_votes = 20,
                  pool_item = 50, pool_round = 30;
+// A warp in turns of one probe (kernels/warp_turns.hpp; ROTORSWEEP_CUDA_TURNS): every turn
+// runs the probe (entry address, selects, 3 16-byte loads, the key) and each path some
+// thread took: a window's 4 matrix steps, a step's one, a stage's bookkeeping, its contact
+// force (and the other blades' loop), its step's end (the RK4 update, the observers), a
+// section. Counted from the SASS of the float plain kernel (bench/RESULTS.md).
+constexpr double turn_probe = 69, turn_mover = 8, turn_window = 65, turn_step = 26, turn_stager = 32,
+                 turn_next = 13, turn_contact = 38, turn_second = 95, turn_end = 31, turn_section = 65;
 // Parked lanes (not built for the GPU): a swap stores one lane and loads another (~40 values
 // each way through the thread's own shared-memory slots), a lane's section ~40.
 constexpr double lane_swap = 90, lane_section = 40;
@@ -152,6 +161,102 @@ void batched_revolutions(std::vector<lane>& w, const double* table, int N, int r
       a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, revs, b,
       [&](int i, int) { k::close_revolution(a.s[std::size_t(i)], a.p[std::size_t(i)]); },
       [&](const k::batch_turn& t) { cost_turn(t, c); });
+  a.back(w);
+  c.steps += double(w.size()) * N * revs;
+}
+
+// Batched warps whose threads take a new lane from the warp's queue (`w`, in order) when
+// theirs has done its `revs` revolutions, instead of idling until the warp's slowest thread
+// is done: the moves of emulate_warp_revolutions, each lane's own revolutions back to back.
+void queued_revolutions(std::vector<lane>& w, const double* table, int N, int revs,
+                        const k::batch_schedule& b, cost& c) {
+  const auto tb = k::make_batch_tables<3>(table, 3, N);
+  const int threads = std::min<int>(32, int(w.size()));
+  std::vector<int> at(threads), rev(threads, 0);
+  std::vector<k::batch_place> q(threads);
+  int next = 0;
+  for (int i = 0; i < threads; ++i) at[i] = next++, w[std::size_t(at[i])].ob.contact = 0;
+  int held = 0;
+  for (;;) {
+    k::batch_turn t;
+    int waiting = 0;
+    for (int i = 0; i < threads; ++i) {
+      if (at[i] < 0) continue;
+      lane& l = w[std::size_t(at[i])];
+      if (q[i].n >= N) {
+        k::close_revolution(l.s, l.p);
+        q[i] = {};
+        l.ob.contact = 0;
+        if (++rev[i] == revs) {
+          rev[i] = 0;
+          at[i] = next < int(w.size()) ? next++ : -1;
+          if (at[i] < 0) continue;
+        }
+      }
+      t.live += 1;
+      waiting += q[i].wants;
+    }
+    if (t.live == 0) break;
+    if (k::batch_goes(b, waiting, t.live, held)) {
+      held = 0;
+      for (int i = 0; i < threads; ++i) {
+        if (at[i] < 0 || !q[i].wants) continue;
+        lane& l = w[std::size_t(at[i])];
+        k::batch_stages<3>(q[i], l.s, l.ob, tb,
+                           [&](const double* t0, const double* th, const double* t1, double& f0) {
+                             k::rk4_stages<k::contact_law::linear, 3>(l.s, l.p, t0, th, t1, 3, f0);
+                           });
+        ++t.stages;
+      }
+    } else {
+      if (waiting != 0) ++held;
+      for (int i = 0; i < threads; ++i) {
+        if (at[i] < 0 || q[i].wants) continue;
+        lane& l = w[std::size_t(at[i])];
+        const k::batch_moved m = k::batch_move<3, k::window_steps>(
+            q[i], l.s, l.ob, l.p, l.lin, tb, 3, N, b.run, [&] { k::linear_update(l.s, l.lin); });
+        t.windows = std::max(t.windows, m.windows);
+        t.window_failed |= m.window_failed;
+        t.screened |= m.screened;
+        t.matrix |= m.matrix;
+      }
+    }
+    cost_turn(t, c);
+  }
+  c.steps += double(w.size()) * N * revs;
+}
+
+// How often each path of a warp in turns runs (per turn).
+struct {
+  double turns = 0, live = 0, mixed = 0, window = 0, step = 0, stage = 0, touched = 0, second = 0, ended = 0;
+} turn_stats;
+
+// `revs` revolutions of a warp in turns (emulate_warp_turns), each lane on its own; with
+// `queued`, w holds more lanes than the warp's 32 threads and a thread whose lane has done
+// its revolutions takes the next one.
+void turns_revolutions(std::vector<lane>& w, const double* table, int N, int revs, cost& c,
+                       bool queued = false) {
+  lane_arrays a(w);
+  k::emulate_warp_turns<k::contact_law::linear, 3, k::window_steps>(
+      a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, revs,
+      [&](int i, int) { k::close_revolution(a.s[std::size_t(i)], a.p[std::size_t(i)]); },
+      queued ? 32 : int(w.size()),
+      [&](const k::warp_turn& t) {
+        c.warp += turn_probe + (t.movers > 0 ? turn_mover : 0) + (t.window_cleared ? turn_window : 0) +
+                  (t.step_cleared ? turn_step : 0) + (t.stagers > 0 ? turn_stager : 0) +
+                  (t.early || t.third ? turn_next : 0) + (t.touched ? turn_contact : 0) +
+                  (t.second ? turn_second : 0) + (t.ended ? turn_end : 0) + (t.section ? turn_section : 0);
+        ++turn_stats.turns;
+        turn_stats.live += t.live;
+        turn_stats.mixed += t.movers > 0 && t.stagers > 0;
+        turn_stats.window += t.window_cleared;
+        turn_stats.step += t.step_cleared;
+        turn_stats.stage += t.stagers > 0;
+        turn_stats.touched += t.touched;
+        turn_stats.second += t.second;
+        turn_stats.ended += t.ended;
+        c.thread += t.live * turn_probe;
+      });
   a.back(w);
   c.steps += double(w.size()) * N * revs;
 }
@@ -323,7 +428,8 @@ int main(int argc, char** argv) {
                  "usage: rotorsweep_warp_schedule [lanes, a multiple of 32] [revs] [steps_per_rev]\n");
     return 2;
   }
-  const auto table = rotorsweep::trig_table<double>::make(N, 3);
+  auto table = rotorsweep::trig_table<double>::make(N, 3);
+  k::append_phase_entries(table.data, N, 3);  // for the warps in turns
   const double* t = table.data.data();
   std::printf(
       "reference case, %zu lanes, N = %d, %d revolutions after 20; warp instructions per lane-step\n\n",
@@ -375,6 +481,43 @@ int main(int argc, char** argv) {
                     b.batch, b.wait, b.run, b.batch == k::tuned_batch_schedule.batch ? " (tuned)" : "", revs,
                     per, base / per);
       }
+    // Batched warps taking new lanes from a queue of 4 or 10 a thread.
+    if (!twins && !quiet)
+      for (int per : {4, 10}) {
+        cost c;
+        in_groups(start, std::size_t(32 * per), false, [&](std::vector<lane>& w) {
+          queued_revolutions(w, t, N, revs, k::tuned_batch_schedule, c);
+        });
+        const double per_step = c.warp / c.steps * 32;
+        std::printf("| %s | tuned, a queue of %d lanes a thread, %d revolutions each | %.1f | %.2f |\n", name,
+                    per, revs, per_step, base / per_step);
+      }
+    // The warp in turns of one probe (ROTORSWEEP_CUDA_TURNS, plain kernels).
+    if (!twins) {
+      cost c;
+      turn_stats = {};
+      in_groups(start, 32, false, [&](std::vector<lane>& w) { turns_revolutions(w, t, N, revs, c); });
+      const double per = c.warp / c.steps * 32;
+      std::printf("| %s | in turns of one probe, %d revolutions (CUDA plain, A/B) | %.1f | %.2f |\n", name,
+                  revs, per, base / per);
+      const auto& z = turn_stats;
+      // How often each path runs (stderr, beside the table): per turn, and warp turns per 32 lane-steps.
+      std::fprintf(stderr,
+                   "%s in turns: %.3f warp turns per 32 lane-steps; per turn: %.1f threads live, with "
+                   "screens and stages %.2f, a window cleared %.2f, a step cleared %.2f, a stage %.2f, a "
+                   "contact %.2f, the other blades %.3f, a step's end %.2f\n",
+                   name, z.turns * 32 / c.steps, z.live / z.turns, z.mixed / z.turns, z.window / z.turns,
+                   z.step / z.turns, z.stage / z.turns, z.touched / z.turns, z.second / z.turns,
+                   z.ended / z.turns);
+      for (int per_thread : {4, 10}) {
+        cost cq;
+        in_groups(start, std::size_t(32 * per_thread), false,
+                  [&](std::vector<lane>& w) { turns_revolutions(w, t, N, revs, cq, true); });
+        const double pq = cq.warp / cq.steps * 32;
+        std::printf("| %s | in turns, a queue of %d lanes a thread | %.1f | %.2f |\n", name, per_thread, pq,
+                    base / pq);
+      }
+    }
     // K lanes a thread, the others parked (a model only).
     if (!twins && !quiet)
       for (int K = 1; K <= 4; ++K) {

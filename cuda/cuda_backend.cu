@@ -83,6 +83,18 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, Mode>)
     kernels::advance_lane<Law, Blades, Mode, gpu_window>(d.soa, i, table, blades, N, revs, d.out, eps, warp);
 }
 
+#if defined(ROTORSWEEP_CUDA_TURNS)
+// An A/B build's (bench/RESULTS.md): the plain mode's warps in turns of one probe
+// (kernels/warp_turns.hpp), the table's parts as offsets in the parameters.
+template <kernels::contact_law Law, int Blades, class T>
+__global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mode::none>)
+    turns_kernel(device_lanes<T> d, kernels::turn_tables<T> tb, int blades, int N, int revs) {
+  const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < d.lanes)
+    kernels::advance_lane_in_turns<Law, Blades, gpu_window>(d.soa, i, tb, blades, N, revs, d.out);
+}
+#endif
+
 // The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
 // the base revolution on their own state (the twin is just another trajectory), and at a
 // section the twin takes its base's state with one shuffle and renormalises. A warp holds 16
@@ -416,9 +428,18 @@ class cuda_backend final : public backend {
 #if defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
       "/screen-square"
 #endif
+#if defined(ROTORSWEEP_CUDA_TURNS)
+      "/turns"
+#endif
       ;
-  // The batched warps address the table with 32-bit offsets (kernels::batch_tables).
+  // The batched warps address the table with 32-bit offsets (kernels::batch_tables); the
+  // warps in turns a third of that, the phase entries behind it included (they are fewer
+  // than 2 table_values + a screen's stride).
+#if defined(ROTORSWEEP_CUDA_TURNS)
+  std::int64_t max_table_values() const override { return ((std::int64_t(1) << 32) - 1 - 64) / 3; }
+#else
   std::int64_t max_table_values() const override { return (std::int64_t(1) << 32) - 1; }
+#endif
   void advance(ensemble<double>& e, const trig_table<double>& t, const advance_request& req) override {
     run(e, t, req);
   }
@@ -486,11 +507,18 @@ class cuda_backend final : public backend {
     }
     const bool single = chunk >= n;
     const int used_slots = single ? 1 : 2;
-    b0.ensure(chunk, S, t.data.size());
-    if (!single) b1.ensure(chunk, S, t.data.size());
+#if defined(ROTORSWEEP_CUDA_TURNS)
+    // The warps in turns read the stage entries again, padded, behind the table.
+    std::vector<T> table = t.data;
+    kernels::append_phase_entries(table, t.steps_per_rev, t.blades);
+#else
+    const std::vector<T>& table = t.data;
+#endif
+    b0.ensure(chunk, S, table.size());
+    if (!single) b1.ensure(chunk, S, table.size());
     for (int k = 0; k < used_slots; ++k) {
       auto& buf = g.slots[k].buffers(static_cast<T*>(nullptr));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, t.data.data(), sizeof(T) * t.data.size(),
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, table.data(), sizeof(T) * table.size(),
                                       cudaMemcpyHostToDevice, g.slots[k].stream));
     }
     // Host arrays of the fields, in the device layout's order.
@@ -570,6 +598,14 @@ class cuda_backend final : public backend {
                                                                     req.revs, static_cast<T>(req.eps));
           return;
         }
+#if defined(ROTORSWEEP_CUDA_TURNS)
+        if (req.lyapunov == lyapunov_mode::none) {
+          turns_kernel<L, B, T><<<blocks, block_size, 0, st>>>(
+              d, kernels::make_turn_tables<0>(static_cast<const T*>(buf.table), e.blades, t.steps_per_rev),
+              e.blades, t.steps_per_rev, req.revs);
+          return;
+        }
+#endif
 #if ROTORSWEEP_CUDA_POOL
         if (req.lyapunov == lyapunov_mode::none) {
           const auto pool_blocks = static_cast<unsigned>((m + pool_lanes - 1) / pool_lanes);

@@ -5,6 +5,7 @@ add_executable(rotorsweep_tests
   kernels/test_contact.cpp
   kernels/test_rk4.cpp
   kernels/test_warp_batch.cpp
+  kernels/test_warp_turns.cpp
   kernels/test_lane_pool.cpp
   host/test_params.cpp
   host/test_output.cpp

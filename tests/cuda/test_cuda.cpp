@@ -5,6 +5,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/kernels/trig.hpp"
 
 namespace rs = rotorsweep;
 
@@ -38,6 +39,12 @@ TEST(cuda, missing_gpu_index_is_an_input_error) {
 TEST(cuda, a_table_beyond_32_bit_offsets_is_refused_up_front) {
   if (rs::cuda_devices().empty()) GTEST_SKIP() << "no CUDA GPU on this machine";
   auto be = rs::make_backend(rs::backend_named("cuda"));
-  EXPECT_NO_THROW(rs::check_table_fits(*be, 1 << 24, 16));                // 2.7e9 values
-  EXPECT_THROW(rs::check_table_fits(*be, 1 << 24, 32), rs::input_error);  // 5.3e9
+  // At 2^24 steps: the most blades whose table the build addresses (16 with the batched warps'
+  // 32-bit offsets, 2.7e9 values; fewer where the table carries more behind it), and one more.
+  const std::int64_t limit = be->max_table_values();
+  int fits = 1;
+  while (rotorsweep::kernels::table_values(1 << 24, fits + 1) <= limit) ++fits;
+  EXPECT_GE(fits, 8);
+  EXPECT_NO_THROW(rs::check_table_fits(*be, 1 << 24, fits));
+  EXPECT_THROW(rs::check_table_fits(*be, 1 << 24, fits + 1), rs::input_error);
 }

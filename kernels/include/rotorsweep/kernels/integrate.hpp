@@ -6,6 +6,7 @@
 #include "rotorsweep/kernels/observers.hpp"
 #include "rotorsweep/kernels/rk4.hpp"
 #include "rotorsweep/kernels/warp_batch.hpp"
+#include "rotorsweep/kernels/warp_turns.hpp"
 
 namespace rotorsweep::kernels {
 
@@ -377,6 +378,32 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
   d.max_force_h[i] = ob.max_force_h;
   d.max_r2[i] = ob.max_r2;
 }
+
+#if defined(__CUDACC__)
+/// advance_lane's plain mode for a thread of a warp in turns (warp_turns.hpp), the table's
+/// parts given as offsets (a kernel parameter, so that no thread forms them again from N).
+template <contact_law Law, int Blades, int Window = window_steps, class T>
+__device__ __forceinline__ void advance_lane_in_turns(const soa_lanes<T>& d, long long i,
+                                                      const turn_tables<T>& tb, int blades, int N, int revs,
+                                                      const lane_outputs<T>& out) {
+  const lane_coeffs<T> p = load_lane_coeffs(d, i);
+  const auto lin = make_linear_rk4(p);
+  state4<T> s{d.x[i], d.y[i], d.vx[i], d.vy[i]};
+  step_observers<T> ob{d.max_force_h[i], d.max_r2[i], T(0)};
+  warp_turns<Law, Blades, Window>(
+      s, ob, p, lin, tb, blades, N, revs, [&] { linear_update(s, lin); },
+      [&](int r) {
+        const bool ok = close_revolution(s, p);
+        out.record(i, r, s.x, s.y, s.vx, s.vy, ob.contact, ok);
+      });
+  d.x[i] = s.x;
+  d.y[i] = s.y;
+  d.vx[i] = s.vx;
+  d.vy[i] = s.vy;
+  d.max_force_h[i] = ob.max_force_h;
+  d.max_r2[i] = ob.max_r2;
+}
+#endif
 
 /// Calls f(law_constant, blades_constant) with compile-time constants for the runtime law and
 /// blade count (3 blades unrolled, any other count through the runtime loop).

@@ -93,26 +93,40 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE linear_rk4<T> make_linear_rk4(const lane_coeffs<
   return l;
 }
 
-/// True where no blade can touch at any stage of the step, from a bound that needs none of
-/// the stage states. Every stage has |x| <= X = |x0| + dx and u = y + y0 - delta within dy
-/// of u0; c, s within the step's spreads of their midpoint values. So
+/// A probe's key (probe_key) and what a stage's contact code goes on from.
+template <class T>
+struct probe_result {
+  T key;                // a screen's bound (< 0: clear) or a stage's penetration key (> 0: touches)
+  T u, q;               // y + y0 - delta; the screen's q, which is penetration_shared where kx = kv = 0
+  farthest_blade<T> f;  // with Track: the farthest-reaching blade of the entry
+};
+
+/// The bound of clear_of_ring for one screen entry sc: every stage has |x| <= X = |x0| + dx
+/// and u = y + y0 - delta within dy of u0; c, s within the step's spreads of their midpoint
+/// values. So
 ///   D_j = q + 2L w_j <= X^2 + max u (u + 2 delta)
 ///         + 2L (x0 c_mid + u0 s_mid - delta min(1 - s) + dx + dy + X c_spread + |u| s_spread)
 /// plus the rounding allowance of the key (64 eps of the largest magnitude in sight): where
-/// it holds, no stage of the step touches (rhs finds no blade in contact). sc: the step's
-/// screen entry.
-template <int Blades, class T, class E>
-ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, const lane_coeffs<T>& p,
-                                                        const T& kx, const T& kv, const T& sm, const E& sc,
-                                                        int blades) {
+/// the key is negative, no stage of the step touches (rhs finds no blade in contact). With
+/// kx = kv = sm = 0 and an entry of zero spreads (a stage phase's, phase_offset) the key is
+/// the stage's penetration key of its farthest blade, to the bit (the same operations on the
+/// same values): one probe then serves a screen and a stage (warp_turns.hpp). Track: also
+/// the farthest blade by selects (one lane only).
+template <int Blades, bool Track, class T, class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE probe_result<T> probe_key(const state4<T>& s, const lane_coeffs<T>& p,
+                                                          const T& kx, const T& kv, const T& sm, const E& sc,
+                                                          int blades) {
   using std::abs;
   const int nb = Blades > 0 ? Blades : blades;
+  probe_result<T> r;
   const T ax = abs(s.x);
   const T dx = kx * ax + kv * abs(s.vx);
   const T dy = kx * abs(s.y) + kv * abs(s.vy);
   const T X = ax + dx;
   const T u = s.y + p.e;
+  r.u = u;
 #if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
+  static_assert(!Track, "a stage's key needs u (u + 2 delta)");
   // An A/B build's (bench/RESULTS.md): max over |u' - u| <= dy of u' (u' + 2 delta) is
   // (|u + delta| + dy)^2 - delta^2, one square instead of two products and a max (the same
   // bound up to rounding, which sm covers).
@@ -122,15 +136,32 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, cons
   const T uh = u + dy, ul = u - dy;
   const T q = X * X + max(uh * (uh + p.two_delta), ul * (ul + p.two_delta));
 #endif
-  T w = s.x * T(sc[0]) + u * T(sc[1]) - p.delta * T(sc[2]);
-  for (int j = 1; j < nb; ++j) {
-    const int b = screen_per_blade * j;
-    w = max(s.x * T(sc[b]) + u * T(sc[b + 1]) - p.delta * T(sc[b + 2]), w);
+  r.q = q;
+  T w;
+  if constexpr (Track) {
+    r.f = farthest_by_selects<Blades>(s.x, u, p, sc, blades);
+    w = r.f.w;
+  } else {
+    w = s.x * T(sc[0]) + u * T(sc[1]) - p.delta * T(sc[2]);
+    for (int j = 1; j < nb; ++j) {
+      const int b = screen_per_blade * j;
+      w = max(s.x * T(sc[b]) + u * T(sc[b + 1]) - p.delta * T(sc[b + 2]), w);
+    }
   }
   const T au = abs(u) + dy;
   w += (dx + dy) + X * T(sc[screen_per_blade * nb]) + au * T(sc[screen_per_blade * nb + 1]);
   const T m = X + au + p.R + p.L;
-  return q + p.two_L * w + sm * (m * m) < T(0);
+  r.key = q + p.two_L * w + sm * (m * m);
+  return r;
+}
+
+/// True where no blade can touch at any stage of the step, from a bound that needs none of
+/// the stage states (probe_key's). sc: the step's screen entry.
+template <int Blades, class T, class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_from(const state4<T>& s, const lane_coeffs<T>& p,
+                                                        const T& kx, const T& kv, const T& sm, const E& sc,
+                                                        int blades) {
+  return probe_key<Blades, false>(s, p, kx, kv, sm, sc, blades).key < T(0);
 }
 
 #if defined(__CUDA_ARCH__)

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "rotorsweep/kernels/config.hpp"
 
@@ -66,6 +68,25 @@ ROTORSWEEP_HD inline constexpr std::int64_t window_offset(std::int64_t w, int N,
 /// window screens.
 ROTORSWEEP_HD inline constexpr std::int64_t table_values(int N, int blades) {
   return window_offset(N / window_steps, N, blades);
+}
+
+/// For warps in turns (warp_turns.hpp), behind a table of table_values: its 2N + 1 stage
+/// entries again in a screen entry's layout (per blade cos, sin, 1 - sin; zero spreads; the
+/// same padding), so that a GPU thread whose next probe is a stage or a screen reads either
+/// in the same 16-byte loads. Not part of the table the backends share: the CUDA build that
+/// takes its warps in turns appends them to its copy (append_phase_entries), and so do the
+/// CPU emulations.
+ROTORSWEEP_HD inline constexpr std::int64_t phase_offset(std::int64_t k, int N, int blades) {
+  return table_values(N, blades) + k * screen_stride(blades);
+}
+
+template <class S>
+inline void append_phase_entries(std::vector<S>& table, int N, int blades) {
+  table.resize(static_cast<std::size_t>(phase_offset(2 * static_cast<std::int64_t>(N) + 1, N, blades)), S(0));
+  for (std::int64_t k = 0; k <= 2 * static_cast<std::int64_t>(N); ++k)
+    for (int i = 0; i < blades * trig_per_blade; ++i)
+      table[static_cast<std::size_t>(phase_offset(k, N, blades) + i)] =
+          table[static_cast<std::size_t>(trig_offset(k, blades) + i)];
 }
 
 }  // namespace rotorsweep::kernels
