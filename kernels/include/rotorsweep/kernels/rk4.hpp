@@ -126,7 +126,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE probe_result<T> probe_key(const state4<T>& s, co
   const T u = s.y + p.e;
   r.u = u;
 #if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
-  static_assert(!Track, "a stage's key needs u (u + 2 delta)");
+  static_assert(!Track,
+                "ROTORSWEEP_CUDA_SCREEN_SQUARE does not combine with ROTORSWEEP_CUDA_TURNS: a stage's "
+                "probe needs the key's u (u + 2 delta) form");
   // An A/B build's (bench/RESULTS.md): max over |u' - u| <= dy of u' (u' + 2 delta) is
   // (|u + delta| + dy)^2 - delta^2, one square instead of two products and a max (the same
   // bound up to rounding, which sm covers).
