@@ -244,8 +244,8 @@ void turns_revolutions(std::vector<lane>& w, const double* table, int N, int rev
       [&](const k::warp_turn& t) {
         c.warp += turn_probe + (t.movers > 0 ? turn_mover : 0) + (t.window_cleared ? turn_window : 0) +
                   (t.step_cleared ? turn_step : 0) + (t.stagers > 0 ? turn_stager : 0) +
-                  (t.early || t.third ? turn_next : 0) + (t.touched ? turn_contact : 0) +
-                  (t.second ? turn_second : 0) + (t.ended ? turn_end : 0) + (t.section ? turn_section : 0);
+                  (t.next ? turn_next : 0) + (t.touched ? turn_contact : 0) + (t.second ? turn_second : 0) +
+                  (t.ended ? turn_end : 0) + (t.section ? turn_section : 0);
         ++turn_stats.turns;
         turn_stats.live += t.live;
         turn_stats.mixed += t.movers > 0 && t.stagers > 0;

@@ -138,12 +138,7 @@ __global__ void __launch_bounds__(block_size, min_blocks<T, kernels::lyapunov_mo
     s0.tvy[i] = s.vy;
     s0.log_sum[i] += static_cast<double>(logs);
   } else {
-    s0.x[i] = s.x;
-    s0.y[i] = s.y;
-    s0.vx[i] = s.vx;
-    s0.vy[i] = s.vy;
-    s0.max_force_h[i] = ob.max_force_h;
-    s0.max_r2[i] = ob.max_r2;
+    kernels::store_lane(s0, i, s, ob);
   }
 }
 

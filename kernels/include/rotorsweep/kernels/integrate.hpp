@@ -328,6 +328,18 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE lane_coeffs<T> load_lane_coeffs(const soa_lanes<
   return p;
 }
 
+/// Lane i's state and running observers back into SoA storage.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void store_lane(const soa_lanes<T>& d, long long i, const state4<T>& s,
+                                                const step_observers<T>& ob) {
+  d.x[i] = s.x;
+  d.y[i] = s.y;
+  d.vx[i] = s.vx;
+  d.vy[i] = s.vy;
+  d.max_force_h[i] = ob.max_force_h;
+  d.max_r2[i] = ob.max_r2;
+}
+
 /// Advances lane i of SoA storage by `revs` revolutions, one lane per call (the scalar
 /// backend's loop body and a CUDA thread's whole work; the CUDA twin method puts base and
 /// twin in two threads instead, cuda/cuda_backend.cu). warp: as in integrate_revolutions.
@@ -371,12 +383,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
     (void)eps;
     integrate_revolutions<Law, Blades, Window>(s, ob, p, table, blades, N, revs, sink, warp);
   }
-  d.x[i] = s.x;
-  d.y[i] = s.y;
-  d.vx[i] = s.vx;
-  d.vy[i] = s.vy;
-  d.max_force_h[i] = ob.max_force_h;
-  d.max_r2[i] = ob.max_r2;
+  store_lane(d, i, s, ob);
 }
 
 #if defined(__CUDACC__)
@@ -396,12 +403,7 @@ __device__ __forceinline__ void advance_lane_in_turns(const soa_lanes<T>& d, lon
         const bool ok = close_revolution(s, p);
         out.record(i, r, s.x, s.y, s.vx, s.vy, ob.contact, ok);
       });
-  d.x[i] = s.x;
-  d.y[i] = s.y;
-  d.vx[i] = s.vx;
-  d.vy[i] = s.vy;
-  d.max_force_h[i] = ob.max_force_h;
-  d.max_r2[i] = ob.max_r2;
+  store_lane(d, i, s, ob);
 }
 #endif
 

@@ -123,6 +123,34 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void add_blade_contact(const state4<T>& s, const
   }
 }
 
+/// A stage's accelerations and contact-force sum as rhs builds them up.
+template <class T>
+struct stage_sums {
+  T ax, ay, fsum;
+};
+
+/// The contact-free start of stage_sums, and of the Jacobian's position block (with Jac).
+template <bool Jac, class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE stage_sums<T> free_sums(const state4<T>& s, const lane_coeffs<T>& p,
+                                                        jac2<T>* A) {
+  // -(c v + k x) with the signs on the coefficients: the same bits (negation is exact), and a
+  // GPU folds them into its multiply-adds instead of negating the sums (2 instructions a stage).
+  const T mc = -p.c_h, mk = -p.k_h;
+  if constexpr (Jac) *A = {mk, T(0), T(0), mk};
+  return {mc * s.vx + mk * s.x, mc * s.vy + mk * s.y, T(0)};
+}
+
+/// The half-step increment and force sum from a stage's sums.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void finish_rhs(const state4<T>& s, const lane_coeffs<T>& p,
+                                                const stage_sums<T>& a, state4<T>& ds, T& force_h) {
+  ds.x = p.hw * s.vx;
+  ds.y = p.hw * s.vy;
+  ds.vx = a.ax;
+  ds.vy = a.ay;
+  force_h = a.fsum;
+}
+
 /// rhs of one lane once its stage's farthest blade f is known, with q (penetration_shared),
 /// u and the farthest blade's key Dm: the farthest blade's contact, and the others only where
 /// the runner-up touches too (0.15 % of the reference case's stages). A warp whose lanes touch
@@ -135,30 +163,20 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_reached(const state4<T>& s, const lane_
                                                  const farthest_blade<T>& f, const T& Dm, state4<T>& ds,
                                                  T& force_h, jac2<T>* A = nullptr) {
   const int nb = Blades > 0 ? Blades : blades;
-  // -(c v + k x) with the signs on the coefficients: the same bits (negation is exact), and a
-  // GPU folds them into its multiply-adds instead of negating the sums (2 instructions a stage).
-  const T mc = -p.c_h, mk = -p.k_h;
-  T ax = mc * s.vx + mk * s.x;
-  T ay = mc * s.vy + mk * s.y;
-  T fsum(0);
-  if constexpr (Jac) *A = {mk, T(0), T(0), mk};
+  stage_sums<T> a = free_sums<Jac>(s, p, A);
   if (Dm > T(0)) {
-    add_blade_contact<Law, Jac>(s, p, u, f.c, f.s, Dm, true, ax, ay, fsum, A);
+    add_blade_contact<Law, Jac>(s, p, u, f.c, f.s, Dm, true, a.ax, a.ay, a.fsum, A);
     if (penetration_key(q, f.w2, p) > T(0)) {
       for (int j = 0; j < nb; ++j) {
         if (j == f.j) continue;
         const int b = trig_per_blade * j;
         const T D = penetration_key(q, blade_reach(s.x, u, T(trig[b]), T(trig[b + 1]), T(trig[b + 2]), p), p);
         if (D > T(0))
-          add_blade_contact<Law, Jac>(s, p, u, T(trig[b]), T(trig[b + 1]), D, true, ax, ay, fsum, A);
+          add_blade_contact<Law, Jac>(s, p, u, T(trig[b]), T(trig[b + 1]), D, true, a.ax, a.ay, a.fsum, A);
       }
     }
   }
-  ds.x = p.hw * s.vx;
-  ds.y = p.hw * s.vy;
-  ds.vx = ax;
-  ds.vy = ay;
-  force_h = fsum;
+  finish_rhs(s, p, a, ds, force_h);
 }
 
 /// rhs with this stage's trig from anything indexed like its pointer (trig[3 j + 0..2]): a GPU
@@ -174,11 +192,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_at(const state4<T>& s, const lane_coeff
     rhs_reached<Law, Blades, Jac>(s, p, trig, blades, u, q, f, penetration_key(q, f.w, p), ds, force_h, A);
   } else {
     const int nb = Blades > 0 ? Blades : blades;
-    const T mc = -p.c_h, mk = -p.k_h;
-    T ax = mc * s.vx + mk * s.x;
-    T ay = mc * s.vy + mk * s.y;
-    T fsum(0);
-    if constexpr (Jac) *A = {mk, T(0), T(0), mk};
+    stage_sums<T> a = free_sums<Jac>(s, p, A);
     if (any(penetration_key(q, farthest_reach<Blades>(s.x, u, p, trig, blades), p) > T(0))) {
       // One test on the farthest-reaching blade tells whether any blade of any lane touches;
       // the contact work is skipped otherwise.
@@ -188,14 +202,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_at(const state4<T>& s, const lane_coeff
         const T oj(trig[trig_per_blade * j + 2]);
         const T D = penetration_key(q, blade_reach(s.x, u, cj, sj, oj, p), p);
         const auto in = D > T(0);
-        if (any(in)) add_blade_contact<Law, Jac>(s, p, u, cj, sj, D, in, ax, ay, fsum, A);
+        if (any(in)) add_blade_contact<Law, Jac>(s, p, u, cj, sj, D, in, a.ax, a.ay, a.fsum, A);
       }
     }
-    ds.x = p.hw * s.vx;
-    ds.y = p.hw * s.vy;
-    ds.vx = ax;
-    ds.vy = ay;
-    force_h = fsum;
+    finish_rhs(s, p, a, ds, force_h);
   }
 }
 

@@ -55,7 +55,6 @@ struct turn_taken {
   bool window = false;   // screened a window
   bool cleared = false;  // its screen cleared: matrix steps (Window of them for a window)
   bool stage = false;    // took a stage
-  int which = -1;        // the stage (0..3)
   bool touched = false;  // the stage's farthest blade touched
   bool second = false;   // and the runner-up's key was positive too (the other blades' loop)
   bool ended = false;    // the stage was its step's last (the RK4 update and the observers)
@@ -125,7 +124,6 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE turn_taken take_turn(turn_place<T>& q, state4<T>
     }
     // rk4_stages, one stage a turn.
     t.stage = true;
-    t.which = q.stage;
     t.touched = r.key > T(0);
     t.second = t.touched && penetration_key(r.q, r.f.w2, p) > T(0);
     state4<T> k;
@@ -208,8 +206,7 @@ struct warp_turn {
   bool touched = false;
   bool second = false;
   bool ended = false;
-  bool early = false;    // some thread took stage 0 or 1
-  bool third = false;    // some thread took stage 2
+  bool next = false;     // some thread took a stage before its step's last
   bool section = false;  // some thread ended a revolution before its turn
 };
 
@@ -252,8 +249,7 @@ inline void emulate_warp_turns(state4<T>* s, step_observers<T>* ob, const lane_c
       w.touched |= t.touched;
       w.second |= t.second;
       w.ended |= t.ended;
-      w.early |= t.which == 0 || t.which == 1;
-      w.third |= t.which == 2;
+      w.next |= t.stage && !t.ended;
     }
     if (w.live == 0) break;
     on_turn(w);
