@@ -153,76 +153,17 @@ void batched_revolution(std::vector<lane>& w, const double* table, int N, const 
 }
 
 // `revs` batched revolutions of a warp back to back (warp_revolutions: each lane closes its
-// own revolution and goes on, as in the GPU's plain kernels).
+// own revolution and goes on, as in the GPU's plain kernels); with `queued`, w holds more
+// lanes than the warp's 32 threads and a thread whose lane has done its revolutions takes the
+// next one instead of idling until the warp's slowest thread is done.
 void batched_revolutions(std::vector<lane>& w, const double* table, int N, int revs,
-                         const k::batch_schedule& b, cost& c) {
+                         const k::batch_schedule& b, cost& c, bool queued = false) {
   lane_arrays a(w);
   k::emulate_warp_revolutions<k::contact_law::linear, 3, k::window_steps>(
       a.s.data(), a.ob.data(), a.p.data(), a.lin.data(), int(w.size()), table, 3, N, revs, b,
       [&](int i, int) { k::close_revolution(a.s[std::size_t(i)], a.p[std::size_t(i)]); },
-      [&](const k::batch_turn& t) { cost_turn(t, c); });
+      queued ? 32 : int(w.size()), [&](const k::batch_turn& t) { cost_turn(t, c); });
   a.back(w);
-  c.steps += double(w.size()) * N * revs;
-}
-
-// Batched warps whose threads take a new lane from the warp's queue (`w`, in order) when
-// theirs has done its `revs` revolutions, instead of idling until the warp's slowest thread
-// is done: the moves of emulate_warp_revolutions, each lane's own revolutions back to back.
-void queued_revolutions(std::vector<lane>& w, const double* table, int N, int revs,
-                        const k::batch_schedule& b, cost& c) {
-  const auto tb = k::make_batch_tables<3>(table, 3, N);
-  const int threads = std::min<int>(32, int(w.size()));
-  std::vector<int> at(threads), rev(threads, 0);
-  std::vector<k::batch_place> q(threads);
-  int next = 0;
-  for (int i = 0; i < threads; ++i) at[i] = next++, w[std::size_t(at[i])].ob.contact = 0;
-  int held = 0;
-  for (;;) {
-    k::batch_turn t;
-    int waiting = 0;
-    for (int i = 0; i < threads; ++i) {
-      if (at[i] < 0) continue;
-      lane& l = w[std::size_t(at[i])];
-      if (q[i].n >= N) {
-        k::close_revolution(l.s, l.p);
-        q[i] = {};
-        l.ob.contact = 0;
-        if (++rev[i] == revs) {
-          rev[i] = 0;
-          at[i] = next < int(w.size()) ? next++ : -1;
-          if (at[i] < 0) continue;
-        }
-      }
-      t.live += 1;
-      waiting += q[i].wants;
-    }
-    if (t.live == 0) break;
-    if (k::batch_goes(b, waiting, t.live, held)) {
-      held = 0;
-      for (int i = 0; i < threads; ++i) {
-        if (at[i] < 0 || !q[i].wants) continue;
-        lane& l = w[std::size_t(at[i])];
-        k::batch_stages<3>(q[i], l.s, l.ob, tb,
-                           [&](const double* t0, const double* th, const double* t1, double& f0) {
-                             k::rk4_stages<k::contact_law::linear, 3>(l.s, l.p, t0, th, t1, 3, f0);
-                           });
-        ++t.stages;
-      }
-    } else {
-      if (waiting != 0) ++held;
-      for (int i = 0; i < threads; ++i) {
-        if (at[i] < 0 || q[i].wants) continue;
-        lane& l = w[std::size_t(at[i])];
-        const k::batch_moved m = k::batch_move<3, k::window_steps>(
-            q[i], l.s, l.ob, l.p, l.lin, tb, 3, N, b.run, [&] { k::linear_update(l.s, l.lin); });
-        t.windows = std::max(t.windows, m.windows);
-        t.window_failed |= m.window_failed;
-        t.screened |= m.screened;
-        t.matrix |= m.matrix;
-      }
-    }
-    cost_turn(t, c);
-  }
   c.steps += double(w.size()) * N * revs;
 }
 
@@ -486,7 +427,7 @@ int main(int argc, char** argv) {
       for (int per : {4, 10}) {
         cost c;
         in_groups(start, std::size_t(32 * per), false, [&](std::vector<lane>& w) {
-          queued_revolutions(w, t, N, revs, k::tuned_batch_schedule, c);
+          batched_revolutions(w, t, N, revs, k::tuned_batch_schedule, c, true);
         });
         const double per_step = c.warp / c.steps * 32;
         std::printf("| %s | tuned, a queue of %d lanes a thread, %d revolutions each | %.1f | %.2f |\n", name,

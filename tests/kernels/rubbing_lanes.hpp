@@ -102,10 +102,11 @@ struct warp_case {
   }
 
   // The same warp over all revolutions back to back (emulate_warp_revolutions): each lane
-  // closes its own revolution at its section and goes on. ahead counts the sections a lane
+  // closes its own revolution at its section and goes on; with fewer threads than lanes a
+  // thread takes the next lane when its own is done. ahead counts the sections a lane
   // reached while another lane was still a whole revolution behind it.
   template <int Blades, int Window>
-  emulated back_to_back(const k::batch_schedule& b, long long& ahead) const {
+  emulated back_to_back(const k::batch_schedule& b, long long& ahead, int threads) const {
     emulated e;
     e.lanes.resize(std::size_t(lanes));
     auto s = start;
@@ -120,7 +121,7 @@ struct warp_case {
           k::close_revolution(s[std::size_t(i)], p[std::size_t(i)]);
           append_revolution(e.lanes[std::size_t(i)], s[std::size_t(i)], ob[std::size_t(i)]);
         },
-        [&](const k::batch_turn& t) { e.count(t); });
+        threads, [&](const k::batch_turn& t) { e.count(t); });
     return e;
   }
 };

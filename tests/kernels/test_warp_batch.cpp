@@ -3,6 +3,8 @@
 // end each revolution with the bits of the same trajectory run alone, whatever the schedule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "rubbing_lanes.hpp"
 
 namespace {
@@ -36,9 +38,10 @@ void check_schedules(int blades, int lanes = 32) {
 }
 
 // Revolutions back to back (the GPU's plain kernels): every lane's sections carry the bits of
-// the same lane run alone, although lanes are revolutions apart at times.
+// the same lane run alone, although lanes are revolutions apart at times; also where the
+// warp's threads take lanes from a queue (fewer threads than lanes).
 template <int Blades, int Window>
-void check_back_to_back(int blades, int lanes = 32) {
+void check_back_to_back(int blades, int lanes = 32, int threads = 32) {
   const warp_case c(blades, lanes);
   const auto ref = c.alone<Blades, Window>();
   ASSERT_TRUE(rubs_in_a_mix(ref));
@@ -46,7 +49,7 @@ void check_back_to_back(int blades, int lanes = 32) {
        {k::tuned_batch_schedule, k::batch_schedule{1, 0, 1}, k::batch_schedule{32, 1 << 20, 1}}) {
     SCOPED_TRACE(testing::Message() << "batch " << b.batch << " wait " << b.wait << " run " << b.run);
     long long ahead = 0;
-    const auto e = c.back_to_back<Blades, Window>(b, ahead);
+    const auto e = c.back_to_back<Blades, Window>(b, ahead, std::min(threads, lanes));
     EXPECT_GT(ahead, 0) << "no lane ever got a revolution ahead of another";
     for (int i = 0; i < c.lanes; ++i) {
       ASSERT_EQ(e.lanes[std::size_t(i)].values.size(), ref[std::size_t(i)].values.size()) << "lane " << i;
@@ -67,6 +70,10 @@ TEST(warp_batch, emulated_warp_over_revolutions_back_to_back_keeps_every_lanes_b
 
 TEST(warp_batch, emulated_partial_warp_over_revolutions_back_to_back_keeps_every_lanes_bits) {
   check_back_to_back<0, k::window_steps>(4, 19);
+}
+
+TEST(warp_batch, emulated_warp_taking_lanes_from_a_queue_keeps_every_lanes_bits) {
+  check_back_to_back<3, k::window_steps>(3, 32, 7);
 }
 
 TEST(warp_batch, emulated_warp_keeps_every_lanes_bits) { check_schedules<3, k::window_steps>(3); }

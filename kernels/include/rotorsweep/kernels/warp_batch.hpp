@@ -221,44 +221,57 @@ struct batch_turn {
   bool matrix = false;         // some thread took a screened matrix step
 };
 
-/// The CPU's emulation of warp_revolutions for `lanes` (at most 32) trajectories of the
-/// state alone over `revs` revolutions, schedule b: the same moves in the same order of turns.
-/// section(lane, rev) runs at each lane's section, as the GPU thread's does; on_turn(batch_turn)
-/// sees every turn.
+/// The CPU's emulation of warp_revolutions for `lanes` trajectories of the state alone over
+/// `revs` revolutions each, schedule b: the same moves in the same order of turns. `threads`
+/// (at most 32) threads take the lanes in order, each the next one when its lane has done its
+/// revolutions (threads == lanes: one lane a thread, as on the GPU). section(lane, rev) runs at
+/// each lane's section, as the GPU thread's does; on_turn(batch_turn) sees every turn.
 template <contact_law Law, int Blades, int Window, class T, class S, class Section, class Turn>
 inline void emulate_warp_revolutions(state4<T>* s, step_observers<T>* ob, const lane_coeffs<T>* p,
                                      const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
-                                     int revs, const batch_schedule& b, Section&& section, Turn&& on_turn) {
+                                     int revs, const batch_schedule& b, Section&& section, int threads,
+                                     Turn&& on_turn) {
   const batch_tables<S> tb = make_batch_tables<Blades>(table, blades, N);
   batch_place q[32];
-  int rev[32] = {};
+  int rev[32] = {}, at[32] = {};
+  int next = 0;
+  for (int i = 0; i < threads; ++i) at[i] = next < lanes ? next++ : -1;
   for (int i = 0; i < lanes; ++i) ob[i].contact = T(0);
   int held = 0;
   for (;;) {
     batch_turn t;
     int waiting = 0;
-    for (int i = 0; i < lanes; ++i) {
+    for (int i = 0; i < threads; ++i) {
+      if (at[i] < 0) continue;
       if (q[i].n >= N && rev[i] < revs)
-        batch_section(q[i], rev[i], revs, ob[i], [&](int r) { section(i, r); });
-      t.live += rev[i] < revs;
+        batch_section(q[i], rev[i], revs, ob[at[i]], [&](int r) { section(at[i], r); });
+      if (rev[i] >= revs) {
+        rev[i] = 0;
+        q[i] = batch_place{};
+        at[i] = next < lanes ? next++ : -1;
+        if (at[i] < 0) continue;
+      }
+      t.live += 1;
       waiting += q[i].wants;
     }
     if (t.live == 0) break;
     if (batch_goes(b, waiting, t.live, held)) {
       held = 0;
-      for (int i = 0; i < lanes; ++i) {
-        if (!q[i].wants) continue;
-        batch_stages<Blades>(q[i], s[i], ob[i], tb, [&](const S* t0, const S* th, const S* t1, T& f0) {
-          rk4_stages<Law, Blades>(s[i], p[i], t0, th, t1, blades, f0);
+      for (int i = 0; i < threads; ++i) {
+        if (at[i] < 0 || !q[i].wants) continue;
+        const int l = at[i];
+        batch_stages<Blades>(q[i], s[l], ob[l], tb, [&](const S* t0, const S* th, const S* t1, T& f0) {
+          rk4_stages<Law, Blades>(s[l], p[l], t0, th, t1, blades, f0);
         });
         ++t.stages;
       }
     } else {
       if (waiting != 0) ++held;
-      for (int i = 0; i < lanes; ++i) {
-        if (q[i].wants || rev[i] >= revs) continue;
-        const batch_moved m = batch_move<Blades, Window>(q[i], s[i], ob[i], p[i], lin[i], tb, blades, N,
-                                                         b.run, [&] { linear_update(s[i], lin[i]); });
+      for (int i = 0; i < threads; ++i) {
+        if (at[i] < 0 || q[i].wants) continue;
+        const int l = at[i];
+        const batch_moved m = batch_move<Blades, Window>(q[i], s[l], ob[l], p[l], lin[l], tb, blades, N,
+                                                         b.run, [&] { linear_update(s[l], lin[l]); });
         t.windows = m.windows > t.windows ? m.windows : t.windows;
         t.window_failed |= m.window_failed;
         t.screened |= m.screened;
@@ -275,7 +288,7 @@ inline void emulate_warp_revolution(state4<T>* s, step_observers<T>* ob, const l
                                     const linear_rk4<T>* lin, int lanes, const S* table, int blades, int N,
                                     const batch_schedule& b, Turn&& on_turn) {
   emulate_warp_revolutions<Law, Blades, Window>(
-      s, ob, p, lin, lanes, table, blades, N, 1, b, [](int, int) {}, on_turn);
+      s, ob, p, lin, lanes, table, blades, N, 1, b, [](int, int) {}, lanes, on_turn);
 }
 
 }  // namespace rotorsweep::kernels
