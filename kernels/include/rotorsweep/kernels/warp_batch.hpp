@@ -243,8 +243,9 @@ inline void emulate_warp_revolutions(state4<T>* s, step_observers<T>* ob, const 
     int waiting = 0;
     for (int i = 0; i < threads; ++i) {
       if (at[i] < 0) continue;
-      if (q[i].n >= N && rev[i] < revs)
-        batch_section(q[i], rev[i], revs, ob[at[i]], [&](int r) { section(at[i], r); });
+      // A thread whose lane has done its revolutions takes the next lane in this same pass,
+      // so rev[i] < revs here.
+      if (q[i].n >= N) batch_section(q[i], rev[i], revs, ob[at[i]], [&](int r) { section(at[i], r); });
       if (rev[i] >= revs) {
         rev[i] = 0;
         q[i] = batch_place{};
