@@ -100,12 +100,13 @@ void register_all() {
   for (int threads : {1, 0}) {
     const std::string t = threads == 1 ? "1t" : "allt";
     for (const auto& v : rs::backend_variants(threads)) {
+      if (v.test_only) continue;
       lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>, v.options, rs::kernels::lyapunov_mode::none));
       lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options, rs::kernels::lyapunov_mode::none));
     }
     // Lyapunov costs beside the plain run of the same lanes (counter: base lane-steps/s).
     for (const auto& v : rs::backend_variants(threads)) {
-      if (v.label == "cuda_split_chunked") continue;
+      if (v.test_only) continue;
       for (auto [name, mode] : {std::pair{"twin", rs::kernels::lyapunov_mode::twin},
                                 std::pair{"variational", rs::kernels::lyapunov_mode::variational},
                                 std::pair{"tangent", rs::kernels::lyapunov_mode::tangent}})

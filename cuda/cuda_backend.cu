@@ -356,16 +356,20 @@ struct slot {
 
 struct gpu {
   int device;
+  std::size_t wave_threads;     // threads resident at once at full occupancy (2048 an SM)
+  cudaEvent_t first = nullptr;  // before a pieced chunk's first kernel
   slot slots[2];
 };
 
 class cuda_backend final : public backend {
  public:
-  cuda_backend(std::vector<int> devices, std::size_t max_chunk) : max_chunk_(max_chunk) {
+  cuda_backend(std::vector<int> devices, std::size_t max_chunk, std::size_t piece_lanes)
+      : max_chunk_(max_chunk), piece_lanes_(piece_lanes) {
     for (int dev : devices) {
       gpus_.push_back(std::make_unique<gpu>());
       gpus_.back()->device = dev;
       ROTORSWEEP_CUDA(cudaSetDevice(dev));
+      ROTORSWEEP_CUDA(cudaEventCreate(&gpus_.back()->first));
       for (auto& sl : gpus_.back()->slots) {
         ROTORSWEEP_CUDA(cudaStreamCreateWithFlags(&sl.stream, cudaStreamNonBlocking));
         ROTORSWEEP_CUDA(cudaEventCreate(&sl.start));
@@ -375,6 +379,7 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
       names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
       preferred_lanes_ += 2 * 2048 * static_cast<std::size_t>(prop.multiProcessorCount);
+      gpus_.back()->wave_threads = 2048 * static_cast<std::size_t>(prop.multiProcessorCount);
       const std::string arch = std::to_string(prop.major * 10 + prop.minor);
       if (arch_.empty() || arch_ == arch)
         arch_ = arch;
@@ -385,6 +390,7 @@ class cuda_backend final : public backend {
   ~cuda_backend() override {
     for (auto& g : gpus_) {
       cudaSetDevice(g->device);
+      if (g->first) cudaEventDestroy(g->first);
       for (auto& sl : g->slots) {
         sl.d.release();
         sl.f.release();
@@ -406,20 +412,16 @@ class cuda_backend final : public backend {
   // build's float bits are its own (with subnormals flushed since the farthest-first float
   // contact code came in: a map begun by an earlier build is not resumed by this one), and so
   // are the batched warps' (nvcc fuses a few multiply-adds differently there than in
-  // lockstep; any batch size gives the same bytes).
+  // lockstep; any batch size gives the same bytes), and since 2026-12-17 the float kernels'
+  // FMNMX maxima and fused matrix steps (double's bytes stayed the same).
   std::string result_identity() const override {
     return "cuda/sm_" + arch_ + (cuda_fast_float() ? "/fast-float-ftz" : "") + "/farthest-first" +
-           (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "") + ab_switches;
+           (cuda_warp_batch() > 0 ? "/batched" : "") + (cuda_lane_pool() ? "/pooled" : "") +
+           "/fmax/fused-matrix-step" + ab_switches;
   }
   // The A/B builds' switches of kernels/ that give other bits (bench/RESULTS.md).
   static constexpr const char* ab_switches =
       ""
-#if defined(ROTORSWEEP_CUDA_FMAX)
-      "/fmax"
-#endif
-#if defined(ROTORSWEEP_CUDA_FUSED_MATRIX_STEP)
-      "/fused-matrix-step"
-#endif
 #if defined(ROTORSWEEP_CUDA_SCREEN_SQUARE)
       "/screen-square"
 #endif
@@ -501,6 +503,25 @@ class cuda_backend final : public backend {
       b1.release();
     }
     const bool single = chunk >= n;
+    // A chunk that fits can go through in pieces, the streams taking turns over its buffer:
+    // a piece's transfers overlap the other pieces' kernels, and the next piece's kernel
+    // fills the SMs that a piece's tail frees; the coefficients stay on the device as for one
+    // piece. piece_lanes_ > 0 (tests) sets the piece; an A/B build's default
+    // (ROTORSWEEP_CUDA_PIECES, not yet timed on a GPU: bench/RESULTS.md) is at least a full
+    // wave of threads and at most four pieces.
+    const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
+    std::size_t piece = n;
+#if defined(ROTORSWEEP_CUDA_PIECES)
+    constexpr bool default_pieces = true;
+#else
+    constexpr bool default_pieces = false;
+#endif
+    if (single && (piece_lanes_ > 0 || default_pieces)) {
+      const std::size_t want =
+          piece_lanes_ > 0 ? piece_lanes_ : std::max(g.wave_threads / lane_threads, (n + 3) / 4);
+      piece = std::min(n, (want + 31) / 32 * 32);
+    }
+    const bool pieced = piece < n;
     const int used_slots = single ? 1 : 2;
 #if defined(ROTORSWEEP_CUDA_TURNS)
     // The warps in turns read the stage entries again, padded, behind the table.
@@ -516,6 +537,14 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.table, table.data(), sizeof(T) * table.size(),
                                       cudaMemcpyHostToDevice, g.slots[k].stream));
     }
+    // The second stream's pieces read the table that the first one uploads.
+    if (pieced) ROTORSWEEP_CUDA(cudaStreamSynchronize(g.slots[0].stream));
+    // Slot k's buffer and where lane c sits in it: every piece in b0 at its own lanes, every
+    // chunk at the start of its slot's buffer.
+    auto buffer_of = [&](int k) -> gpu_buffers<T>& {
+      return pieced ? b0 : g.slots[k].buffers(static_cast<T*>(nullptr));
+    };
+    auto offset_of = [&](std::size_t c) { return pieced ? c - begin : std::size_t(0); };
     // Host arrays of the fields, in the device layout's order.
     std::vector<T*> host_fields{e.x.data(), e.y.data(), e.vx.data(), e.vy.data()};
     for (auto& c : e.coeffs) host_fields.push_back(c.data());
@@ -545,16 +574,19 @@ class cuda_backend final : public backend {
     const bool coeffs_there =
         single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n;
 
-    // Uploads chunk [c, c + m) into slot k and launches its kernel, all on the slot's stream.
+    // Uploads chunk or piece [c, c + m) into slot k's buffer and launches its kernel, all on
+    // the slot's stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
       slot& sl = g.slots[k];
-      auto& buf = sl.buffers(static_cast<T*>(nullptr));
+      auto& buf = buffer_of(k);
+      const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
-      T* dev = buf.fields;
+      T* dev = buf.fields + o;
       for (std::size_t f = 0; f < host_fields.size(); ++f)
         if (moved(f) && !(coeffs_there && is_coeff(f)))
           ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m,
                                           cudaMemcpyHostToDevice, st));
+      double* counts = buf.counts + o;
       device_lanes<T> d{};
       d.soa.x = dev;
       d.soa.y = dev + buf.lanes;
@@ -568,22 +600,29 @@ class cuda_backend final : public backend {
       d.soa.tvx = dev + (8 + kernels::coeff_count) * buf.lanes;
       d.soa.tvy = dev + (9 + kernels::coeff_count) * buf.lanes;
       for (int f = 0; f < 16; ++f) d.soa.tangent[f] = dev + (10 + kernels::coeff_count + f) * buf.lanes;
-      d.soa.log_sum = buf.counts + 2 * buf.lanes;
-      for (int f = 0; f < 4; ++f) d.soa.log_r[f] = buf.counts + (3 + f) * buf.lanes;
+      d.soa.log_sum = counts + 2 * buf.lanes;
+      for (int f = 0; f < 4; ++f) d.soa.log_r[f] = counts + (3 + f) * buf.lanes;
       for (std::size_t f = cb; f < ce; ++f)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + (2 + f) * buf.lanes, host_counts[f] + c,
-                                        sizeof(double) * m, cudaMemcpyHostToDevice, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts, e.contact_steps.data() + c, sizeof(double) * m,
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(counts + (2 + f) * buf.lanes, host_counts[f] + c, sizeof(double) * m,
+                                        cudaMemcpyHostToDevice, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(counts, e.contact_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.flag, e.flag.data() + c, m, cudaMemcpyHostToDevice, st));
-      d.out = {buf.sections_data, buf.counts,    buf.counts + buf.lanes, buf.flag, S,
-               t.steps_per_rev,   req.first_rev, req.transient};
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.flag + o, e.flag.data() + c, m, cudaMemcpyHostToDevice, st));
+      d.out = {buf.sections_data + o * 4 * S,
+               counts,
+               counts + buf.lanes,
+               buf.flag + o,
+               S,
+               t.steps_per_rev,
+               req.first_rev,
+               req.transient};
       d.lanes = static_cast<long long>(m);
       const bool pairs = req.lyapunov == lyapunov_mode::twin;
       const std::size_t threads = pairs ? 2 * m : m;
       const unsigned blocks = static_cast<unsigned>((threads + block_size - 1) / block_size);
+      if (pieced && c == begin) ROTORSWEEP_CUDA(cudaEventRecord(g.first, st));
       ROTORSWEEP_CUDA(cudaEventRecord(sl.start, st));
       kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
         constexpr auto L = decltype(law)::value;
@@ -619,47 +658,53 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaGetLastError());
       ROTORSWEEP_CUDA(cudaEventRecord(sl.stop, st));
     };
-    // Copies chunk [c, c + m) back from slot k and waits for it; returns its kernel seconds.
+    // Copies chunk or piece [c, c + m) back from slot k and waits for it; returns its kernel
+    // seconds, for a piece those from the first piece's kernel to the end of its own.
     auto collect = [&](int k, std::size_t c, std::size_t m) {
       slot& sl = g.slots[k];
-      auto& buf = sl.buffers(static_cast<T*>(nullptr));
+      auto& buf = buffer_of(k);
+      const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
-      T* dev = buf.fields;
+      T* dev = buf.fields + o;
+      const double* counts = buf.counts + o;
       for (std::size_t f = 0; f < host_fields.size(); ++f) {
         if (!moved(f) || is_coeff(f)) continue;  // coefficients are read-only
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m,
                                         cudaMemcpyDeviceToHost, st));
       }
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, buf.counts, sizeof(double) * m,
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, counts, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, buf.counts + buf.lanes, sizeof(double) * m,
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
-      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag, m, cudaMemcpyDeviceToHost, st));
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag + o, m, cudaMemcpyDeviceToHost, st));
       for (std::size_t f = cb; f < ce; ++f)
-        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[f] + c, buf.counts + (2 + f) * buf.lanes,
-                                        sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+        ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[f] + c, counts + (2 + f) * buf.lanes, sizeof(double) * m,
+                                        cudaMemcpyDeviceToHost, st));
       if (k1 > k0) {
         // Only the sections this call wrote; the pitch is a lane's whole section block.
         const std::size_t pitch = sizeof(T) * 4 * S;
         ROTORSWEEP_CUDA(cudaMemcpy2DAsync(e.section_data.data() + (c * S + k0) * 4, pitch,
-                                          buf.sections_data + k0 * 4, pitch, sizeof(T) * 4 * (k1 - k0), m,
-                                          cudaMemcpyDeviceToHost, st));
+                                          buf.sections_data + (o * S + k0) * 4, pitch,
+                                          sizeof(T) * 4 * (k1 - k0), m, cudaMemcpyDeviceToHost, st));
       }
       ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
       float ms = 0;
-      ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, sl.start, sl.stop));
+      ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, pieced ? g.first : sl.start, sl.stop));
       return ms * 1e-3;
     };
-    // Chunk i runs in slot i % 2; chunk i - 1 is collected once chunk i is queued behind it.
+    // Part i (chunk or piece) runs in slot i % 2; part i - 1 is collected once part i is
+    // queued behind it. Chunks' kernel seconds add up; pieces' overlap, so the last counts.
     double kernel_s = 0;
-    const std::size_t chunks = (n + chunk - 1) / chunk;
-    for (std::size_t i = 0; i < chunks; ++i) {
-      const std::size_t c = begin + i * chunk;
-      launch(static_cast<int>(i % 2), c, std::min(chunk, end - c));
-      if (i > 0) kernel_s += collect(static_cast<int>((i - 1) % 2), c - chunk, chunk);
+    const std::size_t part = pieced ? piece : chunk;
+    auto add = [&](double s) { kernel_s = pieced ? std::max(kernel_s, s) : kernel_s + s; };
+    const std::size_t parts = (n + part - 1) / part;
+    for (std::size_t i = 0; i < parts; ++i) {
+      const std::size_t c = begin + i * part;
+      launch(static_cast<int>(i % 2), c, std::min(part, end - c));
+      if (i > 0) add(collect(static_cast<int>((i - 1) % 2), c - part, part));
     }
-    const std::size_t last = begin + (chunks - 1) * chunk;
-    kernel_s += collect(static_cast<int>((chunks - 1) % 2), last, end - last);
+    const std::size_t last = begin + (parts - 1) * part;
+    add(collect(static_cast<int>((parts - 1) % 2), last, end - last));
     if (single) {
       b0.coeff_first = begin;
       b0.coeff_lanes = n;
@@ -675,6 +720,7 @@ class cuda_backend final : public backend {
   std::string arch_;
   std::size_t preferred_lanes_ = 0;
   std::size_t max_chunk_;
+  std::size_t piece_lanes_;
   double kernel_seconds_ = 0;
 };
 
@@ -708,7 +754,8 @@ std::vector<gpu_info> cuda_devices() {
   return out;
 }
 
-std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes) {
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes,
+                                           std::size_t piece_lanes) {
   const auto devs = cuda_devices();
   if (devs.empty())
     throw input_error(std::string(gpus.empty() ? "--backend cuda" : "--gpus") +
@@ -720,7 +767,7 @@ std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::si
     if (g < 0 || g >= static_cast<int>(devs.size()))
       throw input_error("--gpus: there is no GPU " + std::to_string(g) + " (this machine has " +
                         std::to_string(devs.size()) + ")");
-  return std::make_unique<cuda_backend>(use, max_chunk_lanes);
+  return std::make_unique<cuda_backend>(use, max_chunk_lanes, piece_lanes);
 }
 
 }  // namespace rotorsweep

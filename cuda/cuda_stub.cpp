@@ -11,7 +11,7 @@ bool cuda_fast_float() { return false; }
 int cuda_warp_batch() { return 0; }
 bool cuda_lane_pool() { return false; }
 std::vector<gpu_info> cuda_devices() { return {}; }
-std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t) {
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t, std::size_t) {
   throw input_error(
       std::string(gpus.empty() ? "" : "--gpus: ") +
       "backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");

@@ -37,7 +37,12 @@ std::vector<backend_variant> backend_variants(int threads) {
     auto o = backend_named("cuda", threads);
     o.gpus = {0, 0};
     o.cuda_chunk = 96;
-    out.push_back({"cuda_split_chunked", o});
+    out.push_back({"cuda_split_chunked", o, true});
+    // One chunk in pipelined pieces of 64 lanes, the two streams taking turns over one
+    // buffer: the same bytes again.
+    auto p = backend_named("cuda", threads);
+    p.cuda_piece = 64;
+    out.push_back({"cuda_pieces", p, true});
   }
   return out;
 }
@@ -52,7 +57,7 @@ std::unique_ptr<backend> make_backend(const backend_options& opts) {
   // --gpus asks for the CUDA backend: without a GPU that is an error, not a quiet CPU run.
   if (opts.name == "cuda" ||
       (opts.name == "auto" && opts.simd_arch.empty() && (!opts.gpus.empty() || !cuda_devices().empty())))
-    return make_cuda_backend(opts.gpus, opts.cuda_chunk);
+    return make_cuda_backend(opts.gpus, opts.cuda_chunk, opts.cuda_piece);
   if (opts.name == "auto" || opts.name == "simd") {
     if (auto b = make_simd_backend(opts.threads, opts.simd_arch)) return b;
     if (opts.name == "simd") throw input_error("no SIMD instruction set of this build runs on this CPU");

@@ -87,7 +87,7 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
                                              const std::vector<std::string>& only,
                                              const std::vector<kernels::lyapunov_mode>& modes) {
   auto wanted = [&](const backend_variant& v) {
-    if (v.label == "cuda_split_chunked") return false;  // a test variant, not a configuration
+    if (v.test_only) return false;
     return only.empty() || std::find(only.begin(), only.end(), v.options.name) != only.end();
   };
   std::vector<throughput_row> rows;

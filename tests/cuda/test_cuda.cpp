@@ -6,6 +6,7 @@
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/kernels/trig.hpp"
+#include "rotorsweep/params.hpp"
 
 namespace rs = rotorsweep;
 
@@ -47,4 +48,57 @@ TEST(cuda, a_table_beyond_32_bit_offsets_is_refused_up_front) {
   EXPECT_GE(fits, 8);
   EXPECT_NO_THROW(rs::check_table_fits(*be, 1 << 24, fits));
   EXPECT_THROW(rs::check_table_fits(*be, 1 << 24, fits + 1), rs::input_error);
+}
+
+// A chunk that goes through in pipelined pieces (the streams taking turns over one buffer,
+// the coefficients left on the device between calls) gives the bytes of one piece: every
+// field and section, in every mode, over two calls, with a last piece shorter than the rest.
+template <class T>
+void expect_pieces_give_the_bytes_of_one_piece() {
+  const int N = 128, revs = 3, transient = 2, lanes = 1000;
+  const auto table = rs::trig_table<T>::make(N, 3);
+  auto paper = rs::resolve(rs::preset("paper"));
+  auto run = [&](std::size_t piece_lanes, rs::kernels::lyapunov_mode mode) {
+    auto be = rs::make_cuda_backend({}, 0, piece_lanes);
+    rs::ensemble<T> e;
+    e.resize(lanes, 2 * revs - transient, N);
+    for (int i = 0; i < lanes; ++i) {
+      auto p = paper;
+      p.omega = 0.3 + 0.6 * i / lanes;
+      e.set_params(std::size_t(i), p);
+      e.set_state(std::size_t(i), {0.002 * (i % 3), 0, 0, 0});
+    }
+    e.fill_padding();
+    if (mode == rs::kernels::lyapunov_mode::twin) e.seed_twins(1e-9);
+    if (rs::kernels::tangents_of(mode) > 0) e.seed_tangents();
+    be->advance(e, table, {0, revs, transient, mode, 1e-9});
+    be->advance(e, table, {revs, revs, transient, mode, 1e-9});
+    return e;
+  };
+  using rs::kernels::lyapunov_mode;
+  for (auto mode :
+       {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::tangent, lyapunov_mode::variational}) {
+    const auto one = run(std::size_t(1) << 30, mode), pieces = run(96, mode);
+    int touching = 0;
+    for (int i = 0; i < lanes; ++i) touching += one.contact_steps[std::size_t(i)] > 0;
+    EXPECT_GT(touching, 50) << "mode " << int(mode);
+    EXPECT_EQ(one.section_data, pieces.section_data) << "mode " << int(mode);
+    EXPECT_EQ(one.x, pieces.x) << "mode " << int(mode);
+    EXPECT_EQ(one.vy, pieces.vy) << "mode " << int(mode);
+    EXPECT_EQ(one.max_force_h, pieces.max_force_h) << "mode " << int(mode);
+    EXPECT_EQ(one.max_r2, pieces.max_r2) << "mode " << int(mode);
+    EXPECT_EQ(one.contact_steps, pieces.contact_steps) << "mode " << int(mode);
+    EXPECT_EQ(one.observed_steps, pieces.observed_steps) << "mode " << int(mode);
+    EXPECT_EQ(one.flag, pieces.flag) << "mode " << int(mode);
+    EXPECT_EQ(one.tx, pieces.tx) << "mode " << int(mode);
+    EXPECT_EQ(one.log_sum, pieces.log_sum) << "mode " << int(mode);
+    EXPECT_EQ(one.tangent, pieces.tangent) << "mode " << int(mode);
+    EXPECT_EQ(one.log_r, pieces.log_r) << "mode " << int(mode);
+  }
+}
+
+TEST(cuda, pipelined_pieces_give_the_bytes_of_one_piece) {
+  if (rs::cuda_devices().empty()) GTEST_SKIP() << "no CUDA GPU on this machine";
+  expect_pieces_give_the_bytes_of_one_piece<double>();
+  expect_pieces_give_the_bytes_of_one_piece<float>();
 }

@@ -45,7 +45,12 @@ std::vector<gpu_info> cuda_devices();
 /// range, so a device listed twice gets two. input_error when a device is missing or none is
 /// usable.
 /// max_chunk_lanes > 0 caps the lanes per transfer (tests use it to force several chunks).
-std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0);
+/// piece_lanes > 0 sends a chunk through in pieces of that many lanes, the streams taking
+/// turns so that one piece's transfers overlap the others' kernels (the same bytes; tests
+/// use it); 0 sends it whole (or, in a build with ROTORSWEEP_CUDA_PIECES, in pieces of at
+/// least a full wave of the GPU's threads, at most four).
+std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0,
+                                           std::size_t piece_lanes = 0);
 
 /// Kernel-only lane-steps/s of the comparison kernel (one thread per lane, physical time,
 /// sincos per blade per stage) on GPU 0, reference case, after 5 settling revolutions.

@@ -31,6 +31,7 @@ struct backend_options {
   std::string simd_arch;       // empty = best the CPU supports
   std::vector<int> gpus;       // CUDA devices, one lane range each; empty = all
   std::size_t cuda_chunk = 0;  // lanes per transfer cap (0 = as many as fit)
+  std::size_t cuda_piece = 0;  // lanes per pipelined piece of a chunk (0 = by the GPU's size)
 };
 
 /// Options naming a backend, everything else at its default.
@@ -86,6 +87,7 @@ std::vector<std::string> available_backends();
 struct backend_variant {
   std::string label;  // "scalar", "simd_avx2", ... (a valid identifier)
   backend_options options;
+  bool test_only = false;  // a configuration for the tests (forced splits), not for timing
 };
 std::vector<backend_variant> backend_variants(int threads = 0);
 

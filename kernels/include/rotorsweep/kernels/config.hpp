@@ -58,11 +58,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE T mul_add(const T& a, const T& b, const T& c) {
 }
 // x86 maxpd semantics (the second operand when either is NaN), as xsimd's max on x86.
 ROTORSWEEP_HD ROTORSWEEP_INLINE double max(double a, double b) { return a > b ? a : b; }
-#if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_FMAX)
-// An A/B build's (bench/RESULTS.md): one FMNMX instead of a compare and a select. It differs
-// from the above only where b is NaN and a is not, which no max of the kernels meets (the
-// observers' running maxima start finite and keep a NaN first operand out either way; a
-// screen's operands are NaN together).
+#if defined(__CUDA_ARCH__)
+// One FMNMX instead of a compare and a select (H100, float: 1.07x with the fused matrix step,
+// bench/RESULTS.md). It differs from the above only where b is NaN and a is not, which no max
+// of the kernels meets (the observers' running maxima start finite and keep a NaN first
+// operand out either way; a screen's operands are NaN together).
 ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return fmaxf(a, b); }
 #else
 ROTORSWEEP_HD ROTORSWEEP_INLINE float max(float a, float b) { return a > b ? a : b; }

@@ -271,11 +271,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto clear_of_ring_for_window(const state4<T>& s
 
 template <class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void linear_update(state4<T>& s, const linear_rk4<T>& l) {
-#if defined(__CUDA_ARCH__) && defined(ROTORSWEEP_CUDA_FUSED_MATRIX_STEP)
+#if defined(__CUDA_ARCH__)
   if constexpr (std::is_same_v<T, float>) {
-    // An A/B build's (bench/RESULTS.md): x + D x as two multiply-adds a coordinate, 8
-    // instructions a step instead of 12, one rounding at the state's scale instead of one at
-    // the offset's; float GPU threads only.
+    // x + D x as two multiply-adds a coordinate, 8 instructions a step instead of 12, one
+    // rounding at the state's scale instead of one at the offset's; float GPU threads only
+    // (double, past its target, keeps its bits).
     const T x = s.x, vx = s.vx, y = s.y, vy = s.vy;
     s.x = fmaf(l.dxx, x, fmaf(l.dxv, vx, x));
     s.vx = fmaf(l.dvx, x, fmaf(l.dvv, vx, vx));
