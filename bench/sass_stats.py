@@ -8,7 +8,9 @@ accesses (spills) and global loads, of one cubin or of two side by side (bench/R
 nvdisasm comes from $NVDISASM or PATH. This VM's CUDA 13 has none; Debian's (non-free
 nvidia-cuda-toolkit 11.8, `apt-get download` and `dpkg -x` are enough) reads sm_90 code once
 the ELF header says ABI version 7 with the old flag layout, which --old-nvdisasm writes into a
-copy (the instructions are the same; only the header changed between the two)."""
+copy (the instructions are the same; only the header changed between the two). PyPI's
+nvidia-cuda-nvdisasm (13.x; `pip download --no-deps nvidia-cuda-nvdisasm`, unzip the wheel,
+nvidia/cu13/bin/nvdisasm) reads them as they are."""
 import argparse
 import os
 import re
