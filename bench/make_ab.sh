@@ -17,25 +17,26 @@ cd "$build"
 while [ $# -gt 0 ]; do
   name=$1 flags=$2; shift 2
   w=$PWD/ab/$name; mkdir -p "$w"
-  # cuda_backend.cu's own compile command, its object redirected into w.
+  # cuda_backend.cu's own compile command in its directory, its object redirected into w.
   cmd=$(python3 - "$w" <<'PY'
-import json, re, sys
+import json, re, shlex, sys
 for e in json.load(open('compile_commands.json')):
     if e['file'].endswith('cuda/cuda_backend.cu'):
         c = re.sub(r' -MD -MT \S+ -MF \S+', '', e['command'])
-        print(re.sub(r'-o \S+', '-o ' + sys.argv[1] + '/cuda_backend.cu.o', c))
+        print('cd ' + shlex.quote(e['directory']) + ' && ' + re.sub(r'-o \S+', '-o ' + sys.argv[1] + '/cuda_backend.cu.o', c))
         break
 PY
 )
   [ -n "$cmd" ] || { echo "make_ab: cuda_backend.cu is not in compile_commands.json (CUDA off?)" >&2; exit 2; }
-  (cd "$(python3 -c "import json; print(next(e['directory'] for e in json.load(open('compile_commands.json')) if e['file'].endswith('cuda/cuda_backend.cu')))")" && eval "$cmd $flags")
+  (eval "$cmd $flags")
   cp librotorsweep_cuda.a "$w/librotorsweep_cuda.a"
   (cd "$w" && ar r librotorsweep_cuda.a cuda_backend.cu.o)
   for t in rotorsweep tests/rotorsweep_tests; do
     out=$w/$(basename $t)_$name
     link=$(ninja -t commands $t | tail -1 | sed -e "s# librotorsweep_cuda.a # $w/librotorsweep_cuda.a #g; s#-o $t #-o $out #")
     echo "$link" | grep -q "$w/librotorsweep_cuda.a" || { echo "make_ab: the link of $t names no librotorsweep_cuda.a" >&2; exit 1; }
-    eval "$link"
+    # In a subshell: the tests' link ends with gtest discovery, which cds into tests/.
+    (eval "$link")
     strip "$out"
   done
   echo "make_ab: $w/rotorsweep_$name, $w/rotorsweep_tests_$name ($flags)"
