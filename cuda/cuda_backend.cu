@@ -507,18 +507,27 @@ class cuda_backend final : public backend {
     // a piece's transfers overlap the other pieces' kernels, and the next piece's kernel
     // fills the SMs that a piece's tail frees; the coefficients stay on the device as for one
     // piece. piece_lanes_ > 0 (tests) sets the piece; an A/B build's default
-    // (ROTORSWEEP_CUDA_PIECES, not yet timed on a GPU: bench/RESULTS.md) is at least a full
-    // wave of threads and at most four pieces.
+    // (ROTORSWEEP_CUDA_PIECES, not yet timed on a GPU: bench/RESULTS.md) is at least
+    // ROTORSWEEP_CUDA_PIECE_WAVE of a full wave of threads and at most
+    // ROTORSWEEP_CUDA_MAX_PIECES pieces.
     const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
     std::size_t piece = n;
+#if !defined(ROTORSWEEP_CUDA_MAX_PIECES)
+#define ROTORSWEEP_CUDA_MAX_PIECES 4
+#endif
+#if !defined(ROTORSWEEP_CUDA_PIECE_WAVE)
+#define ROTORSWEEP_CUDA_PIECE_WAVE 1.0
+#endif
 #if defined(ROTORSWEEP_CUDA_PIECES)
     constexpr bool default_pieces = true;
 #else
     constexpr bool default_pieces = false;
 #endif
     if (single && (piece_lanes_ > 0 || default_pieces)) {
+      constexpr std::size_t most = ROTORSWEEP_CUDA_MAX_PIECES;
+      const auto least = static_cast<std::size_t>(double(g.wave_threads) * ROTORSWEEP_CUDA_PIECE_WAVE);
       const std::size_t want =
-          piece_lanes_ > 0 ? piece_lanes_ : std::max(g.wave_threads / lane_threads, (n + 3) / 4);
+          piece_lanes_ > 0 ? piece_lanes_ : std::max(least / lane_threads, (n + most - 1) / most);
       piece = std::min(n, (want + 31) / 32 * 32);
     }
     const bool pieced = piece < n;
