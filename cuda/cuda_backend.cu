@@ -60,6 +60,16 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL 1
 #endif
+// Pipelined pieces (A/B builds with ROTORSWEEP_CUDA_PIECES, bench/RESULTS.md): at most
+// gpu_max_pieces pieces a chunk, each of at least gpu_piece_wave of a full wave of threads.
+#ifndef ROTORSWEEP_CUDA_MAX_PIECES
+#define ROTORSWEEP_CUDA_MAX_PIECES 4
+#endif
+#ifndef ROTORSWEEP_CUDA_PIECE_WAVE
+#define ROTORSWEEP_CUDA_PIECE_WAVE 1.0
+#endif
+constexpr std::size_t gpu_max_pieces = ROTORSWEEP_CUDA_MAX_PIECES;
+constexpr double gpu_piece_wave = ROTORSWEEP_CUDA_PIECE_WAVE;
 template <class T, kernels::lyapunov_mode Mode>
 constexpr int min_blocks = kernels::tangents_of(Mode) == 4   ? ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
                            : kernels::tangents_of(Mode) == 1 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
@@ -378,8 +388,8 @@ class cuda_backend final : public backend {
       cudaDeviceProp prop{};
       ROTORSWEEP_CUDA(cudaGetDeviceProperties(&prop, dev));
       names_ += (names_.empty() ? "" : ", ") + std::to_string(dev) + ": " + prop.name;
-      preferred_lanes_ += 2 * 2048 * static_cast<std::size_t>(prop.multiProcessorCount);
       gpus_.back()->wave_threads = 2048 * static_cast<std::size_t>(prop.multiProcessorCount);
+      preferred_lanes_ += 2 * gpus_.back()->wave_threads;
       const std::string arch = std::to_string(prop.major * 10 + prop.minor);
       if (arch_.empty() || arch_ == arch)
         arch_ = arch;
@@ -508,26 +518,19 @@ class cuda_backend final : public backend {
     // fills the SMs that a piece's tail frees; the coefficients stay on the device as for one
     // piece. piece_lanes_ > 0 (tests) sets the piece; an A/B build's default
     // (ROTORSWEEP_CUDA_PIECES, not yet timed on a GPU: bench/RESULTS.md) is at least
-    // ROTORSWEEP_CUDA_PIECE_WAVE of a full wave of threads and at most
-    // ROTORSWEEP_CUDA_MAX_PIECES pieces.
-    const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
+    // gpu_piece_wave of a full wave of threads and at most gpu_max_pieces pieces.
     std::size_t piece = n;
-#if !defined(ROTORSWEEP_CUDA_MAX_PIECES)
-#define ROTORSWEEP_CUDA_MAX_PIECES 4
-#endif
-#if !defined(ROTORSWEEP_CUDA_PIECE_WAVE)
-#define ROTORSWEEP_CUDA_PIECE_WAVE 1.0
-#endif
 #if defined(ROTORSWEEP_CUDA_PIECES)
     constexpr bool default_pieces = true;
 #else
     constexpr bool default_pieces = false;
 #endif
     if (single && (piece_lanes_ > 0 || default_pieces)) {
-      constexpr std::size_t most = ROTORSWEEP_CUDA_MAX_PIECES;
-      const auto least = static_cast<std::size_t>(double(g.wave_threads) * ROTORSWEEP_CUDA_PIECE_WAVE);
+      const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
+      const auto least = static_cast<std::size_t>(double(g.wave_threads) * gpu_piece_wave);
       const std::size_t want =
-          piece_lanes_ > 0 ? piece_lanes_ : std::max(least / lane_threads, (n + most - 1) / most);
+          piece_lanes_ > 0 ? piece_lanes_
+                           : std::max(least / lane_threads, (n + gpu_max_pieces - 1) / gpu_max_pieces);
       piece = std::min(n, (want + 31) / 32 * 32);
     }
     const bool pieced = piece < n;

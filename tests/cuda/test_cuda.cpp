@@ -2,6 +2,9 @@
 // automatically when a GPU is present.
 #include <gtest/gtest.h>
 
+#include <utility>
+#include <vector>
+
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
@@ -52,7 +55,8 @@ TEST(cuda, a_table_beyond_32_bit_offsets_is_refused_up_front) {
 
 // A chunk that goes through in pipelined pieces (the streams taking turns over one buffer,
 // the coefficients left on the device between calls) gives the bytes of one piece: every
-// field and section, in every mode, over two calls, with a last piece shorter than the rest.
+// state field, observer, counter and section, in every mode, over two calls, with a last
+// piece shorter than the rest.
 template <class T>
 void expect_pieces_give_the_bytes_of_one_piece() {
   const int N = 128, revs = 3, transient = 2, lanes = 1000;
@@ -82,16 +86,24 @@ void expect_pieces_give_the_bytes_of_one_piece() {
     int touching = 0;
     for (int i = 0; i < lanes; ++i) touching += one.contact_steps[std::size_t(i)] > 0;
     EXPECT_GT(touching, 50) << "mode " << int(mode);
-    EXPECT_EQ(one.section_data, pieces.section_data) << "mode " << int(mode);
-    EXPECT_EQ(one.x, pieces.x) << "mode " << int(mode);
-    EXPECT_EQ(one.vy, pieces.vy) << "mode " << int(mode);
-    EXPECT_EQ(one.max_force_h, pieces.max_force_h) << "mode " << int(mode);
-    EXPECT_EQ(one.max_r2, pieces.max_r2) << "mode " << int(mode);
-    EXPECT_EQ(one.contact_steps, pieces.contact_steps) << "mode " << int(mode);
-    EXPECT_EQ(one.observed_steps, pieces.observed_steps) << "mode " << int(mode);
+    using E = rs::ensemble<T>;
+    const std::pair<const char*, std::vector<T> E::*> fields[] = {{"x", &E::x},
+                                                                  {"y", &E::y},
+                                                                  {"vx", &E::vx},
+                                                                  {"vy", &E::vy},
+                                                                  {"max_force_h", &E::max_force_h},
+                                                                  {"max_r2", &E::max_r2},
+                                                                  {"section_data", &E::section_data},
+                                                                  {"tx", &E::tx},
+                                                                  {"ty", &E::ty},
+                                                                  {"tvx", &E::tvx},
+                                                                  {"tvy", &E::tvy}};
+    for (const auto& [name, f] : fields) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
+    const std::pair<const char*, std::vector<double> E::*> counts[] = {{"contact_steps", &E::contact_steps},
+                                                                       {"observed_steps", &E::observed_steps},
+                                                                       {"log_sum", &E::log_sum}};
+    for (const auto& [name, f] : counts) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
     EXPECT_EQ(one.flag, pieces.flag) << "mode " << int(mode);
-    EXPECT_EQ(one.tx, pieces.tx) << "mode " << int(mode);
-    EXPECT_EQ(one.log_sum, pieces.log_sum) << "mode " << int(mode);
     EXPECT_EQ(one.tangent, pieces.tangent) << "mode " << int(mode);
     EXPECT_EQ(one.log_r, pieces.log_r) << "mode " << int(mode);
   }

@@ -48,7 +48,8 @@ std::vector<gpu_info> cuda_devices();
 /// piece_lanes > 0 sends a chunk through in pieces of that many lanes, the streams taking
 /// turns so that one piece's transfers overlap the others' kernels (the same bytes; tests
 /// use it); 0 sends it whole (or, in a build with ROTORSWEEP_CUDA_PIECES, in pieces of at
-/// least a full wave of the GPU's threads, at most four).
+/// least ROTORSWEEP_CUDA_PIECE_WAVE (1.0) of a full wave of the GPU's threads, at most
+/// ROTORSWEEP_CUDA_MAX_PIECES (4)).
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0,
                                            std::size_t piece_lanes = 0);
 
