@@ -17,7 +17,10 @@ if [ "${MEMCHECK:-1}" = 1 ]; then
   echo "memcheck rc=$?" | tee "$OUT/memcheck_rc.txt"
 fi
 echo "==== summary ===="
-tail -14 "$OUT/ab_log.txt"
+# gpu_ab.sh's own table (every build and repetition), or, where its limit stopped it first,
+# its rows so far; then how it ended.
+if grep -q "==== summary ====" "$OUT/ab_log.txt"; then sed -n '/==== summary ====/,$p' "$OUT/ab_log.txt" | tail -n +2
+else cat "$OUT/ab.txt" 2> /dev/null; tail -1 "$OUT/ab_log.txt"; fi
 grep -hE "PASSED|FAILED|SKIPPED" "$OUT/cuda_tests.txt" | tail -6
 cat "$OUT/cuda_tests_rc.txt"
 [ -e "$OUT/memcheck_rc.txt" ] && cat "$OUT/memcheck_rc.txt" && grep -h "ERROR SUMMARY" "$OUT/memcheck.txt" | tail -1
