@@ -7,6 +7,10 @@
 
 #include <algorithm>
 #include <atomic>
+#if defined(ROTORSWEEP_CUDA_PINNED)
+#include <chrono>
+#include <cstdio>
+#endif
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -75,6 +79,32 @@ constexpr int min_blocks = kernels::tangents_of(Mode) == 4   ? ROTORSWEEP_CUDA_M
                            : kernels::tangents_of(Mode) == 1 ? ROTORSWEEP_CUDA_MIN_BLOCKS_TANGENT
                            : sizeof(T) == 8                  ? ROTORSWEEP_CUDA_MIN_BLOCKS_DOUBLE
                                                              : ROTORSWEEP_CUDA_MIN_BLOCKS_FLOAT;
+
+#if defined(ROTORSWEEP_CUDA_PINNED)
+// Host ranges page-locked for one call and unlocked when it ends (after its copies: the
+// destructor waits for the device). A range whose pages another range already locked is
+// left to the driver's staging path.
+struct pinned_ranges {
+  std::vector<void*> ptrs;
+  double bytes = 0;
+  void add(void* p, std::size_t size) {
+    if (size == 0) return;
+    const cudaError_t r = cudaHostRegister(p, size, cudaHostRegisterPortable);
+    if (r == cudaErrorHostMemoryAlreadyRegistered) {
+      cudaGetLastError();
+      return;
+    }
+    check(r, "cudaHostRegister", __FILE__, __LINE__);
+    ptrs.push_back(p);
+    bytes += double(size);
+  }
+  ~pinned_ranges() {
+    cudaDeviceSynchronize();
+    for (void* p : ptrs) cudaHostUnregister(p);
+    cudaGetLastError();
+  }
+};
+#endif
 
 template <class T>
 struct device_lanes {
@@ -586,6 +616,25 @@ class cuda_backend final : public backend {
     const bool coeffs_there =
         single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n;
 
+#if defined(ROTORSWEEP_CUDA_PINNED)
+    // An A/B build's (bench/RESULTS.md): the host ranges this call moves are page-locked for
+    // the call, so that the copies run at the bus's rate instead of through the driver's
+    // staging buffers; the cost of locking them is part of the call.
+    pinned_ranges pinned;
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t f = 0; f < host_fields.size(); ++f)
+        if (moved(f) && !(coeffs_there && is_coeff(f))) pinned.add(host_fields[f] + begin, sizeof(T) * n);
+      for (std::size_t f = cb; f < ce; ++f) pinned.add(host_counts[f] + begin, sizeof(double) * n);
+      pinned.add(e.contact_steps.data() + begin, sizeof(double) * n);
+      pinned.add(e.observed_steps.data() + begin, sizeof(double) * n);
+      pinned.add(e.flag.data() + begin, n);
+      if (k1 > k0) pinned.add(e.section_data.data() + begin * S * 4, sizeof(T) * 4 * S * n);
+      std::fprintf(stderr, "cuda pinned: %.1f MB in %zu ranges locked in %.2f ms\n", pinned.bytes * 1e-6,
+                   pinned.ptrs.size(),
+                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+#endif
     // Uploads chunk or piece [c, c + m) into slot k's buffer and launches its kernel, all on
     // the slot's stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
