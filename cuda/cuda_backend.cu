@@ -399,6 +399,9 @@ struct gpu {
   std::size_t wave_threads;     // threads resident at once at full occupancy (2048 an SM)
   cudaEvent_t first = nullptr;  // before a pieced chunk's first kernel
   slot slots[2];
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+  std::vector<double> count_stage;  // a call's contact and observed counts, before the host adds them
+#endif
 };
 
 class cuda_backend final : public backend {
@@ -616,6 +619,11 @@ class cuda_backend final : public backend {
     const bool coeffs_there =
         single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n;
 
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+    // An A/B build's (bench/RESULTS.md): the device counts this call's steps from zero and the
+    // host adds them, so the counters go to the device as a memset instead of 16 B a lane.
+    if (g.count_stage.size() < 2 * n) g.count_stage.resize(2 * n);
+#endif
 #if defined(ROTORSWEEP_CUDA_PINNED)
     // An A/B build's (bench/RESULTS.md): the host ranges this call moves are page-locked for
     // the call, so that the copies run at the bus's rate instead of through the driver's
@@ -626,8 +634,12 @@ class cuda_backend final : public backend {
       for (std::size_t f = 0; f < host_fields.size(); ++f)
         if (moved(f) && !(coeffs_there && is_coeff(f))) pinned.add(host_fields[f] + begin, sizeof(T) * n);
       for (std::size_t f = cb; f < ce; ++f) pinned.add(host_counts[f] + begin, sizeof(double) * n);
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+      pinned.add(g.count_stage.data(), sizeof(double) * 2 * n);
+#else
       pinned.add(e.contact_steps.data() + begin, sizeof(double) * n);
       pinned.add(e.observed_steps.data() + begin, sizeof(double) * n);
+#endif
       pinned.add(e.flag.data() + begin, n);
       if (k1 > k0) pinned.add(e.section_data.data() + begin * S * 4, sizeof(T) * 4 * S * n);
       std::fprintf(stderr, "cuda pinned: %.1f MB in %zu ranges locked in %.2f ms\n", pinned.bytes * 1e-6,
@@ -666,10 +678,15 @@ class cuda_backend final : public backend {
       for (std::size_t f = cb; f < ce; ++f)
         ROTORSWEEP_CUDA(cudaMemcpyAsync(counts + (2 + f) * buf.lanes, host_counts[f] + c, sizeof(double) * m,
                                         cudaMemcpyHostToDevice, st));
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+      ROTORSWEEP_CUDA(cudaMemsetAsync(counts, 0, sizeof(double) * m, st));
+      ROTORSWEEP_CUDA(cudaMemsetAsync(counts + buf.lanes, 0, sizeof(double) * m, st));
+#else
       ROTORSWEEP_CUDA(cudaMemcpyAsync(counts, e.contact_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(counts + buf.lanes, e.observed_steps.data() + c, sizeof(double) * m,
                                       cudaMemcpyHostToDevice, st));
+#endif
       ROTORSWEEP_CUDA(cudaMemcpyAsync(buf.flag + o, e.flag.data() + c, m, cudaMemcpyHostToDevice, st));
       d.out = {buf.sections_data + o * 4 * S,
                counts,
@@ -733,10 +750,17 @@ class cuda_backend final : public backend {
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_fields[f] + c, dev + f * buf.lanes, sizeof(T) * m,
                                         cudaMemcpyDeviceToHost, st));
       }
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+      double* stage = g.count_stage.data() + 2 * (c - begin);
+      ROTORSWEEP_CUDA(cudaMemcpyAsync(stage, counts, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+      ROTORSWEEP_CUDA(
+          cudaMemcpyAsync(stage + m, counts + buf.lanes, sizeof(double) * m, cudaMemcpyDeviceToHost, st));
+#else
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.contact_steps.data() + c, counts, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.observed_steps.data() + c, counts + buf.lanes, sizeof(double) * m,
                                       cudaMemcpyDeviceToHost, st));
+#endif
       ROTORSWEEP_CUDA(cudaMemcpyAsync(e.flag.data() + c, buf.flag + o, m, cudaMemcpyDeviceToHost, st));
       for (std::size_t f = cb; f < ce; ++f)
         ROTORSWEEP_CUDA(cudaMemcpyAsync(host_counts[f] + c, counts + (2 + f) * buf.lanes, sizeof(double) * m,
@@ -749,6 +773,13 @@ class cuda_backend final : public backend {
                                           sizeof(T) * 4 * (k1 - k0), m, cudaMemcpyDeviceToHost, st));
       }
       ROTORSWEEP_CUDA(cudaStreamSynchronize(st));
+#if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
+      // Whole numbers below 2^53: the sums are the bytes the device's own adds would give.
+      for (std::size_t j = 0; j < m; ++j) {
+        e.contact_steps[c + j] += stage[j];
+        e.observed_steps[c + j] += stage[m + j];
+      }
+#endif
       float ms = 0;
       ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, pieced ? g.first : sl.start, sl.stop));
       return ms * 1e-3;
