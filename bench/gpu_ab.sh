@@ -68,5 +68,7 @@ for pb in ${PROF_BIN:-}; do
 done
 echo "==== summary ===="; cat $OUT/gpu.txt
 # name, repetition, precision, end to end, kernel only (whatever the card's name)
-grep -v baseline $OUT/ab.txt | awk '{for (i = 1; i <= NF; ++i) if ($i == "double" || $i == "float") p = $i; print $1, $2, p, $(NF-2), $(NF-1)}'
+grep -v -e baseline -e 'cuda pinned' $OUT/ab.txt | awk '{for (i = 1; i <= NF; ++i) if ($i == "double" || $i == "float") p = $i; print $1, $2, p, $(NF-2), $(NF-1)}'
 grep -h baseline $OUT/ab.txt | head -2
+# ROTORSWEEP_CUDA_PINNED builds say what locking their host ranges cost (the timed calls: 41 MB in float).
+grep -h 'cuda pinned' $OUT/ab.txt | sort | uniq -c | sort -rn | head -6

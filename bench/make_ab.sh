@@ -6,7 +6,7 @@
 #   bench/make_ab.sh NAME "-DROTORSWEEP_CUDA_PIECES" [NAME2 "FLAGS2" ...]
 # gives BUILD/ab/NAME/{rotorsweep_NAME,rotorsweep_tests_NAME} (stripped) and packs every
 # rotorsweep_NAME of BUILD/ab into BUILD/extra.tar.xz, where gpu_ab.sh looks for them
-# (--pack alone packs again).
+# (--pack alone packs again). TESTS="NAME ..." packs those builds' suites as well.
 set -euo pipefail
 build=${BUILD:-build-cuda}
 [ -e "$build/compile_commands.json" ] || { echo "make_ab: no $build/compile_commands.json (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON)" >&2; exit 2; }
@@ -50,4 +50,12 @@ for f in ab/*/rotorsweep_*; do
 done
 tar -cf - -C "$pack" . | xz -T0 -6 > extra.tar.xz
 echo "make_ab: $build/extra.tar.xz: $(ls "$pack" | tr '\n' ' ')"
+# TESTS="NAME ...": those builds' suites too, one build-cuda/abtests_NAME.xz each (~4.6 MB;
+# bench/gpu_short.sh runs their CUDA tests).
+rm -f abtests_*.xz
+for name in ${TESTS:-}; do
+  [ -e "ab/$name/rotorsweep_tests_$name" ] || { echo "make_ab: no ab/$name/rotorsweep_tests_$name (TESTS)" >&2; exit 2; }
+  xz -T0 -9 -c "ab/$name/rotorsweep_tests_$name" > "abtests_$name.xz"
+  echo "make_ab: $build/abtests_$name.xz"
+done
 rm -rf "$pack"
