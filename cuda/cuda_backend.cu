@@ -73,6 +73,16 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #define ROTORSWEEP_CUDA_PIECE_WAVE 1.0
 #endif
 constexpr std::size_t gpu_max_pieces = ROTORSWEEP_CUDA_MAX_PIECES;
+// An A/B build's (bench/RESULTS.md): with ROTORSWEEP_CUDA_PIECE_STREAMS every piece gets its
+// own stream, the first piece the highest priority, and all pieces go to the GPU at once, so
+// that a free SM takes the next block of the earliest piece that has one; with
+// ROTORSWEEP_CUDA_REV_CHUNK = r > 0 a piece's revolutions go in launches of r. A launch's
+// last blocks leave SMs idle until they end (at 1M lanes the kernel ran 7 % slower a
+// lane-step than at 4M); short launches of several pieces side by side fill that drain.
+#ifndef ROTORSWEEP_CUDA_REV_CHUNK
+#define ROTORSWEEP_CUDA_REV_CHUNK 0
+#endif
+constexpr int gpu_rev_chunk = ROTORSWEEP_CUDA_REV_CHUNK;
 constexpr double gpu_piece_wave = ROTORSWEEP_CUDA_PIECE_WAVE;
 template <class T, kernels::lyapunov_mode Mode>
 constexpr int min_blocks = kernels::tangents_of(Mode) == 4   ? ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
@@ -399,6 +409,12 @@ struct gpu {
   std::size_t wave_threads;     // threads resident at once at full occupancy (2048 an SM)
   cudaEvent_t first = nullptr;  // before a pieced chunk's first kernel
   slot slots[2];
+  // Where a chunk or piece goes: its stream and the events around its kernels.
+  struct lane_stream {
+    cudaStream_t stream = nullptr;
+    cudaEvent_t start = nullptr, stop = nullptr;
+  };
+  std::vector<lane_stream> piece_streams;  // ROTORSWEEP_CUDA_PIECE_STREAMS: one a piece
 #if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
   std::vector<double> count_stage;  // a call's contact and observed counts, before the host adds them
 #endif
@@ -434,6 +450,11 @@ class cuda_backend final : public backend {
     for (auto& g : gpus_) {
       cudaSetDevice(g->device);
       if (g->first) cudaEventDestroy(g->first);
+      for (auto& ps : g->piece_streams) {
+        cudaStreamDestroy(ps.stream);
+        cudaEventDestroy(ps.start);
+        cudaEventDestroy(ps.stop);
+      }
       for (auto& sl : g->slots) {
         sl.d.release();
         sl.f.release();
@@ -647,10 +668,37 @@ class cuda_backend final : public backend {
                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
 #endif
-    // Uploads chunk or piece [c, c + m) into slot k's buffer and launches its kernel, all on
-    // the slot's stream.
+    // Stream k: slot k's, or with ROTORSWEEP_CUDA_PIECE_STREAMS piece k's.
+    std::vector<gpu::lane_stream> streams{{g.slots[0].stream, g.slots[0].start, g.slots[0].stop},
+                                          {g.slots[1].stream, g.slots[1].start, g.slots[1].stop}};
+#if defined(ROTORSWEEP_CUDA_PIECE_STREAMS)
+    constexpr bool own_streams = true;
+#else
+    constexpr bool own_streams = false;
+#endif
+    // At most 64 streams (the tests' 64-lane pieces of big ensembles take turns on two).
+    const bool use_own = own_streams && pieced && (n + piece - 1) / piece <= 64;
+    if (use_own) {
+      const std::size_t want = (n + piece - 1) / piece;
+      int least = 0, greatest = 0;
+      ROTORSWEEP_CUDA(cudaDeviceGetStreamPriorityRange(&least, &greatest));
+      while (g.piece_streams.size() < want) {
+        gpu::lane_stream ps;
+        // Lower numbers are higher priorities: piece 0 the highest, the rest down to the least.
+        const int prio = std::min(least, greatest + static_cast<int>(g.piece_streams.size()));
+        ROTORSWEEP_CUDA(cudaStreamCreateWithPriority(&ps.stream, cudaStreamNonBlocking, prio));
+        ROTORSWEEP_CUDA(cudaEventCreate(&ps.start));
+        ROTORSWEEP_CUDA(cudaEventCreate(&ps.stop));
+        g.piece_streams.push_back(ps);
+      }
+      streams.assign(g.piece_streams.begin(), g.piece_streams.begin() + static_cast<std::ptrdiff_t>(want));
+    }
+    // Revolutions a launch: all of the call's, or in pieces gpu_rev_chunk.
+    const int launch_revs = pieced && gpu_rev_chunk > 0 ? gpu_rev_chunk : std::max(req.revs, 1);
+    // Uploads chunk or piece [c, c + m) into stream k's buffer and launches its kernels, all on
+    // the stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
-      slot& sl = g.slots[k];
+      const gpu::lane_stream& sl = streams[static_cast<std::size_t>(k)];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
@@ -702,44 +750,51 @@ class cuda_backend final : public backend {
       const unsigned blocks = static_cast<unsigned>((threads + block_size - 1) / block_size);
       if (pieced && c == begin) ROTORSWEEP_CUDA(cudaEventRecord(g.first, st));
       ROTORSWEEP_CUDA(cudaEventRecord(sl.start, st));
-      kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
-        constexpr auto L = decltype(law)::value;
-        constexpr int B = decltype(blades)::value;
-        if (pairs) {
-          twin_pairs_kernel<L, B, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
-                                                                    req.revs, static_cast<T>(req.eps));
-          return;
-        }
+      // At least one launch, as before: a call of no revolutions still goes through its kernel.
+      int r0 = 0;
+      do {
+        const int revs = std::min(launch_revs, req.revs - r0);
+        d.out.first_rev = req.first_rev + r0;
+        kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
+          constexpr auto L = decltype(law)::value;
+          constexpr int B = decltype(blades)::value;
+          if (pairs) {
+            twin_pairs_kernel<L, B, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
+                                                                      revs, static_cast<T>(req.eps));
+            return;
+          }
 #if defined(ROTORSWEEP_CUDA_TURNS)
-        if (req.lyapunov == lyapunov_mode::none) {
-          turns_kernel<L, B, T><<<blocks, block_size, 0, st>>>(
-              d, kernels::make_turn_tables<0>(static_cast<const T*>(buf.table), e.blades, t.steps_per_rev),
-              e.blades, t.steps_per_rev, req.revs);
-          return;
-        }
+          if (req.lyapunov == lyapunov_mode::none) {
+            turns_kernel<L, B, T><<<blocks, block_size, 0, st>>>(
+                d, kernels::make_turn_tables<0>(static_cast<const T*>(buf.table), e.blades, t.steps_per_rev),
+                e.blades, t.steps_per_rev, revs);
+            return;
+          }
 #endif
 #if ROTORSWEEP_CUDA_POOL
-        if (req.lyapunov == lyapunov_mode::none) {
-          const auto pool_blocks = static_cast<unsigned>((m + pool_lanes - 1) / pool_lanes);
-          pool_kernel<L, B, T>
-              <<<pool_blocks, pool_threads, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, req.revs);
-          return;
-        }
+          if (req.lyapunov == lyapunov_mode::none) {
+            const auto pool_blocks = static_cast<unsigned>((m + pool_lanes - 1) / pool_lanes);
+            pool_kernel<L, B, T>
+                <<<pool_blocks, pool_threads, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev, revs);
+            return;
+          }
 #endif
-        kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
-          constexpr auto M = decltype(mode)::value;
-          if constexpr (M != lyapunov_mode::twin)
-            advance_kernel<L, B, M, T><<<blocks, block_size, 0, st>>>(d, buf.table, e.blades, t.steps_per_rev,
-                                                                      req.revs, static_cast<T>(req.eps));
+          kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
+            constexpr auto M = decltype(mode)::value;
+            if constexpr (M != lyapunov_mode::twin)
+              advance_kernel<L, B, M, T><<<blocks, block_size, 0, st>>>(
+                  d, buf.table, e.blades, t.steps_per_rev, revs, static_cast<T>(req.eps));
+          });
         });
-      });
-      ROTORSWEEP_CUDA(cudaGetLastError());
+        ROTORSWEEP_CUDA(cudaGetLastError());
+        r0 += launch_revs;
+      } while (r0 < req.revs);
       ROTORSWEEP_CUDA(cudaEventRecord(sl.stop, st));
     };
     // Copies chunk or piece [c, c + m) back from slot k and waits for it; returns its kernel
     // seconds, for a piece those from the first piece's kernel to the end of its own.
     auto collect = [&](int k, std::size_t c, std::size_t m) {
-      slot& sl = g.slots[k];
+      const gpu::lane_stream& sl = streams[static_cast<std::size_t>(k)];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
@@ -790,13 +845,26 @@ class cuda_backend final : public backend {
     const std::size_t part = pieced ? piece : chunk;
     auto add = [&](double s) { kernel_s = pieced ? std::max(kernel_s, s) : kernel_s + s; };
     const std::size_t parts = (n + part - 1) / part;
-    for (std::size_t i = 0; i < parts; ++i) {
-      const std::size_t c = begin + i * part;
-      launch(static_cast<int>(i % 2), c, std::min(part, end - c));
-      if (i > 0) add(collect(static_cast<int>((i - 1) % 2), c - part, part));
+    if (use_own) {
+      // Every piece queued on its own stream before any is collected, then collected in
+      // order: the first pieces, ahead in priority, are copied back while the rest run.
+      for (std::size_t i = 0; i < parts; ++i) {
+        const std::size_t c = begin + i * part;
+        launch(static_cast<int>(i), c, std::min(part, end - c));
+      }
+      for (std::size_t i = 0; i < parts; ++i) {
+        const std::size_t c = begin + i * part;
+        add(collect(static_cast<int>(i), c, std::min(part, end - c)));
+      }
+    } else {
+      for (std::size_t i = 0; i < parts; ++i) {
+        const std::size_t c = begin + i * part;
+        launch(static_cast<int>(i % 2), c, std::min(part, end - c));
+        if (i > 0) add(collect(static_cast<int>((i - 1) % 2), c - part, part));
+      }
+      const std::size_t last = begin + (parts - 1) * part;
+      add(collect(static_cast<int>((parts - 1) % 2), last, end - last));
     }
-    const std::size_t last = begin + (parts - 1) * part;
-    add(collect(static_cast<int>((parts - 1) % 2), last, end - last));
     if (single) {
       b0.coeff_first = begin;
       b0.coeff_lanes = n;
