@@ -6,10 +6,11 @@
 // this file only, not built for the GPU); every warp's divergent paths are counted as warp
 // instructions. It leaves out latency, occupancy and memory; with the costs below it came
 // within 4 % of the batched float kernel's instruction count on an H100.
-//   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096]
+//   rotorsweep_warp_schedule [lanes=1024] [revs=8] [steps_per_rev=4096] [--warp-costs]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "rotorsweep/ensemble.hpp"
@@ -364,14 +365,32 @@ int main(int argc, char** argv) {
   const std::size_t lanes = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 1024;
   const int revs = argc > 2 ? std::atoi(argv[2]) : 8;
   const int N = argc > 3 ? std::atoi(argv[3]) : 4096;
-  if (lanes == 0 || lanes % 32 != 0 || revs < 1 || N < 8) {
+  const bool warp_costs = argc > 4 && std::string(argv[4]) == "--warp-costs";
+  if (lanes == 0 || lanes % 32 != 0 || revs < 1 || N < 8 || (argc > 4 && !warp_costs)) {
     std::fprintf(stderr,
-                 "usage: rotorsweep_warp_schedule [lanes, a multiple of 32] [revs] [steps_per_rev]\n");
+                 "usage: rotorsweep_warp_schedule [lanes, a multiple of 32] [revs] [steps_per_rev] "
+                 "[--warp-costs]\n");
     return 2;
   }
   auto table = rotorsweep::trig_table<double>::make(N, 3);
   k::append_phase_entries(table.data, N, 3);  // for the warps in turns
   const double* t = table.data.data();
+  if (warp_costs) {
+    // Every warp's cost in each revolution (batched, tuned, a revolution at a time), as CSV:
+    // what bench/drain_model.py schedules onto the SMs.
+    std::printf("warp,rev,warp_instructions\n");
+    int w = 0;
+    in_groups(reference_lanes(lanes, N, false, false), 32, false, [&](std::vector<lane>& g) {
+      for (int r = 0; r < revs; ++r) {
+        cost c;
+        batched_revolution(g, t, N, k::tuned_batch_schedule, c);
+        for (auto& l : g) k::close_revolution(l.s, l.p);
+        std::printf("%d,%d,%.0f\n", w, r, c.warp);
+      }
+      ++w;
+    });
+    return 0;
+  }
   std::printf(
       "reference case, %zu lanes, N = %d, %d revolutions after 20; warp instructions per lane-step\n\n",
       lanes, N, revs);

@@ -682,10 +682,23 @@ class cuda_backend final : public backend {
       const std::size_t want = (n + piece - 1) / piece;
       int least = 0, greatest = 0;
       ROTORSWEEP_CUDA(cudaDeviceGetStreamPriorityRange(&least, &greatest));
+      if (g.piece_streams.size() != want) {
+        // Made for this many pieces: the priorities depend on it. The last call's work is done.
+        for (auto& ps : g.piece_streams) {
+          ROTORSWEEP_CUDA(cudaStreamDestroy(ps.stream));
+          ROTORSWEEP_CUDA(cudaEventDestroy(ps.start));
+          ROTORSWEEP_CUDA(cudaEventDestroy(ps.stop));
+        }
+        g.piece_streams.clear();
+      }
       while (g.piece_streams.size() < want) {
         gpu::lane_stream ps;
-        // Lower numbers are higher priorities: piece 0 the highest, the rest down to the least.
-        const int prio = std::min(least, greatest + static_cast<int>(g.piece_streams.size()));
+        // Lower numbers are higher priorities: piece 0 the highest, then down to the least,
+        // the last three pieces sharing the lowest (bench/drain_model.py: a piece left alone
+        // at the end drains after each of its launches with nothing beside it).
+        const int rank =
+            std::min(static_cast<int>(g.piece_streams.size()), std::max(0, static_cast<int>(want) - 3));
+        const int prio = std::min(least, greatest + rank);
         ROTORSWEEP_CUDA(cudaStreamCreateWithPriority(&ps.stream, cudaStreamNonBlocking, prio));
         ROTORSWEEP_CUDA(cudaEventCreate(&ps.start));
         ROTORSWEEP_CUDA(cudaEventCreate(&ps.stop));
