@@ -706,8 +706,12 @@ class cuda_backend final : public backend {
       }
       streams.assign(g.piece_streams.begin(), g.piece_streams.begin() + static_cast<std::ptrdiff_t>(want));
     }
-    // Revolutions a launch: all of the call's, or in pieces gpu_rev_chunk.
-    const int launch_revs = pieced && gpu_rev_chunk > 0 ? gpu_rev_chunk : std::max(req.revs, 1);
+    // Revolutions a launch: all of the call's, or in pieces of the plain mode gpu_rev_chunk.
+    // Not for the exponents: their kernels sum a call's logarithms in T before adding them to
+    // the double counters, so shorter launches would round them differently.
+    const int launch_revs = pieced && gpu_rev_chunk > 0 && req.lyapunov == lyapunov_mode::none
+                                ? gpu_rev_chunk
+                                : std::max(req.revs, 1);
     // Uploads chunk or piece [c, c + m) into stream k's buffer and launches its kernels, all on
     // the stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
