@@ -393,11 +393,28 @@ struct gpu_buffers {
   }
 };
 
-// One stream with its own buffers. Several chunks alternate between two slots, so that one
-// chunk's results come back while the next chunk's kernel runs.
-struct slot {
+// Where a chunk or piece goes: its stream and the events around its kernels.
+struct lane_stream {
   cudaStream_t stream = nullptr;
   cudaEvent_t start = nullptr, stop = nullptr;
+};
+
+// Destroys what s holds; the first error, or success.
+cudaError_t release(lane_stream& s) {
+  cudaError_t first = cudaSuccess;
+  auto keep = [&](cudaError_t e) {
+    if (first == cudaSuccess) first = e;
+  };
+  if (s.stream) keep(cudaStreamDestroy(s.stream));
+  if (s.start) keep(cudaEventDestroy(s.start));
+  if (s.stop) keep(cudaEventDestroy(s.stop));
+  s = {};
+  return first;
+}
+
+// One stream with its own buffers. Several chunks alternate between two slots, so that one
+// chunk's results come back while the next chunk's kernel runs.
+struct slot : lane_stream {
   gpu_buffers<double> d;
   gpu_buffers<float> f;
   gpu_buffers<double>& buffers(double*) { return d; }
@@ -409,11 +426,6 @@ struct gpu {
   std::size_t wave_threads;     // threads resident at once at full occupancy (2048 an SM)
   cudaEvent_t first = nullptr;  // before a pieced chunk's first kernel
   slot slots[2];
-  // Where a chunk or piece goes: its stream and the events around its kernels.
-  struct lane_stream {
-    cudaStream_t stream = nullptr;
-    cudaEvent_t start = nullptr, stop = nullptr;
-  };
   std::vector<lane_stream> piece_streams;  // ROTORSWEEP_CUDA_PIECE_STREAMS: one a piece
 #if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
   std::vector<double> count_stage;  // a call's contact and observed counts, before the host adds them
@@ -450,17 +462,11 @@ class cuda_backend final : public backend {
     for (auto& g : gpus_) {
       cudaSetDevice(g->device);
       if (g->first) cudaEventDestroy(g->first);
-      for (auto& ps : g->piece_streams) {
-        cudaStreamDestroy(ps.stream);
-        cudaEventDestroy(ps.start);
-        cudaEventDestroy(ps.stop);
-      }
+      for (auto& ps : g->piece_streams) release(ps);
       for (auto& sl : g->slots) {
         sl.d.release();
         sl.f.release();
-        if (sl.stream) cudaStreamDestroy(sl.stream);
-        if (sl.start) cudaEventDestroy(sl.start);
-        if (sl.stop) cudaEventDestroy(sl.stop);
+        release(sl);
       }
     }
   }
@@ -639,6 +645,7 @@ class cuda_backend final : public backend {
     // GPU gave it and the same lanes are in the buffer (a single chunk).
     const bool coeffs_there =
         single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n;
+    auto uploaded = [&](std::size_t f) { return moved(f) && !(coeffs_there && is_coeff(f)); };
 
 #if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
     // An A/B build's (bench/RESULTS.md): the device counts this call's steps from zero and the
@@ -653,7 +660,7 @@ class cuda_backend final : public backend {
     {
       const auto t0 = std::chrono::steady_clock::now();
       for (std::size_t f = 0; f < host_fields.size(); ++f)
-        if (moved(f) && !(coeffs_there && is_coeff(f))) pinned.add(host_fields[f] + begin, sizeof(T) * n);
+        if (uploaded(f)) pinned.add(host_fields[f] + begin, sizeof(T) * n);
       for (std::size_t f = cb; f < ce; ++f) pinned.add(host_counts[f] + begin, sizeof(double) * n);
 #if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
       pinned.add(g.count_stage.data(), sizeof(double) * 2 * n);
@@ -668,44 +675,40 @@ class cuda_backend final : public backend {
                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
 #endif
+    // Chunks or pieces, part i of them at begin + i * part.
+    const std::size_t part = pieced ? piece : chunk;
+    const std::size_t parts = (n + part - 1) / part;
     // Stream k: slot k's, or with ROTORSWEEP_CUDA_PIECE_STREAMS piece k's.
-    std::vector<gpu::lane_stream> streams{{g.slots[0].stream, g.slots[0].start, g.slots[0].stop},
-                                          {g.slots[1].stream, g.slots[1].start, g.slots[1].stop}};
+    const lane_stream slot_streams[2] = {g.slots[0], g.slots[1]};
+    const lane_stream* streams = slot_streams;
 #if defined(ROTORSWEEP_CUDA_PIECE_STREAMS)
     constexpr bool own_streams = true;
 #else
     constexpr bool own_streams = false;
 #endif
     // At most 64 streams (the tests' 64-lane pieces of big ensembles take turns on two).
-    const bool use_own = own_streams && pieced && (n + piece - 1) / piece <= 64;
-    if (use_own) {
-      const std::size_t want = (n + piece - 1) / piece;
+    const bool use_own = own_streams && pieced && parts <= 64;
+    if (use_own && g.piece_streams.size() != parts) {
+      // Made for this many pieces: the priorities depend on it. The last call's work is done.
+      for (auto& ps : g.piece_streams) ROTORSWEEP_CUDA(release(ps));
+      g.piece_streams.clear();
       int least = 0, greatest = 0;
       ROTORSWEEP_CUDA(cudaDeviceGetStreamPriorityRange(&least, &greatest));
-      if (g.piece_streams.size() != want) {
-        // Made for this many pieces: the priorities depend on it. The last call's work is done.
-        for (auto& ps : g.piece_streams) {
-          ROTORSWEEP_CUDA(cudaStreamDestroy(ps.stream));
-          ROTORSWEEP_CUDA(cudaEventDestroy(ps.start));
-          ROTORSWEEP_CUDA(cudaEventDestroy(ps.stop));
-        }
-        g.piece_streams.clear();
-      }
-      while (g.piece_streams.size() < want) {
-        gpu::lane_stream ps;
+      while (g.piece_streams.size() < parts) {
+        lane_stream ps;
         // Lower numbers are higher priorities: piece 0 the highest, then down to the least,
         // the last three pieces sharing the lowest (bench/drain_model.py: a piece left alone
         // at the end drains after each of its launches with nothing beside it).
         const int rank =
-            std::min(static_cast<int>(g.piece_streams.size()), std::max(0, static_cast<int>(want) - 3));
+            std::min(static_cast<int>(g.piece_streams.size()), std::max(0, static_cast<int>(parts) - 3));
         const int prio = std::min(least, greatest + rank);
         ROTORSWEEP_CUDA(cudaStreamCreateWithPriority(&ps.stream, cudaStreamNonBlocking, prio));
         ROTORSWEEP_CUDA(cudaEventCreate(&ps.start));
         ROTORSWEEP_CUDA(cudaEventCreate(&ps.stop));
         g.piece_streams.push_back(ps);
       }
-      streams.assign(g.piece_streams.begin(), g.piece_streams.begin() + static_cast<std::ptrdiff_t>(want));
     }
+    if (use_own) streams = g.piece_streams.data();
     // Revolutions a launch: all of the call's, or in pieces of the plain mode gpu_rev_chunk.
     // Not for the exponents: their kernels sum a call's logarithms in T before adding them to
     // the double counters, so shorter launches would round them differently.
@@ -715,13 +718,13 @@ class cuda_backend final : public backend {
     // Uploads chunk or piece [c, c + m) into stream k's buffer and launches its kernels, all on
     // the stream.
     auto launch = [&](int k, std::size_t c, std::size_t m) {
-      const gpu::lane_stream& sl = streams[static_cast<std::size_t>(k)];
+      const lane_stream& sl = streams[k];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
       T* dev = buf.fields + o;
       for (std::size_t f = 0; f < host_fields.size(); ++f)
-        if (moved(f) && !(coeffs_there && is_coeff(f)))
+        if (uploaded(f))
           ROTORSWEEP_CUDA(cudaMemcpyAsync(dev + f * buf.lanes, host_fields[f] + c, sizeof(T) * m,
                                           cudaMemcpyHostToDevice, st));
       double* counts = buf.counts + o;
@@ -811,7 +814,7 @@ class cuda_backend final : public backend {
     // Copies chunk or piece [c, c + m) back from slot k and waits for it; returns its kernel
     // seconds, for a piece those from the first piece's kernel to the end of its own.
     auto collect = [&](int k, std::size_t c, std::size_t m) {
-      const gpu::lane_stream& sl = streams[static_cast<std::size_t>(k)];
+      const lane_stream& sl = streams[k];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
       const cudaStream_t st = sl.stream;
@@ -859,9 +862,7 @@ class cuda_backend final : public backend {
     // Part i (chunk or piece) runs in slot i % 2; part i - 1 is collected once part i is
     // queued behind it. Chunks' kernel seconds add up; pieces' overlap, so the last counts.
     double kernel_s = 0;
-    const std::size_t part = pieced ? piece : chunk;
     auto add = [&](double s) { kernel_s = pieced ? std::max(kernel_s, s) : kernel_s + s; };
-    const std::size_t parts = (n + part - 1) / part;
     if (use_own) {
       // Every piece queued on its own stream before any is collected, then collected in
       // order: the first pieces, ahead in priority, are copied back while the rest run.
