@@ -50,27 +50,23 @@ def simulate(launches, slots):
     free = slots
     running = []  # (end time, launch)
     t = 0.0
-    end = 0.0
     while ready or running:
         while free > 0 and ready:
-            prio, o, i = ready[0]
+            i = ready[0][2]
             d = launches[i]['blocks'][nxt[i]]
             nxt[i] += 1
             heapq.heappush(running, (t + d, i))
             free -= 1
             if nxt[i] == len(launches[i]['blocks']):
                 heapq.heappop(ready)
-        if not running:
-            break
-        t, i = heapq.heappop(running)
-        end = max(end, t)
+        t, i = heapq.heappop(running)  # the times only grow: the last one is the makespan
         free += 1
         left[i] -= 1
         if left[i] == 0:
             for j in waiting.pop(i, []):
                 heapq.heappush(ready, (launches[j]['prio'], order, j))
                 order += 1
-    return end
+    return t
 
 
 def call(costs, lanes, revs, pieces, rev_chunk, own_streams, priorities):
