@@ -7,8 +7,7 @@
 # come back from a call: point OUT at a folder and pack it). The suite, memcheck and the maps
 # are bench/gpu_run.sh's.
 set -u
-here=$(pwd)
-export LD_LIBRARY_PATH=$here/build-cuda/devlib
+. bench/gpu_env.sh
 x=/tmp/ab; mkdir -p $x
 [ -e build-cuda/extra.tar.xz ] && tar -xJf build-cuda/extra.tar.xz -C $x
 cp build-cuda/rotorsweep $x/rotorsweep_main

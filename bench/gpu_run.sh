@@ -7,7 +7,7 @@
 # Logs come back in $OUT/logs.tgz; a table is printed last.
 set -u
 here=$(pwd)
-export LD_LIBRARY_PATH=$here/build-cuda/devlib
+. bench/gpu_env.sh
 # ctest files and the CLI tests hold the build machine's absolute paths.
 if [ ! -e /work/main ]; then mkdir -p /work && ln -s "$here" /work/main; fi
 # So do the CLI tests' cmake -E calls (/usr/bin/cmake here).
@@ -20,13 +20,6 @@ trap 'tar -czf "${OUT:-/tmp}/logs.tgz" -C "$out" .' EXIT
 # Map folders stay on the machine (what comes back is limited in files); logs go to $out.
 maps=/tmp/rs_maps
 mkdir -p "$maps"
-# The carried libstdc++ wants glibc 2.36; on an older system take the machine's own.
-if ! build-cuda/rotorsweep --version > /dev/null 2> "$out/loader.txt"; then
-  cat "$out/loader.txt"
-  mkdir -p /tmp/devlib2 && cp build-cuda/devlib/* /tmp/devlib2/ && rm -f /tmp/devlib2/libstdc++* /tmp/devlib2/libgcc_s*
-  export LD_LIBRARY_PATH=/tmp/devlib2
-  ldd build-cuda/rotorsweep | grep -E "not found|stdc" ; ldd --version | head -1
-fi
 nvidia-smi --query-gpu=name,memory.total,clocks.max.sm --format=csv | tee "$out/gpu.txt"
 cd /work/main/build-cuda
 ./rotorsweep info | tee "$out/info.txt"

@@ -6,8 +6,7 @@
 # build-cuda/{rotorsweep,tests,devlib,extra.tar.xz} and any build-cuda/abtests_NAME.xz (the CUDA
 # tests of A/B builds too); logs go to $OUT; a table is printed last.
 set -u
-here=$(pwd)
-export LD_LIBRARY_PATH=$here/build-cuda/devlib
+. bench/gpu_env.sh
 (REVS=${REVS:-10} AB_S=${AB_S:-20} AB_MODES=${AB_MODES:-plain} timeout ${AB_TOTAL_S:-80} bash bench/gpu_ab.sh > "$OUT/ab_log.txt" 2>&1)
 echo "gpu_ab rc=$?" >> "$OUT/ab_log.txt"
 timeout ${TESTS_S:-60} build-cuda/tests/rotorsweep_tests --gtest_filter='*cuda*' --gtest_brief=1 > "$OUT/cuda_tests.txt" 2>&1
