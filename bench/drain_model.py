@@ -5,9 +5,11 @@ block lifetimes, dispatched onto the resident-block slots the way the hardware d
 free slot taking the next block of the highest-priority launch that has one. Each warp is
 taken to run at a fixed rate whatever shares its SM (the float kernel is latency-bound: issue
 slots ~70 % busy at full occupancy), so a block lives as long as its slowest warp's
-instructions. It prints the lane-step rate of each way of launching a call, relative to the
-rate of one launch without any drain (every slot busy until the work runs out; shorter
-launches make blocks wait for their slowest warp more often, which counts against them).
+instructions, a launch's revolutions back to back (a thread goes on with its next
+revolution; the warp waits only at the launch's end). It prints the lane-step rate of each
+way of launching a call against one launch without any drain (every slot busy until the work
+runs out) and against one launch as it drains (main). Shorter launches fill the drain with
+other pieces' blocks but make warps wait for their slowest thread more often.
 
   rotorsweep_warp_schedule 1024 10 4096 --warp-costs > costs.csv
   bench/drain_model.py costs.csv [--sms 132] [--blocks-per-sm 6]
@@ -18,17 +20,15 @@ import heapq
 from collections import defaultdict
 
 
-def block_costs(costs, revs_of_launch):
+def block_costs(costs, spans):
     """Per block type (4 consecutive warps of the 1024-lane pattern), its lifetime in each
-    launch of the call: the slowest warp's instructions over the launch's revolutions."""
-    warps = sorted(costs)
+    launch of the call: the slowest warp's instructions over the launch's revolutions, back
+    to back."""
+    warps = sorted({w for w, _, _ in costs})
     types = len(warps) // 4
     out = []
     for b in range(types):
-        row = []
-        for r0, r1 in revs_of_launch:
-            row.append(max(sum(costs[w][r0:r1]) for w in warps[4 * b:4 * b + 4]))
-        out.append(row)
+        out.append([max(costs[(w, r0, r1 - r0)] for w in warps[4 * b:4 * b + 4]) for r0, r1 in spans])
     return out
 
 
@@ -102,28 +102,32 @@ def main():
     ap.add_argument('--priorities', type=int, default=6, help='stream priority levels (H100: 6)')
     ap.add_argument('--pieces', type=int, nargs='*', default=[], help='more piece counts, own streams, 1 revolution a launch')
     a = ap.parse_args()
-    costs = defaultdict(list)
+    costs = {}
     for r in csv.DictReader(open(a.costs)):
-        costs[int(r['warp'])].append(float(r['warp_instructions']))
-    revs = len(next(iter(costs.values())))
+        costs[(int(r['warp']), int(r['first_rev']), int(r['revs']))] = float(r['warp_instructions'])
+    revs = max(n for _, _, n in costs)
+    lengths = sorted({n for _, _, n in costs})
     slots = a.sms * a.blocks_per_sm
-    print(f'{slots} block slots, {revs} revolutions a call, warp costs of {len(costs)} warps\n')
-    print('| lanes | launches | rate / no drain |\n|---|---|---|')
+    print(f'{slots} block slots, {revs} revolutions a call, warp costs of {len({w for w, _, _ in costs})} warps, '
+          f'launches of {lengths} revolutions\n')
+    print('| lanes | launches | rate / main\'s without a drain | rate / main at 1M lanes |\n|---|---|---|---|')
+    schemes = [('one launch (main)', 1, 0, False), ('8 pieces on two streams (pieces8)', 8, 0, False)]
+    for pieces in [8, 4, 2] + a.pieces:
+        for chunk in lengths:
+            schemes.append((f'{pieces} pieces, own streams, {chunk} revolution{"s" if chunk > 1 else ""} a launch'
+                            f' (s{pieces}r{chunk})', pieces, chunk, True))
+    main_span = None  # one launch of 1M lanes
     for lanes in (1 << 20, 1 << 22):
-        for name, pieces, chunk, own in (('one launch (main)', 1, 0, False),
-                                         ('8 pieces on two streams (pieces8)', 8, 0, False),
-                                         ('8 pieces, own streams, 1 revolution a launch (s8r1)', 8, 1, True),
-                                         ('8 pieces, own streams, 2 revolutions a launch (s8r2)', 8, 2, True),
-                                         ('4 pieces, own streams, 1 revolution a launch (s4r1)', 4, 1, True)) + tuple(
-                                             (f'{p} pieces, own streams, 1 revolution a launch', p, 1, True)
-                                             for p in a.pieces):
+        for name, pieces, chunk, own in schemes:
             if lanes > 1 << 20 and pieces > 1:
                 continue
             launches = call(costs, lanes, revs, pieces, chunk, own, a.priorities)
+            span = simulate(launches, slots)
             if pieces == 1:
                 work = sum(sum(l['blocks']) for l in launches)  # a block's life over the call
-            span = simulate(launches, slots)
-            print(f'| {lanes} | {name} | {work / slots / span:.3f} |')
+                main_span = main_span or span
+            # Rates a lane-step: 4M lanes are 4x the work of 1M.
+            print(f'| {lanes} | {name} | {work / slots / span:.3f} | {main_span * lanes / (1 << 20) / span:.3f} |')
 
 
 if __name__ == '__main__':

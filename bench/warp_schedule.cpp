@@ -376,16 +376,25 @@ int main(int argc, char** argv) {
   k::append_phase_entries(table.data, N, 3);  // for the warps in turns
   const double* t = table.data.data();
   if (warp_costs) {
-    // Every warp's cost in each revolution (batched, tuned, a revolution at a time), as CSV:
-    // what bench/drain_model.py schedules onto the SMs.
-    std::printf("warp,rev,warp_instructions\n");
+    // Every warp's cost in launches of 1 to 5 and of all `revs` revolutions (batched, tuned,
+    // a launch's revolutions back to back as in the plain kernels: a thread that ends a
+    // revolution goes on with its next one; a launch ends when its slowest thread does), as
+    // CSV: what bench/drain_model.py schedules onto the SMs. A lane's bits do not depend on
+    // how its revolutions are launched, so each launch starts where the last one ended.
+    std::printf("warp,first_rev,revs,warp_instructions\n");
     int w = 0;
     in_groups(reference_lanes(lanes, N, false, false), 32, false, [&](std::vector<lane>& g) {
-      for (int r = 0; r < revs; ++r) {
-        cost c;
-        batched_revolution(g, t, N, k::tuned_batch_schedule, c);
-        for (auto& l : g) k::close_revolution(l.s, l.p);
-        std::printf("%d,%d,%.0f\n", w, r, c.warp);
+      std::vector<int> lengths{revs};
+      for (const int per : {5, 4, 3, 2, 1})
+        if (per < revs) lengths.push_back(per);
+      for (const int per : lengths) {
+        std::vector<lane> l = g;
+        for (int r0 = 0; r0 < revs; r0 += per) {
+          const int n = std::min(per, revs - r0);
+          cost c;
+          batched_revolutions(l, t, N, n, k::tuned_batch_schedule, c);
+          std::printf("%d,%d,%d,%.0f\n", w, r0, n, c.warp);
+        }
       }
       ++w;
     });
