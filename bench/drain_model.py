@@ -100,7 +100,7 @@ def main():
     ap.add_argument('--sms', type=int, default=132)
     ap.add_argument('--blocks-per-sm', type=int, default=6)
     ap.add_argument('--priorities', type=int, default=6, help='stream priority levels (H100: 6)')
-    ap.add_argument('--pieces', type=int, nargs='*', default=[], help='more piece counts, own streams, 1 revolution a launch')
+    ap.add_argument('--pieces', type=int, nargs='*', default=[], help='more piece counts, own streams, in launches of each length the costs hold')
     a = ap.parse_args()
     costs = {}
     for r in csv.DictReader(open(a.costs)):

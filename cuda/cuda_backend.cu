@@ -78,7 +78,9 @@ constexpr std::size_t gpu_max_pieces = ROTORSWEEP_CUDA_MAX_PIECES;
 // that a free SM takes the next block of the earliest piece that has one; with
 // ROTORSWEEP_CUDA_REV_CHUNK = r > 0 a piece's revolutions go in launches of r. A launch's
 // last blocks leave SMs idle until they end (at 1M lanes the kernel ran 7 % slower a
-// lane-step than at 4M); short launches of several pieces side by side fill that drain.
+// lane-step than at 4M); shorter launches of several pieces side by side fill that drain,
+// but each launch's end makes a warp wait for its slowest thread, which the revolutions back
+// to back avoid, so bench/drain_model.py puts launches of 3-4 revolutions ahead and of 1 behind.
 #ifndef ROTORSWEEP_CUDA_REV_CHUNK
 #define ROTORSWEEP_CUDA_REV_CHUNK 0
 #endif
@@ -859,8 +861,7 @@ class cuda_backend final : public backend {
       ROTORSWEEP_CUDA(cudaEventElapsedTime(&ms, pieced ? g.first : sl.start, sl.stop));
       return ms * 1e-3;
     };
-    // Part i (chunk or piece) runs in slot i % 2; part i - 1 is collected once part i is
-    // queued behind it. Chunks' kernel seconds add up; pieces' overlap, so the last counts.
+    // Chunks' kernel seconds add up; pieces' overlap, so the last counts.
     double kernel_s = 0;
     auto add = [&](double s) { kernel_s = pieced ? std::max(kernel_s, s) : kernel_s + s; };
     if (use_own) {
@@ -875,6 +876,7 @@ class cuda_backend final : public backend {
         add(collect(static_cast<int>(i), c, std::min(part, end - c)));
       }
     } else {
+      // Part i runs in slot i % 2; part i - 1 is collected once part i is queued behind it.
       for (std::size_t i = 0; i < parts; ++i) {
         const std::size_t c = begin + i * part;
         launch(static_cast<int>(i % 2), c, std::min(part, end - c));
