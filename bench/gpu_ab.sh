@@ -46,8 +46,13 @@ for p in ['double', 'float']:
         print(p, os.path.basename(d)[4:-len(p) - 1], '; '.join(out))
 PY
 fi
+# AB_BUILDS: the builds to time first, in that order (names after rotorsweep_), so that a
+# clipped call still has them; the others follow in name order.
+builds=""
+for n in ${AB_BUILDS:-}; do [ -e $x/rotorsweep_$n ] && builds="$builds $x/rotorsweep_$n"; done
+for b in $x/rotorsweep_*; do case " $builds " in *" $b "*) ;; *) builds="$builds $b" ;; esac; done
 for rep in 1 2; do
-  for b in $x/rotorsweep_*; do
+  for b in $builds; do
     timeout ${AB_S:-40} $b bench --backends cuda --lanes ${LANES:-1048576} --revs ${REVS:-10} --modes ${AB_MODES:-plain} \
       2>&1 | grep -E "cuda" | sed "s|^|$(basename $b) r$rep: |" | tee -a $OUT/ab.txt
   done
