@@ -20,10 +20,13 @@ for t in build-cuda/abtests_*.xz; do
   timeout ${ABTESTS_S:-40} /tmp/rotorsweep_tests_$name --gtest_filter='*cuda*' --gtest_brief=1 > "$OUT/cuda_tests_$name.txt" 2>&1
   echo "cuda tests of $name rc=$?" | tee -a "$OUT/cuda_tests_rc.txt"
 done
+# MEMCHECK_SUITE=NAME: memcheck on that A/B build's suite instead of the main build's.
 if [ "${MEMCHECK:-1}" = 1 ]; then
-  timeout ${MEMCHECK_S:-50} compute-sanitizer --tool memcheck --error-exitcode 3 build-cuda/tests/rotorsweep_tests \
+  suite=build-cuda/tests/rotorsweep_tests
+  [ -n "${MEMCHECK_SUITE:-}" ] && suite=/tmp/rotorsweep_tests_$MEMCHECK_SUITE
+  timeout ${MEMCHECK_S:-50} compute-sanitizer --tool memcheck --error-exitcode 3 $suite \
     --gtest_filter='cuda.*' --gtest_brief=1 > "$OUT/memcheck.txt" 2>&1
-  echo "memcheck rc=$?" | tee "$OUT/memcheck_rc.txt"
+  echo "memcheck of $suite rc=$?" | tee "$OUT/memcheck_rc.txt"
 fi
 echo "==== summary ===="
 # gpu_ab.sh's own table (every build and repetition), or, where its limit stopped it first,
