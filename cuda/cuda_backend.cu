@@ -64,26 +64,33 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #ifndef ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL
 #define ROTORSWEEP_CUDA_MIN_BLOCKS_VARIATIONAL 1
 #endif
-// Pipelined pieces (A/B builds with ROTORSWEEP_CUDA_PIECES, bench/RESULTS.md): at most
-// gpu_max_pieces pieces a chunk, each of at least gpu_piece_wave of a full wave of threads.
+// Pipelined pieces (bench/RESULTS.md): a call's lanes go through the GPU in at most
+// gpu_max_pieces pieces, each of at least gpu_piece_wave of a full wave of threads
+// (ROTORSWEEP_CUDA_PIECES=0: whole). With ROTORSWEEP_CUDA_PIECE_STREAMS (0: two streams take
+// turns) every piece gets its own stream, the first piece the highest priority, and all
+// pieces go to the GPU at once, so that a free SM takes the next block of the earliest piece
+// that has one; with ROTORSWEEP_CUDA_REV_CHUNK = r > 0 (0: all of a call's) a piece's
+// revolutions go in launches of r. A launch's last blocks leave SMs idle until they end (at
+// 1M lanes the kernel ran 7 % slower a lane-step than at 4M); shorter launches of several
+// pieces side by side fill that drain, but each launch's end makes a warp wait for its
+// slowest thread, which the revolutions back to back avoid, so bench/drain_model.py put
+// launches of 3-4 revolutions ahead and of 1 behind.
+#ifndef ROTORSWEEP_CUDA_PIECES
+#define ROTORSWEEP_CUDA_PIECES 1
+#endif
 #ifndef ROTORSWEEP_CUDA_MAX_PIECES
-#define ROTORSWEEP_CUDA_MAX_PIECES 4
+#define ROTORSWEEP_CUDA_MAX_PIECES 8
 #endif
 #ifndef ROTORSWEEP_CUDA_PIECE_WAVE
-#define ROTORSWEEP_CUDA_PIECE_WAVE 1.0
+#define ROTORSWEEP_CUDA_PIECE_WAVE 0.5
+#endif
+#ifndef ROTORSWEEP_CUDA_PIECE_STREAMS
+#define ROTORSWEEP_CUDA_PIECE_STREAMS 1
+#endif
+#ifndef ROTORSWEEP_CUDA_REV_CHUNK
+#define ROTORSWEEP_CUDA_REV_CHUNK 4
 #endif
 constexpr std::size_t gpu_max_pieces = ROTORSWEEP_CUDA_MAX_PIECES;
-// An A/B build's (bench/RESULTS.md): with ROTORSWEEP_CUDA_PIECE_STREAMS every piece gets its
-// own stream, the first piece the highest priority, and all pieces go to the GPU at once, so
-// that a free SM takes the next block of the earliest piece that has one; with
-// ROTORSWEEP_CUDA_REV_CHUNK = r > 0 a piece's revolutions go in launches of r. A launch's
-// last blocks leave SMs idle until they end (at 1M lanes the kernel ran 7 % slower a
-// lane-step than at 4M); shorter launches of several pieces side by side fill that drain,
-// but each launch's end makes a warp wait for its slowest thread, which the revolutions back
-// to back avoid, so bench/drain_model.py puts launches of 3-4 revolutions ahead and of 1 behind.
-#ifndef ROTORSWEEP_CUDA_REV_CHUNK
-#define ROTORSWEEP_CUDA_REV_CHUNK 0
-#endif
 constexpr int gpu_rev_chunk = ROTORSWEEP_CUDA_REV_CHUNK;
 constexpr double gpu_piece_wave = ROTORSWEEP_CUDA_PIECE_WAVE;
 template <class T, kernels::lyapunov_mode Mode>
@@ -428,7 +435,7 @@ struct gpu {
   std::size_t wave_threads;     // threads resident at once at full occupancy (2048 an SM)
   cudaEvent_t first = nullptr;  // before a pieced chunk's first kernel
   slot slots[2];
-  std::vector<lane_stream> piece_streams;  // ROTORSWEEP_CUDA_PIECE_STREAMS: one a piece
+  std::vector<lane_stream> piece_streams;  // one a piece (ROTORSWEEP_CUDA_PIECE_STREAMS)
 #if defined(ROTORSWEEP_CUDA_COUNT_DELTA)
   std::vector<double> count_stage;  // a call's contact and observed counts, before the host adds them
 #endif
@@ -575,18 +582,13 @@ class cuda_backend final : public backend {
       b1.release();
     }
     const bool single = chunk >= n;
-    // A chunk that fits can go through in pieces, the streams taking turns over its buffer:
-    // a piece's transfers overlap the other pieces' kernels, and the next piece's kernel
-    // fills the SMs that a piece's tail frees; the coefficients stay on the device as for one
-    // piece. piece_lanes_ > 0 (tests) sets the piece; an A/B build's default
-    // (ROTORSWEEP_CUDA_PIECES, not yet timed on a GPU: bench/RESULTS.md) is at least
-    // gpu_piece_wave of a full wave of threads and at most gpu_max_pieces pieces.
+    // A chunk that fits goes through in pieces over its buffer: a piece's transfers overlap
+    // the other pieces' kernels, and the next piece's kernel fills the SMs that a piece's tail
+    // frees; the coefficients stay on the device as for one piece. piece_lanes_ > 0 (tests)
+    // sets the piece; by default it is at least gpu_piece_wave of a full wave of threads and
+    // at most gpu_max_pieces pieces (ROTORSWEEP_CUDA_PIECES=0: one).
     std::size_t piece = n;
-#if defined(ROTORSWEEP_CUDA_PIECES)
-    constexpr bool default_pieces = true;
-#else
-    constexpr bool default_pieces = false;
-#endif
+    constexpr bool default_pieces = ROTORSWEEP_CUDA_PIECES != 0;
     if (single && (piece_lanes_ > 0 || default_pieces)) {
       const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
       const auto least = static_cast<std::size_t>(double(g.wave_threads) * gpu_piece_wave);
@@ -683,11 +685,7 @@ class cuda_backend final : public backend {
     // Stream k: slot k's, or with ROTORSWEEP_CUDA_PIECE_STREAMS piece k's.
     const lane_stream slot_streams[2] = {g.slots[0], g.slots[1]};
     const lane_stream* streams = slot_streams;
-#if defined(ROTORSWEEP_CUDA_PIECE_STREAMS)
-    constexpr bool own_streams = true;
-#else
-    constexpr bool own_streams = false;
-#endif
+    constexpr bool own_streams = ROTORSWEEP_CUDA_PIECE_STREAMS != 0;
     // At most 64 streams (the tests' 64-lane pieces of big ensembles take turns on two).
     const bool use_own = own_streams && pieced && parts <= 64;
     if (use_own && g.piece_streams.size() != parts) {

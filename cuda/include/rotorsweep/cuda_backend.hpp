@@ -45,11 +45,10 @@ std::vector<gpu_info> cuda_devices();
 /// range, so a device listed twice gets two. input_error when a device is missing or none is
 /// usable.
 /// max_chunk_lanes > 0 caps the lanes per transfer (tests use it to force several chunks).
-/// piece_lanes > 0 sends a chunk through in pieces of that many lanes, the streams taking
-/// turns so that one piece's transfers overlap the others' kernels (the same bytes; tests
-/// use it); 0 sends it whole (or, in a build with ROTORSWEEP_CUDA_PIECES, in pieces of at
-/// least ROTORSWEEP_CUDA_PIECE_WAVE (1.0) of a full wave of the GPU's threads, at most
-/// ROTORSWEEP_CUDA_MAX_PIECES (4)).
+/// piece_lanes > 0 sends a chunk through in pieces of that many lanes, so that one piece's
+/// transfers overlap the others' kernels (the same bytes; tests use it); 0 chooses: pieces of
+/// at least ROTORSWEEP_CUDA_PIECE_WAVE (0.5) of a full wave of the GPU's threads, at most
+/// ROTORSWEEP_CUDA_MAX_PIECES (8), or the chunk whole in a build with ROTORSWEEP_CUDA_PIECES=0.
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t max_chunk_lanes = 0,
                                            std::size_t piece_lanes = 0);
 
