@@ -715,9 +715,12 @@ class cuda_backend final : public backend {
     const int launch_revs = pieced && gpu_rev_chunk > 0 && req.lyapunov == lyapunov_mode::none
                                 ? gpu_rev_chunk
                                 : std::max(req.revs, 1);
-    // Uploads chunk or piece [c, c + m) into stream k's buffer and launches its kernels, all on
-    // the stream.
-    auto launch = [&](int k, std::size_t c, std::size_t m) {
+    // Part i's first lane and its lane count.
+    auto part_begin = [&](std::size_t i) { return begin + i * part; };
+    auto part_size = [&](std::size_t i) { return std::min(part, end - part_begin(i)); };
+    // Uploads part i into stream k's buffer and launches its kernels, all on the stream.
+    auto launch = [&](int k, std::size_t i) {
+      const std::size_t c = part_begin(i), m = part_size(i);
       const lane_stream& sl = streams[k];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
@@ -811,9 +814,10 @@ class cuda_backend final : public backend {
       } while (r0 < req.revs);
       ROTORSWEEP_CUDA(cudaEventRecord(sl.stop, st));
     };
-    // Copies chunk or piece [c, c + m) back from slot k and waits for it; returns its kernel
-    // seconds, for a piece those from the first piece's kernel to the end of its own.
-    auto collect = [&](int k, std::size_t c, std::size_t m) {
+    // Copies part i back from stream k and waits for it; returns its kernel seconds, for a
+    // piece those from the first piece's kernel to the end of its own.
+    auto collect = [&](int k, std::size_t i) {
+      const std::size_t c = part_begin(i), m = part_size(i);
       const lane_stream& sl = streams[k];
       auto& buf = buffer_of(k);
       const std::size_t o = offset_of(c);
@@ -865,23 +869,15 @@ class cuda_backend final : public backend {
     if (use_own) {
       // Every piece queued on its own stream before any is collected, then collected in
       // order: the first pieces, ahead in priority, are copied back while the rest run.
-      for (std::size_t i = 0; i < parts; ++i) {
-        const std::size_t c = begin + i * part;
-        launch(static_cast<int>(i), c, std::min(part, end - c));
-      }
-      for (std::size_t i = 0; i < parts; ++i) {
-        const std::size_t c = begin + i * part;
-        add(collect(static_cast<int>(i), c, std::min(part, end - c)));
-      }
+      for (std::size_t i = 0; i < parts; ++i) launch(static_cast<int>(i), i);
+      for (std::size_t i = 0; i < parts; ++i) add(collect(static_cast<int>(i), i));
     } else {
       // Part i runs in slot i % 2; part i - 1 is collected once part i is queued behind it.
       for (std::size_t i = 0; i < parts; ++i) {
-        const std::size_t c = begin + i * part;
-        launch(static_cast<int>(i % 2), c, std::min(part, end - c));
-        if (i > 0) add(collect(static_cast<int>((i - 1) % 2), c - part, part));
+        launch(static_cast<int>(i % 2), i);
+        if (i > 0) add(collect(static_cast<int>((i - 1) % 2), i - 1));
       }
-      const std::size_t last = begin + (parts - 1) * part;
-      add(collect(static_cast<int>((parts - 1) % 2), last, end - last));
+      add(collect(static_cast<int>((parts - 1) % 2), parts - 1));
     }
     if (single) {
       b0.coeff_first = begin;
