@@ -3,7 +3,7 @@
 # under extra flags, without a second build tree. Run from the repository root after building
 # BUILD (default build-cuda) with -DCMAKE_CUDA_ARCHITECTURES=90 and
 # -DCMAKE_EXPORT_COMPILE_COMMANDS=ON:
-#   bench/make_ab.sh NAME "-DROTORSWEEP_CUDA_PIECES" [NAME2 "FLAGS2" ...]
+#   bench/make_ab.sh NAME "-DROTORSWEEP_CUDA_PIECES=0" [NAME2 "FLAGS2" ...]
 # gives BUILD/ab/NAME/{rotorsweep_NAME,rotorsweep_tests_NAME} (stripped) and packs every
 # rotorsweep_NAME of BUILD/ab into BUILD/extra.tar.xz, where gpu_ab.sh looks for them
 # (--pack alone packs again). TESTS="NAME ..." packs those builds' suites as well.

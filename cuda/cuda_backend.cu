@@ -912,6 +912,12 @@ int cuda_warp_batch() { return ROTORSWEEP_CUDA_BATCH; }
 
 bool cuda_lane_pool() { return ROTORSWEEP_CUDA_POOL != 0; }
 
+cuda_launch_settings cuda_launches() {
+  if (ROTORSWEEP_CUDA_PIECES == 0) return {};
+  return {static_cast<int>(gpu_max_pieces), gpu_piece_wave, ROTORSWEEP_CUDA_PIECE_STREAMS != 0,
+          gpu_rev_chunk};
+}
+
 std::vector<gpu_info> cuda_devices() {
   int n = 0;
   if (cudaGetDeviceCount(&n) != cudaSuccess) {

@@ -10,6 +10,7 @@ bool cuda_built() { return false; }
 bool cuda_fast_float() { return false; }
 int cuda_warp_batch() { return 0; }
 bool cuda_lane_pool() { return false; }
+cuda_launch_settings cuda_launches() { return {}; }
 std::vector<gpu_info> cuda_devices() { return {}; }
 std::unique_ptr<backend> make_cuda_backend(const std::vector<int>& gpus, std::size_t, std::size_t) {
   throw input_error(

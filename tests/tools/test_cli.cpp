@@ -282,6 +282,7 @@ TEST(cli, help_and_info) {
   const bool cuda = i.out.find("built without CUDA") == std::string::npos;
   EXPECT_EQ(i.out.find("GPU float kernels: ") != std::string::npos, cuda) << i.out;
   EXPECT_EQ(i.out.find("GPU warps: ") != std::string::npos, cuda) << i.out;
+  EXPECT_EQ(i.out.find("GPU launches: ") != std::string::npos, cuda) << i.out;
   const auto none = run("");
   EXPECT_EQ(none.code, 2);
 }

@@ -38,6 +38,18 @@ int cuda_warp_batch();
 /// instead of running them as batched warps. Off by default: slower on an H100.
 bool cuda_lane_pool();
 
+/// How this build sends a call's lanes through a GPU (ROTORSWEEP_CUDA_PIECES and the
+/// settings beside it): in up to max_pieces pipelined pieces of at least piece_wave of a full
+/// wave of threads, each on its own stream when piece_streams, the plain mode's revolutions
+/// rev_chunk a launch (0: all of a call's); max_pieces 0 sends a call in one launch.
+struct cuda_launch_settings {
+  int max_pieces = 0;
+  double piece_wave = 0;
+  bool piece_streams = false;
+  int rev_chunk = 0;
+};
+cuda_launch_settings cuda_launches();
+
 /// Visible CUDA devices (empty without a driver, a GPU or a CUDA build).
 std::vector<gpu_info> cuda_devices();
 
