@@ -53,12 +53,12 @@ TEST(cuda, a_table_beyond_32_bit_offsets_is_refused_up_front) {
   EXPECT_THROW(rs::check_table_fits(*be, 1 << 24, fits + 1), rs::input_error);
 }
 
-// A chunk that goes through in pipelined pieces (the streams taking turns over one buffer,
-// the coefficients left on the device between calls) gives the bytes of one piece: every
-// state field, observer, counter and section, in every mode, over two calls, with a last
-// piece shorter than the rest. Six revolutions a call, so that a build's launches of fewer
-// revolutions (ROTORSWEEP_CUDA_REV_CHUNK: 4 + 2, 2 + 2 + 2, six of 1) split each call, the
-// first call's split after the transient's end.
+// A chunk that goes through in pipelined pieces (each on its own stream, or two streams
+// taking turns, over one buffer; the coefficients left on the device between calls) gives
+// the bytes of one piece: every state field, observer, counter and section, in every mode,
+// over two calls, with a last piece shorter than the rest. Six revolutions a call, so that
+// a build's launches of fewer revolutions (ROTORSWEEP_CUDA_REV_CHUNK: 4 + 2, 2 + 2 + 2, six
+// of 1) split each call, the first call's split after the transient's end.
 template <class T>
 void expect_pieces_give_the_bytes_of_one_piece() {
   const int N = 128, revs = 6, transient = 3, lanes = 1000;
