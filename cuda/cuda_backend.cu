@@ -73,8 +73,8 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 // revolutions go in launches of r. A launch's last blocks leave SMs idle until they end (at
 // 1M lanes the kernel ran 7 % slower a lane-step than at 4M); shorter launches of several
 // pieces side by side fill that drain, but each launch's end makes a warp wait for its
-// slowest thread, which the revolutions back to back avoid, so bench/drain_model.py put
-// launches of 3-4 revolutions ahead and of 1 behind.
+// slowest thread, which the revolutions back to back avoid: on an H100 at 1M lanes launches
+// of 4 ran 1.04x kernel-only, of 2 1.02x, of 1 1.00x (bench/RESULTS.md).
 #ifndef ROTORSWEEP_CUDA_PIECES
 #define ROTORSWEEP_CUDA_PIECES 1
 #endif
@@ -90,6 +90,8 @@ constexpr int gpu_window = ROTORSWEEP_CUDA_WINDOW;
 #ifndef ROTORSWEEP_CUDA_REV_CHUNK
 #define ROTORSWEEP_CUDA_REV_CHUNK 4
 #endif
+constexpr bool gpu_pieces = ROTORSWEEP_CUDA_PIECES != 0;
+constexpr bool gpu_piece_streams = ROTORSWEEP_CUDA_PIECE_STREAMS != 0;
 constexpr std::size_t gpu_max_pieces = ROTORSWEEP_CUDA_MAX_PIECES;
 constexpr int gpu_rev_chunk = ROTORSWEEP_CUDA_REV_CHUNK;
 constexpr double gpu_piece_wave = ROTORSWEEP_CUDA_PIECE_WAVE;
@@ -588,8 +590,7 @@ class cuda_backend final : public backend {
     // sets the piece; by default it is at least gpu_piece_wave of a full wave of threads and
     // at most gpu_max_pieces pieces (ROTORSWEEP_CUDA_PIECES=0: one).
     std::size_t piece = n;
-    constexpr bool default_pieces = ROTORSWEEP_CUDA_PIECES != 0;
-    if (single && (piece_lanes_ > 0 || default_pieces)) {
+    if (single && (piece_lanes_ > 0 || gpu_pieces)) {
       const std::size_t lane_threads = req.lyapunov == kernels::lyapunov_mode::twin ? 2 : 1;
       const auto least = static_cast<std::size_t>(double(g.wave_threads) * gpu_piece_wave);
       const std::size_t want =
@@ -685,9 +686,8 @@ class cuda_backend final : public backend {
     // Stream k: slot k's, or with ROTORSWEEP_CUDA_PIECE_STREAMS piece k's.
     const lane_stream slot_streams[2] = {g.slots[0], g.slots[1]};
     const lane_stream* streams = slot_streams;
-    constexpr bool own_streams = ROTORSWEEP_CUDA_PIECE_STREAMS != 0;
     // At most 64 streams (the tests' 64-lane pieces of big ensembles take turns on two).
-    const bool use_own = own_streams && pieced && parts <= 64;
+    const bool use_own = gpu_piece_streams && pieced && parts <= 64;
     if (use_own && g.piece_streams.size() != parts) {
       // Made for this many pieces: the priorities depend on it. The last call's work is done.
       for (auto& ps : g.piece_streams) ROTORSWEEP_CUDA(release(ps));
@@ -913,9 +913,8 @@ int cuda_warp_batch() { return ROTORSWEEP_CUDA_BATCH; }
 bool cuda_lane_pool() { return ROTORSWEEP_CUDA_POOL != 0; }
 
 cuda_launch_settings cuda_launches() {
-  if (ROTORSWEEP_CUDA_PIECES == 0) return {};
-  return {static_cast<int>(gpu_max_pieces), gpu_piece_wave, ROTORSWEEP_CUDA_PIECE_STREAMS != 0,
-          gpu_rev_chunk};
+  if (!gpu_pieces) return {};
+  return {static_cast<int>(gpu_max_pieces), gpu_piece_wave, gpu_piece_streams, gpu_rev_chunk};
 }
 
 std::vector<gpu_info> cuda_devices() {

@@ -275,16 +275,18 @@ int run_info() {
     else
       std::printf("GPU warps: lockstep (-DROTORSWEEP_CUDA_BATCH=4 batches the stages: faster)\n");
     const auto l = rs::cuda_launches();
-    if (l.max_pieces > 0)
+    if (l.max_pieces > 0) {
+      const std::string revs =
+          l.rev_chunk > 0 ? "the plain mode's revolutions " + std::to_string(l.rev_chunk) + " a launch"
+                          : "a call's revolutions in one launch";
       std::printf(
           "GPU launches: a call in up to %d pipelined pieces of at least %g of a wave, %s, %s "
           "(-DROTORSWEEP_CUDA_PIECES=0 for one launch)\n",
           l.max_pieces, l.piece_wave, l.piece_streams ? "each on its own stream" : "two streams taking turns",
-          l.rev_chunk > 0
-              ? ("the plain mode's revolutions " + std::to_string(l.rev_chunk) + " a launch").c_str()
-              : "a call's revolutions in one launch");
-    else
+          revs.c_str());
+    } else {
       std::printf("GPU launches: one a call (-DROTORSWEEP_CUDA_PIECES=1 pipelines pieces: faster)\n");
+    }
     if (rs::cuda_lane_pool())
       std::printf(
           "GPU plain kernels: pooled lanes, 128 a block in shared memory (an experiment: slower than "
