@@ -16,24 +16,9 @@ else()
   set(ROTORSWEEP_CUDA_DEFAULT OFF)
 endif()
 option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT})
-# Float kernels on the GPU with nvcc's fast division and square root (--prec-div=false
-# --prec-sqrt=false: within 2 ulp instead of correctly rounded; double is unaffected): float
-# plain 1.13x, twin 1.09x, tangent 1.17x on an H200; the whole suite passes with it on an
-# H100. With it, subnormal floats flush to zero (-ftz=true), which drops the rescaling around
-# every fast square root and division: plain 1.06x more on an H200, the same bytes in the
-# bifurcation diagram (a float of the model never comes near 1e-38; bench/RESULTS.md).
+# Float kernels on the GPU with nvcc's fast division and square root, within 2 ulp instead of
+# correctly rounded, subnormals flushed to zero; double is unaffected (docs/performance.md).
 option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
-# H100, 1M lanes, against lockstep (0): double plain 1.48x, twin 1.36x, tangent 1.35x; float
-# 1.27x, 1.17x, 1.18x; 4 ran 2-8 % faster than 8 and 16 (bench/RESULTS.md).
-set(ROTORSWEEP_CUDA_BATCH "4" CACHE STRING "CUDA warps: threads that take the RK4 stages together (0: lockstep)")
-if(NOT ROTORSWEEP_CUDA_BATCH MATCHES "^[0-9]+$")
-  message(FATAL_ERROR "ROTORSWEEP_CUDA_BATCH must be a whole number of threads (0: lockstep), not '${ROTORSWEEP_CUDA_BATCH}'")
-endif()
-# Pooled lanes for the plain CUDA kernels (kernels/lane_pool.hpp): a block's lanes in shared
-# memory handed to its threads as work items. More threads per warp do useful work, but the
-# block's barriers cost more than that gains: float 0.93x, double 0.82x of the batched warps
-# on an H100 (bench/RESULTS.md). For experiments.
-option(ROTORSWEEP_ENABLE_CUDA_POOL "CUDA plain kernels with a block's lanes pooled in shared memory" OFF)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -67,59 +52,56 @@ add_library(rotorsweep::warnings ALIAS rotorsweep_warnings)
 
 configure_file(host/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rotorsweep/version.hpp @ONLY)
 
-# kernels: header-only maths, written once for every T.
+# kernels: header-only maths, written once for every T: core/ (no model, no backend) and
+# rotor/ (the bladed rotor).
 add_library(rotorsweep_kernels INTERFACE)
 target_include_directories(rotorsweep_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/kernels/include)
 add_library(rotorsweep::kernels ALIAS rotorsweep_kernels)
 
-# host: specs, ensembles, the scalar reference backend, drivers, writers.
-add_library(rotorsweep_host STATIC
-  host/src/params.cpp
-  host/src/sweep.cpp
-  host/src/ensemble.cpp
-  host/src/backend.cpp
-  host/src/scalar_backend.cpp
-  host/src/bifurcation.cpp
-  host/src/output.cpp
-  host/src/image.cpp
-  host/src/plot.cpp
-  host/src/meta.cpp
-  host/src/config_file.cpp
-  host/src/analysis.cpp
-  host/src/map.cpp
-  host/src/colormap.cpp)
-target_include_directories(rotorsweep_host
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(rotorsweep_host
-  PUBLIC rotorsweep::kernels Threads::Threads
-  PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
-add_library(rotorsweep::host ALIAS rotorsweep_host)
+# runtime: ensembles, the backend interface and its registry.
+add_library(rotorsweep_runtime STATIC host/runtime/src/ensemble.cpp host/runtime/src/backend.cpp
+                                      host/runtime/src/registry.cpp)
+target_include_directories(rotorsweep_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/runtime/include)
+target_link_libraries(rotorsweep_runtime PUBLIC rotorsweep::kernels Threads::Threads
+                      PRIVATE rotorsweep::warnings rotorsweep::math)
+add_library(rotorsweep::runtime ALIAS rotorsweep_runtime)
 
-# simd: kernels/ on xsimd batches; one object library per instruction set, each with its own
-# flags, behind a dispatcher compiled for the baseline.
-add_library(rotorsweep_simd STATIC simd/simd_backend.cpp)
-target_include_directories(rotorsweep_simd PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/simd/include)
-target_link_libraries(rotorsweep_simd PUBLIC rotorsweep::host PRIVATE rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
-add_library(rotorsweep::simd ALIAS rotorsweep_simd)
-function(rotorsweep_simd_arch arch define)
+# cpu: the scalar reference and the SIMD backend on xsimd batches; one object library per
+# instruction set, each with its own flags, behind a dispatcher compiled for the baseline.
+add_library(rotorsweep_cpu STATIC simd/scalar_backend.cpp simd/simd_backend.cpp)
+target_include_directories(rotorsweep_cpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/simd/include
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/simd)
+target_link_libraries(rotorsweep_cpu PUBLIC rotorsweep::runtime PRIVATE rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
+add_library(rotorsweep::cpu ALIAS rotorsweep_cpu)
+set(ROTORSWEEP_SIMD_ISA_LIST "")
+function(rotorsweep_simd_arch arch cpuid)
   add_library(rotorsweep_simd_${arch} OBJECT simd/simd_${arch}.cpp)
   target_compile_options(rotorsweep_simd_${arch} PRIVATE ${ARGN})
-  target_link_libraries(rotorsweep_simd_${arch} PRIVATE rotorsweep::host rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
-  target_sources(rotorsweep_simd PRIVATE $<TARGET_OBJECTS:rotorsweep_simd_${arch}>)
-  target_compile_definitions(rotorsweep_simd PRIVATE ${define})
+  target_link_libraries(rotorsweep_simd_${arch} PRIVATE rotorsweep::runtime rotorsweep_xsimd rotorsweep::warnings rotorsweep::math)
+  target_sources(rotorsweep_cpu PRIVATE $<TARGET_OBJECTS:rotorsweep_simd_${arch}>)
+  if(ROTORSWEEP_SIMD_ISA_LIST)
+    set(sep ", ")
+  endif()
+  set(ROTORSWEEP_SIMD_ISA_LIST "${ROTORSWEEP_SIMD_ISA_LIST}${sep}candidate{&simd::table_${arch}, ${cpuid}}" PARENT_SCOPE)
 endfunction()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  rotorsweep_simd_arch(sse4_2 ROTORSWEEP_SIMD_SSE4_2 -msse4.2)
-  rotorsweep_simd_arch(avx2 ROTORSWEEP_SIMD_AVX2 -mavx2 -mfma)
   # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd, _mm512_max_pd: their
   # _mm512_undefined operand); not our code.
-  rotorsweep_simd_arch(avx512f ROTORSWEEP_SIMD_AVX512F -mavx512f -Wno-maybe-uninitialized -Wno-uninitialized)
+  rotorsweep_simd_arch(avx512f "a.avx512f != 0" -mavx512f -Wno-maybe-uninitialized -Wno-uninitialized)
+  rotorsweep_simd_arch(avx2 "a.fma3_avx2 != 0" -mavx2 -mfma)
+  rotorsweep_simd_arch(sse4_2 "a.sse4_2 != 0" -msse4.2)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
-  rotorsweep_simd_arch(neon64 ROTORSWEEP_SIMD_NEON64)
+  rotorsweep_simd_arch(neon64 "a.neon64 != 0")
 endif()
+configure_file(simd/simd_isas.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/simd/simd_isas.hpp @ONLY)
 
-# cuda: kernels/ compiled by nvcc; without CUDA a stub with the same interface and no devices.
+# cuda: the kernels compiled by nvcc, one unit per precision and Lyapunov mode so that they
+# compile in parallel; the backend's host code by the C++ compiler. Without CUDA a stub with
+# the same interface and no devices. The launch plan is pure host code, built either way
+# for its tests.
+add_library(rotorsweep_cuda_plan STATIC cuda/src/launch_plan.cpp)
+target_include_directories(rotorsweep_cuda_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cuda)
+target_link_libraries(rotorsweep_cuda_plan PUBLIC rotorsweep::runtime PRIVATE rotorsweep::warnings)
 if(ROTORSWEEP_ENABLE_CUDA)
   if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
     set(CMAKE_CUDA_ARCHITECTURES 80 90)  # A100, H100/H200
@@ -131,34 +113,53 @@ if(ROTORSWEEP_ENABLE_CUDA)
     set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
   endif()
   find_package(CUDAToolkit REQUIRED)
-  add_library(rotorsweep_cuda STATIC cuda/cuda_backend.cu cuda/cuda_baseline.cu)
+  set(ROTORSWEEP_CUDA_UNITS "")
+  foreach(T double float)
+    foreach(MODE none twin variational tangent)
+      set(unit ${CMAKE_CURRENT_BINARY_DIR}/generated/cuda/launch_kernels_${T}_${MODE}.cu)
+      configure_file(cuda/src/launch_kernels.cu.in ${unit} @ONLY)
+      list(APPEND ROTORSWEEP_CUDA_UNITS ${unit})
+    endforeach()
+  endforeach()
+  add_library(rotorsweep_cuda STATIC cuda/cuda_backend.cpp cuda/src/range_run.cpp cuda/cuda_baseline.cu
+                                     ${ROTORSWEEP_CUDA_UNITS})
   set_target_properties(rotorsweep_cuda PROPERTIES CUDA_STANDARD 20 CUDA_STANDARD_REQUIRED ON)
-  target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>)
+  target_include_directories(rotorsweep_cuda PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cuda/src)
+  target_compile_options(rotorsweep_cuda PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:-Xcompiler=-Wall,-Wextra>
+                                                 $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow>)
   if(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT)
-    # H200, 1M lanes: float plain 1.13x, twin 1.09x, tangent 1.17x; -ftz=true 1.06x more.
     target_compile_options(rotorsweep_cuda PRIVATE
                            $<$<COMPILE_LANGUAGE:CUDA>:--prec-div=false --prec-sqrt=false -ftz=true>)
-    target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_FAST_FLOAT=1)
+    target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT=1)
   endif()
-  # Batched warps (kernels/warp_batch.hpp); 0 builds the lockstep kernels.
-  target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_BATCH=${ROTORSWEEP_CUDA_BATCH})
-  if(ROTORSWEEP_ENABLE_CUDA_POOL)
-    target_compile_definitions(rotorsweep_cuda PRIVATE ROTORSWEEP_CUDA_POOL=1)
-  endif()
-  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE CUDA::cudart_static)
+  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::runtime PRIVATE rotorsweep_cuda_plan CUDA::cudart_static)
 else()
   add_library(rotorsweep_cuda STATIC cuda/cuda_stub.cpp)
-  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::host PRIVATE rotorsweep::warnings)
+  target_link_libraries(rotorsweep_cuda PUBLIC rotorsweep::runtime PRIVATE rotorsweep::warnings)
 endif()
 target_include_directories(rotorsweep_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cuda/include)
 add_library(rotorsweep::cuda ALIAS rotorsweep_cuda)
 
-# backends: the registry that knows every backend (make_backend, available_backends).
-add_library(rotorsweep_backends STATIC host/src/registry.cpp host/src/throughput.cpp)
-target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::host rotorsweep::simd rotorsweep::cuda PRIVATE rotorsweep::warnings nlohmann_json::nlohmann_json)
+# drivers: parameters, sweeps, maps, analysis, writers, plots, job files, the bench table.
+file(GLOB ROTORSWEEP_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/src/*.cpp)
+add_library(rotorsweep_drivers STATIC ${ROTORSWEEP_DRIVER_SOURCES})
+target_include_directories(rotorsweep_drivers
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/include
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(rotorsweep_drivers
+  PUBLIC rotorsweep::runtime
+  PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+add_library(rotorsweep::drivers ALIAS rotorsweep_drivers)
+
+# backends: the composition root that registers every backend of this build.
+add_library(rotorsweep_backends STATIC tools/builtin_backends.cpp)
+target_include_directories(rotorsweep_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/include)
+target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::drivers rotorsweep::cpu rotorsweep::cuda
+                      PRIVATE rotorsweep::warnings)
 add_library(rotorsweep::backends ALIAS rotorsweep_backends)
 
-add_executable(rotorsweep tools/rotorsweep.cpp)
+file(GLOB ROTORSWEEP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/*.cpp)
+add_executable(rotorsweep ${ROTORSWEEP_CLI_SOURCES})
 target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings CLI11::CLI11)
 
 if(ROTORSWEEP_ENABLE_TESTS)

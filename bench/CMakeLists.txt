@@ -4,6 +4,3 @@ find_package(Boost 1.65 REQUIRED)  # header-only odeint, for the baseline
 add_executable(rotorsweep_bench bench_backends.cpp)
 target_link_libraries(rotorsweep_bench PRIVATE rotorsweep::backends rotorsweep::warnings benchmark::benchmark
                       OpenMP::OpenMP_CXX Boost::headers)
-# The CUDA warp schedules' cost model, on the CPU (bench/RESULTS.md).
-add_executable(rotorsweep_warp_schedule warp_schedule.cpp)
-target_link_libraries(rotorsweep_warp_schedule PRIVATE rotorsweep::backends rotorsweep::warnings)

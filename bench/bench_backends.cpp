@@ -13,6 +13,7 @@
 #include <cstdlib>
 
 #include "rotorsweep/backend.hpp"
+#include "rotorsweep/builtin_backends.hpp"
 #include "rotorsweep/params.hpp"
 #include "rotorsweep/throughput.hpp"
 
@@ -128,6 +129,7 @@ void register_all() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  rs::register_builtin_backends();
   register_all();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -5,8 +5,8 @@
 #include <xsimd/xsimd.hpp>
 
 #include "rotorsweep/backend.hpp"
-#include "rotorsweep/kernels/integrate.hpp"
-#include "rotorsweep/lane_sink.hpp"
+#include "rotorsweep/kernels/rotor/advance_lane.hpp"
+#include "lane_sink.hpp"
 #include "simd_table.hpp"
 
 namespace rotorsweep::simd {

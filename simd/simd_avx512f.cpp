@@ -1,6 +1,6 @@
 #include <xsimd/xsimd.hpp>
 
-#include "rotorsweep/kernels/config.hpp"
+#include "rotorsweep/kernels/core/config.hpp"
 
 namespace rotorsweep::kernels {
 // xsimd 8's AVX-512F has no fused fma (it computes a * b + c): without these, a lane's bits

@@ -1,21 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(rotorsweep_tests
-  kernels/test_contact.cpp
-  kernels/test_rk4.cpp
-  kernels/test_warp_batch.cpp
-  kernels/test_warp_turns.cpp
-  kernels/test_lane_pool.cpp
-  host/test_params.cpp
-  host/test_output.cpp
-  host/test_backends.cpp
-  host/test_analysis.cpp
-  host/test_map.cpp
-  host/test_throughput.cpp
-  host/test_ensemble.cpp
-  cuda/test_cuda.cpp)
-target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep::warnings GTest::gtest GTest::gtest_main)
+file(GLOB ROTORSWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cuda/*.cpp)
+add_executable(rotorsweep_tests test_main.cpp ${ROTORSWEEP_TEST_SOURCES})
+target_include_directories(rotorsweep_tests PRIVATE ${CMAKE_SOURCE_DIR}/cuda/src)
+target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep_cuda_plan rotorsweep::warnings GTest::gtest)
 gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
 
 # End to end through the CLI binary.

@@ -8,7 +8,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
-#include "rotorsweep/kernels/trig.hpp"
+#include "rotorsweep/kernels/rotor/trig.hpp"
 #include "rotorsweep/params.hpp"
 
 namespace rs = rotorsweep;
@@ -57,15 +57,17 @@ TEST(cuda, a_table_beyond_32_bit_offsets_is_refused_up_front) {
 // taking turns, over one buffer; the coefficients left on the device between calls) gives
 // the bytes of one piece: every state field, observer, counter and section, in every mode,
 // over two calls, with a last piece shorter than the rest. Six revolutions a call, so that
-// a build's launches of fewer revolutions (ROTORSWEEP_CUDA_REV_CHUNK: 4 + 2, 2 + 2 + 2, six
-// of 1) split each call, the first call's split after the transient's end.
+// launches of fewer revolutions (4 + 2, 2 + 2 + 2, six of 1) split each call, the first
+// call's split after the transient's end.
 template <class T>
 void expect_pieces_give_the_bytes_of_one_piece() {
   const int N = 128, revs = 6, transient = 3, lanes = 1000;
   const auto table = rs::trig_table<T>::make(N, 3);
   auto paper = rs::resolve(rs::preset("paper"));
-  auto run = [&](std::size_t piece_lanes, rs::kernels::lyapunov_mode mode) {
-    auto be = rs::make_cuda_backend({}, 0, piece_lanes);
+  auto run = [&](rs::gpu_launch_options launch, rs::kernels::lyapunov_mode mode) {
+    auto o = rs::backend_named("cuda");
+    o.gpu = launch;
+    auto be = rs::make_backend(o);
     rs::ensemble<T> e;
     e.resize(lanes, 2 * revs - transient, N);
     for (int i = 0; i < lanes; ++i) {
@@ -84,7 +86,20 @@ void expect_pieces_give_the_bytes_of_one_piece() {
   using rs::kernels::lyapunov_mode;
   for (auto mode :
        {lyapunov_mode::none, lyapunov_mode::twin, lyapunov_mode::tangent, lyapunov_mode::variational}) {
-    const auto one = run(std::size_t(1) << 30, mode), pieces = run(96, mode);
+    rs::gpu_launch_options whole;
+    whole.max_pieces = 0;
+    const auto one = run(whole, mode);
+    std::vector<rs::gpu_launch_options> settings(5);
+    settings[0].piece_lanes = 96;
+    settings[1].piece_lanes = 96;
+    settings[1].piece_streams = false;
+    settings[2].piece_lanes = 128;
+    settings[2].launch_revolutions = 1;
+    settings[3].piece_lanes = 256;
+    settings[3].launch_revolutions = 2;
+    settings[4].chunk_lanes = 320;  // chunks in two slots instead of pieces
+    for (const auto& launch : settings) {
+    const auto pieces = run(launch, mode);
     int touching = 0;
     for (int i = 0; i < lanes; ++i) touching += one.contact_steps[std::size_t(i)] > 0;
     EXPECT_GT(touching, 50) << "mode " << int(mode);
@@ -108,6 +123,7 @@ void expect_pieces_give_the_bytes_of_one_piece() {
     EXPECT_EQ(one.flag, pieces.flag) << "mode " << int(mode);
     EXPECT_EQ(one.tangent, pieces.tangent) << "mode " << int(mode);
     EXPECT_EQ(one.log_r, pieces.log_r) << "mode " << int(mode);
+    }
   }
 }
 

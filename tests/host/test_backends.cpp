@@ -7,7 +7,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/error.hpp"
-#include "rotorsweep/kernels/model.hpp"
+#include "rotorsweep/kernels/rotor/model.hpp"
 
 namespace rs = rotorsweep;
 
@@ -430,6 +430,6 @@ TEST(check_table_fits, refuses_a_table_beyond_the_backends_limit_naming_the_opti
       EXPECT_NE(m.find(w), std::string::npos) << w << " not in: " << m;
   }
   // The CPU backends take any table the options allow.
-  const auto cpu = rs::make_scalar_backend(1);
+  const auto cpu = rs::make_backend(rs::backend_named("scalar", 1));
   EXPECT_NO_THROW(rs::check_table_fits(*cpu, 1 << 24, 64));
 }

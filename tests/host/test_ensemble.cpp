@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "rotorsweep/ensemble.hpp"
-#include "rotorsweep/kernels/trig.hpp"
+#include "rotorsweep/kernels/rotor/trig.hpp"
 
 namespace k = rotorsweep::kernels;
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "rotorsweep/kernels/rk4.hpp"
+#include "rotorsweep/kernels/rotor/rk4.hpp"
 
 namespace k = rotorsweep::kernels;
 

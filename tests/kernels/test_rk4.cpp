@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "rotorsweep/ensemble.hpp"
-#include "rotorsweep/kernels/integrate.hpp"
+#include "rotorsweep/kernels/rotor/advance_lane.hpp"
 
 namespace k = rotorsweep::kernels;
 

@@ -1,0 +1,155 @@
+#include "rotorsweep/ensemble.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "rotorsweep/kernels/rotor/trig.hpp"
+
+namespace rotorsweep {
+
+template <class T>
+void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_revolution) {
+  coeff_version = 0;
+  steps_per_rev = steps_per_revolution;
+  lanes = n;
+  padded = (n + lane_padding - 1) / lane_padding * lane_padding;
+  sections = sections_per_lane;
+  for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2, &tx, &ty, &tvx, &tvy}) v->assign(padded, T(0));
+  log_sum.assign(padded, 0.0);
+  for (auto& v : tangent) v.assign(padded, T(0));
+  for (auto& v : log_r) v.assign(padded, 0.0);
+  for (auto& c : coeffs) c.assign(padded, T(0));
+  force_scale.assign(padded, 1.0);
+  contact_steps.assign(padded, 0.0);
+  observed_steps.assign(padded, 0.0);
+  flag.assign(padded, 0);
+  section_data.assign(padded * static_cast<std::size_t>(sections) * 4, T(0));
+}
+
+template <class T>
+void ensemble<T>::set_params(std::size_t i, const kernels::model_params& p) {
+  coeff_version = 0;
+  const auto q = kernels::make_coeffs(p, steps_per_rev);
+  int f = 0;
+#define ROTORSWEEP_STORE_FIELD(name) coeffs[f++][i] = static_cast<T>(q.name);
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_STORE_FIELD)
+#undef ROTORSWEEP_STORE_FIELD
+  force_scale[i] = kernels::force_scale(p, steps_per_rev);
+}
+
+template <class T>
+void ensemble<T>::set_state(std::size_t i, const std::array<double, 4>& s) {
+  x[i] = static_cast<T>(s[0]);
+  y[i] = static_cast<T>(s[1]);
+  vx[i] = static_cast<T>(s[2]);
+  vy[i] = static_cast<T>(s[3]);
+}
+
+template <class T>
+std::array<double, 4> ensemble<T>::state(std::size_t i) const {
+  return {double(x[i]), double(y[i]), double(vx[i]), double(vy[i])};
+}
+
+template <class T>
+void ensemble<T>::reset_observers() {
+  std::fill(max_force_h.begin(), max_force_h.end(), T(0));
+  std::fill(max_r2.begin(), max_r2.end(), T(0));
+  std::fill(contact_steps.begin(), contact_steps.end(), 0.0);
+  std::fill(observed_steps.begin(), observed_steps.end(), 0.0);
+}
+
+template <class T>
+void ensemble<T>::seed_twins(double eps) {
+  const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
+  const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
+  for (std::size_t i = 0; i < padded; ++i) {
+    const double pl = 0.5 * eps / double(dl[i]), pv = 0.5 * eps / double(dv[i]);
+    tx[i] = static_cast<T>(double(x[i]) + pl);
+    ty[i] = static_cast<T>(double(y[i]) + pl);
+    tvx[i] = static_cast<T>(double(vx[i]) + pv);
+    tvy[i] = static_cast<T>(double(vy[i]) + pv);
+    log_sum[i] = 0.0;
+  }
+}
+
+template <class T>
+void ensemble<T>::seed_tangents() {
+  const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
+  const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
+  for (std::size_t i = 0; i < padded; ++i)
+    for (int v = 0; v < 4; ++v) {
+      for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(0);
+      tangent[4 * v + v][i] = static_cast<T>(v < 2 ? 1.0 / double(dl[i]) : 1.0 / double(dv[i]));
+      log_r[v][i] = 0.0;
+    }
+}
+
+template <class T>
+void ensemble<T>::fill_padding() {
+  coeff_version = 0;
+  for (std::size_t i = lanes; i < padded; ++i) {
+    for (auto& c : coeffs) c[i] = c[0];
+    force_scale[i] = force_scale[0];
+    x[i] = x[0];
+    y[i] = y[0];
+    vx[i] = vx[0];
+    vy[i] = vy[0];
+  }
+}
+
+template <class T>
+trig_table<T> trig_table<T>::make(int steps_per_rev, int blades) {
+  trig_table t;
+  t.steps_per_rev = steps_per_rev;
+  t.blades = blades;
+  t.data.resize(static_cast<std::size_t>(2 * steps_per_rev + 1) * blades * kernels::trig_per_blade);
+  long double e[3];
+  for (std::int64_t k = 0; k <= 2 * static_cast<std::int64_t>(steps_per_rev); ++k)
+    for (int j = 0; j < blades; ++j) {
+      kernels::blade_trig_entry(k, steps_per_rev, j, blades, e);
+      const auto o = static_cast<std::size_t>(kernels::trig_offset(k, blades)) +
+                     static_cast<std::size_t>(j * kernels::trig_per_blade);
+      for (int c = 0; c < 3; ++c) t.data[o + c] = static_cast<T>(e[c]);
+    }
+  // The screens, from the rounded entries the exact test reads; the spreads rounded up. A
+  // step's screen covers its phases 2n..2n + 2, a window's 2 n0..2 n0 + 2 K.
+  const std::int64_t windows = steps_per_rev / kernels::window_steps;
+  t.data.resize(static_cast<std::size_t>(kernels::table_values(steps_per_rev, blades)));
+  auto up = [](long double v) {
+    T r = static_cast<T>(v);
+    return static_cast<long double>(r) < v ? std::nextafter(r, T(1)) : r;
+  };
+  auto screen = [&](T* sc, std::int64_t first_phase, std::int64_t steps) {
+    long double cs = 0, ss = 0;
+    for (int j = 0; j < blades; ++j) {
+      auto at = [&](std::int64_t k) {
+        return t.data.data() + kernels::trig_offset(k, blades) + j * kernels::trig_per_blade;
+      };
+      const T* mid = at(first_phase + steps);
+      sc[3 * j + 0] = mid[0];
+      sc[3 * j + 1] = mid[1];
+      T least = mid[2];
+      for (std::int64_t k = first_phase; k <= first_phase + 2 * steps; ++k) {
+        least = std::min(least, at(k)[2]);
+        cs = std::max(cs, std::fabs(static_cast<long double>(at(k)[0]) - mid[0]));
+        ss = std::max(ss, std::fabs(static_cast<long double>(at(k)[1]) - mid[1]));
+      }
+      sc[3 * j + 2] = least;
+    }
+    sc[3 * blades] = up(cs);
+    sc[3 * blades + 1] = up(ss);
+  };
+  for (std::int64_t n = 0; n < steps_per_rev; ++n)
+    screen(t.data.data() + kernels::screen_offset(n, steps_per_rev, blades), 2 * n, 1);
+  for (std::int64_t w = 0; w < windows; ++w)
+    screen(t.data.data() + kernels::window_offset(w, steps_per_rev, blades), 2 * w * kernels::window_steps,
+           kernels::window_steps);
+  return t;
+}
+
+template struct ensemble<double>;
+template struct ensemble<float>;
+template struct trig_table<double>;
+template struct trig_table<float>;
+
+}  // namespace rotorsweep

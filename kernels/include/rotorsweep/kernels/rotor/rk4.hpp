@@ -1,0 +1,157 @@
+// Classic RK4 with the phase as independent variable; storage-agnostic (odeint's split:
+// the stepper sees values, the backend owns the layout).
+#pragma once
+
+#include <type_traits>
+
+#include "rotorsweep/kernels/core/config.hpp"
+#include "rotorsweep/kernels/core/schedule.hpp"
+#include "rotorsweep/kernels/rotor/rhs.hpp"
+#include "rotorsweep/kernels/rotor/screen.hpp"
+
+namespace rotorsweep::kernels {
+
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> plus(const state4<T>& s, const state4<T>& k) {
+  return {s.x + k.x, s.y + k.y, s.vx + k.vx, s.vy + k.vy};
+}
+
+/// One classic RK4 step of size h in phase. The right-hand side returns half-step
+/// increments k = (h/2) f, so the stages are s + k1, s + k2, s + 2 k3 and the update is
+/// (k1 + 2 k2 + 2 k3 + k4) / 3. t0, th, t1: trig at phi, phi + h/2, phi + h.
+/// force0_h receives the force sum (times g / m) at the step's start state.
+template <contact_law Law, int Blades, class Reads = direct_reads, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>& p, const S* t0, const S* th,
+                                              const S* t1, int blades, T& force0_h) {
+  const T third(1.0 / 3.0);
+  state4<T> k1, k2, k3, k4;
+  T f;
+  rhs_at<Law, Blades, false>(s, p, Reads::template stage<Blades, 0>(t0), blades, k1, force0_h);
+  const auto h = Reads::template stage<Blades, 1>(th);
+  rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f);
+  rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f);
+  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, Reads::template stage<Blades, 2>(t1), blades, k4, f);
+  s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
+  s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
+  s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
+  s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
+}
+
+/// The same step, taken as the contact-free matrix step by every lane that clear_of_ring
+/// clears: about a third of the work of the stages, and the same RK4 step up to rounding.
+/// Each lane's choice is its own (a SIMD batch with one lane not cleared takes both and
+/// selects), so a lane's bits never depend on its neighbours.
+template <contact_law Law, int Blades, class Reads = direct_reads, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
+                                              const S* t0, const S* th, const S* t1, const S* sc, int blades,
+                                              T& force0_h) {
+  rk4_step<Law, Blades, Reads>(s, p, l, t0, th, t1, sc, blades, force0_h, T(0) != T(0));
+}
+
+/// The same where `cleared` lanes are already known clear (by their window's screen).
+template <contact_law Law, int Blades, class Reads = direct_reads, class T, class S, class Mask>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>& p, const linear_rk4<T>& l,
+                                              const S* t0, const S* th, const S* t1, const S* sc, int blades,
+                                              T& force0_h, const Mask& cleared) {
+  const auto clear = cleared | clear_of_ring<Blades, Reads>(s, p, l, sc, blades);
+  if (all(clear)) {
+    linear_update(s, l);
+    force0_h = T(0);  // the start state is a stage: it touches nowhere
+    return;
+  }
+  if constexpr (std::is_arithmetic_v<T>) {
+    // One lane (the scalar backend, a CUDA thread): one path, nothing kept alive across it.
+    rk4_stages<Law, Blades, Reads>(s, p, t0, th, t1, blades, force0_h);
+  } else {
+    state4<T> free = s;
+    linear_update(free, l);
+    // A cleared lane has no force at its start state here either (rhs finds no contact).
+    rk4_stages<Law, Blades, Reads>(s, p, t0, th, t1, blades, force0_h);
+    s = {select(clear, free.x, s.x), select(clear, free.y, s.y), select(clear, free.vx, s.vx),
+         select(clear, free.vy, s.vy)};
+  }
+}
+
+/// Jacobian-vector product of the half-step increment.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p,
+                                                    const state4<T>& y) {
+  return {p.hw * y.vx, p.hw * y.vy, A.xx * y.x + A.xy * y.y - p.c_h * y.vx,
+          A.yx * y.x + A.yy * y.y - p.c_h * y.vy};
+}
+
+/// One RK4 step of the state and of `V` tangent vectors: the exact linearisation of the RK4
+/// map, the Jacobian taken at each stage state.
+template <contact_law Law, int Blades, int V, class Reads = direct_reads, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+                                                      const S* t0, const S* th, const S* t1, int blades,
+                                                      T& force0_h) {
+  const T third(1.0 / 3.0);
+  state4<T> k1, k2, k3, k4;
+  jac2<T> A1, A2, A3, A4;
+  T f;
+  rhs_at<Law, Blades, true>(s, p, Reads::template stage<Blades, 0>(t0), blades, k1, force0_h, &A1);
+  const state4<T> s2 = plus(s, k1);
+  const auto h = Reads::template stage<Blades, 1>(th);
+  rhs_at<Law, Blades, true>(s2, p, h, blades, k2, f, &A2);
+  const state4<T> s3 = plus(s, k2);
+  rhs_at<Law, Blades, true>(s3, p, h, blades, k3, f, &A3);
+  const state4<T> s4 = plus(s, plus(k3, k3));
+  rhs_at<Law, Blades, true>(s4, p, Reads::template stage<Blades, 2>(t1), blades, k4, f, &A4);
+  for (int v = 0; v < V; ++v) {
+    const state4<T> l1 = jac_times(A1, p, y[v]);
+    const state4<T> l2 = jac_times(A2, p, plus(y[v], l1));
+    const state4<T> l3 = jac_times(A3, p, plus(y[v], l2));
+    const state4<T> l4 = jac_times(A4, p, plus(y[v], plus(l3, l3)));
+    y[v].x += third * (l1.x + l4.x + T(2) * (l2.x + l3.x));
+    y[v].y += third * (l1.y + l4.y + T(2) * (l2.y + l3.y));
+    y[v].vx += third * (l1.vx + l4.vx + T(2) * (l2.vx + l3.vx));
+    y[v].vy += third * (l1.vy + l4.vy + T(2) * (l2.vy + l3.vy));
+  }
+  s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
+  s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
+  s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
+  s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
+}
+
+/// The same with the contact-free step where clear_of_ring clears the lane: there the
+/// Jacobian is the constant K at every stage, so the tangents' step is the state's matrix
+/// step too. Each lane's choice is its own, as in rk4_step.
+template <contact_law Law, int Blades, int V, class Reads = direct_reads, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+                                                      const linear_rk4<T>& l, const S* t0, const S* th,
+                                                      const S* t1, const S* sc, int blades, T& force0_h) {
+  rk4_step_tangent<Law, Blades, V, Reads>(s, y, p, l, t0, th, t1, sc, blades, force0_h, T(0) != T(0));
+}
+
+/// The same where `cleared` lanes are already known clear (by their window's screen).
+template <contact_law Law, int Blades, int V, class Reads = direct_reads, class T, class S, class Mask>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step_tangent(state4<T>& s, state4<T>* y, const lane_coeffs<T>& p,
+                                                      const linear_rk4<T>& l, const S* t0, const S* th,
+                                                      const S* t1, const S* sc, int blades, T& force0_h,
+                                                      const Mask& cleared) {
+  const auto clear = cleared | clear_of_ring<Blades, Reads>(s, p, l, sc, blades);
+  if (all(clear)) {
+    linear_update(s, l);
+    for (int v = 0; v < V; ++v) linear_update(y[v], l);
+    force0_h = T(0);
+    return;
+  }
+  if constexpr (std::is_arithmetic_v<T>) {
+    rk4_tangent_stages<Law, Blades, V, Reads>(s, y, p, t0, th, t1, blades, force0_h);
+  } else {
+    state4<T> free[V + 1];
+    free[0] = s;
+    for (int v = 0; v < V; ++v) free[v + 1] = y[v];
+    for (auto& f : free) linear_update(f, l);
+    rk4_tangent_stages<Law, Blades, V, Reads>(s, y, p, t0, th, t1, blades, force0_h);
+    auto pick = [&](state4<T>& a, const state4<T>& b) {
+      a = {select(clear, b.x, a.x), select(clear, b.y, a.y), select(clear, b.vx, a.vx),
+           select(clear, b.vy, a.vy)};
+    };
+    pick(s, free[0]);
+    for (int v = 0; v < V; ++v) pick(y[v], free[v + 1]);
+  }
+}
+
+}  // namespace rotorsweep::kernels
