@@ -1,0 +1,155 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <sstream>
+
+#include "rotorsweep/error.hpp"
+
+namespace rotorsweep::cli {
+
+std::string invocation::text() const {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    if (i) s += ' ';
+    s += argv[i];
+  }
+  return s;
+}
+
+std::string human(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+progress_line::progress_line() : tty_(::isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()) {}
+
+void progress_line::operator()(double done, double total) {
+  if (!tty_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
+  last_ = now;
+  const double el = std::chrono::duration<double>(now - t0_).count();
+  const double rate = el > 0 ? done / el : 0;
+  const double eta = rate > 0 ? (total - done) / rate : NAN;
+  std::fprintf(stderr, "\r%s: %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s   ", prog,
+               total > 0 ? 100.0 * done / total : 100.0, human(done).c_str(), human(total).c_str(),
+               human(rate).c_str(), clock_text(eta).c_str());
+  if (done >= total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
+  sc->add_option("--backend", c.backend, "auto | scalar | simd | cuda (auto: the fastest present)")
+      ->capture_default_str();
+  sc->add_option("--precision", c.precision, "double | float")->capture_default_str();
+  sc->add_option("--threads", c.threads, "CPU threads (0 = all cores)")->capture_default_str();
+  sc->add_option("--simd-arch", c.simd_arch,
+                 "force the SIMD instruction set: sse4.2 | avx2 | avx512f | neon64");
+  sc->add_option("--gpus", c.gpus,
+                 "CUDA devices to use, e.g. 0,1 (default: all); lanes are split across them")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
+      ->capture_default_str();
+  sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  sc->add_option("--config", c.config, "TOML job file; command-line options override it");
+  if (needs_out) sc->add_option("--out", c.out, "output directory (created if needed)")->required();
+}
+
+void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,
+                     const std::string& what) {
+  sc->add_option("--transient", integ.transient, "revolutions before recording")->capture_default_str();
+  sc->add_option("--steps-per-rev", integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+  sc->add_option("--initial", r.initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+  sc->add_option("--starts", start.starts,
+                 "initial states per " + what +
+                     ": the first is --initial, the rest are drawn from --start-box" +
+                     (what == "pixel" ? "; attractors.npy counts distinct ones" : ""))
+      ->capture_default_str();
+  sc->add_option("--start-box", r.box,
+                 "half widths dx,dy,dvx,dvy of the start box (default delta,delta,delta*w_n,delta*w_n)");
+  sc->add_option("--seed", r.seed, "seed of the start draws")->capture_default_str();
+}
+
+namespace {
+std::array<double, 4> parse4(const std::string& text, const char* what) {
+  std::array<double, 4> v{};
+  std::stringstream ss(text);
+  std::string item;
+  int n = 0;
+  while (std::getline(ss, item, ',')) {
+    if (n == 4) throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+    v[n++] = parse_double(item, what);
+  }
+  if (n != 4) throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+  return v;
+}
+}  // namespace
+
+void apply_run_options(const run_opts& r, start_settings& st) {
+  if (!r.initial.empty()) st.initial = parse4(r.initial, "--initial");
+  if (!r.box.empty()) st.box = parse4(r.box, "--start-box");
+  if (r.seed < 0) throw input_error("--seed must be >= 0");
+  st.seed = static_cast<std::uint64_t>(r.seed);
+}
+
+param_set model_from(const common_opts& c) {
+  param_set ps = preset(c.preset);
+  for (const auto& s : c.sets) apply_assignment(ps, s);
+  return ps;
+}
+
+std::unique_ptr<backend> backend_from(const common_opts& c) {
+  auto opts = backend_named(c.backend, c.threads);
+  opts.simd_arch = c.simd_arch;
+  opts.gpus = c.gpus;
+  return make_backend(opts);
+}
+
+void warn_float_twin(precision p, bool twin) {
+  if (p == precision::float32 && twin)
+    std::fprintf(
+        stderr,
+        "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
+        "(about 3 %% of chaotic samples change sign); --method tangent or variational is as exact in float "
+        "as in double\n",
+        prog);
+}
+
+std::atomic<bool> stop_requested{false};
+
+namespace {
+extern "C" void on_stop_signal(int sig) {
+  stop_requested.store(true);
+  std::signal(sig, SIG_DFL);
+}
+}  // namespace
+
+stop_signals::stop_signals() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+stop_signals::~stop_signals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+}  // namespace rotorsweep::cli

@@ -1,0 +1,96 @@
+// What the subcommands of the CLI share: the common options, the run options of sweeps and
+// maps, progress lines and stop signals. The CLI is the one layer that speaks of flags.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/backend.hpp"
+#include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/params.hpp"
+
+namespace rotorsweep::cli {
+
+inline constexpr const char* prog = "rotorsweep";
+
+/// The command line as typed, for meta.json.
+struct invocation {
+  int argc;
+  char** argv;
+  std::string text() const;
+};
+
+/// A subcommand: its options bound to its own fields, and what it does once parsed.
+class command {
+ public:
+  virtual ~command() = default;
+  virtual CLI::App* add(CLI::App& app) = 0;
+  virtual int run(const invocation& inv) = 0;
+};
+
+std::unique_ptr<command> make_sweep_command(bool lyapunov);
+std::unique_ptr<command> make_map_command();
+std::unique_ptr<command> make_bench_command();
+std::unique_ptr<command> make_info_command();
+
+std::string human(double v);       // %.3g
+std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown
+
+/// Percent, ETA and lane-steps/s on a terminal; nothing (the summary line follows) otherwise.
+class progress_line {
+ public:
+  progress_line();
+  void operator()(double done, double total);
+
+ private:
+  bool tty_;
+  std::chrono::steady_clock::time_point t0_, last_{};
+};
+
+/// Options every running subcommand takes.
+struct common_opts {
+  std::string backend = "auto";
+  std::string precision = "double";
+  int threads = 0;
+  std::string simd_arch;
+  std::vector<int> gpus;
+  std::string preset = "paper";
+  std::vector<std::string> sets;
+  std::string config;
+  std::string out;
+};
+void add_common(CLI::App* sc, common_opts& c, bool needs_out);
+
+/// The integration and start options that sweeps and maps share (`what`: "sample", "pixel").
+struct run_opts {
+  std::string initial, box;
+  long long seed = 1;
+};
+void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,
+                     const std::string& what);
+/// --initial, --start-box and --seed into the start settings (K is set by its own option).
+void apply_run_options(const run_opts& r, start_settings& st);
+
+param_set model_from(const common_opts& c);
+/// The backend the common options name (input_error when it is unknown or unavailable).
+std::unique_ptr<backend> backend_from(const common_opts& c);
+
+/// The twin's offset (1e-9 of delta) is below float's resolution of the state; says so once.
+void warn_float_twin(precision p, bool twin);
+
+/// Ctrl-C (or SIGTERM) sets stop_requested while a stop_signals lives; a second one kills at
+/// once (the handler puts the default back).
+extern std::atomic<bool> stop_requested;
+struct stop_signals {
+  stop_signals();
+  ~stop_signals();
+  stop_signals(const stop_signals&) = delete;
+  stop_signals& operator=(const stop_signals&) = delete;
+};
+
+}  // namespace rotorsweep::cli

@@ -1,0 +1,154 @@
+// `rotorsweep bifurcation` and `rotorsweep lyapunov`: one swept parameter.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "cli.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/meta.hpp"
+#include "rotorsweep/output.hpp"
+#include "rotorsweep/plot.hpp"
+
+namespace rotorsweep::cli {
+
+namespace {
+
+double max_scaled_difference(const bifurcation_result& a, const bifurcation_result& b) {
+  double worst = 0;
+  const std::size_t per = std::size_t(a.starts) * a.sections * 4;
+  for (std::int64_t i = 0; i < a.count; ++i) {
+    const auto& p = a.samples[i];
+    const double d = p.R - p.L, v = d * p.omega_n();
+    for (std::size_t k = 0; k < per; ++k) {
+      const double scale = (k % 4) < 2 ? d : v;
+      const double diff = std::fabs(a.sections_data[i * per + k] - b.sections_data[i * per + k]) / scale;
+      if (std::isfinite(diff)) worst = std::max(worst, diff);
+    }
+  }
+  return worst;
+}
+
+class sweep_command final : public command {
+ public:
+  explicit sweep_command(bool lyapunov) : lyapunov_(lyapunov) {}
+
+  CLI::App* add(CLI::App& app) override {
+    auto* sc = lyapunov_ ? app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter")
+                         : app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
+    sc->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    sc->add_option("--sweep", sweep_,
+                   std::string("NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:") +
+                       (lyapunov_ ? "1000" : "5000"))
+        ->required();
+    sc->add_flag("--continuation", spec_.continuation,
+                 "seed each sample with the final state of the previous one (the paper's method)");
+    add_run_options(sc, spec_.integ, spec_.start, run_, "sample");
+    add_common(sc, common_, true);
+    if (lyapunov_) {
+      sc->add_option("--periods", periods_, "revolutions averaged after the transient")->capture_default_str();
+      sc->add_option("--eps", eps_, "twin distance in the scaled state (x/delta, v/(delta w_n))")
+          ->capture_default_str();
+      sc->add_option("--method", method_,
+                     "twin (the paper's renormalised twin) | variational (4 tangent vectors, QR every "
+                     "revolution: the full spectrum) | tangent (1 tangent vector: the largest exponent, the "
+                     "cheapest)")
+          ->capture_default_str();
+    } else {
+      sc->add_option("--sections", spec_.integ.sections, "recorded Poincare sections (phase 2 pi)")
+          ->capture_default_str();
+      sc->add_option("--plot", plot_, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
+      sc->add_option("--period-tol", period_tol_,
+                     "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
+          ->capture_default_str();
+      sc->add_option("--period-max", period_max_, "largest period detected (period.npy: 0 = not periodic)")
+          ->capture_default_str();
+      sc->add_flag("--check-convergence", check_convergence_,
+                   "also run at 2N steps per revolution and report the largest section difference");
+    }
+    return sc;
+  }
+
+  int run(const invocation& inv) override {
+    // Everything is checked before any integration starts.
+    const std::string name = lyapunov_ ? "lyapunov" : "bifurcation";
+    auto& spec = spec_;
+    if (lyapunov_) {
+      const auto lyapunov_method = parse_lyapunov_method(method_);
+      if (periods_ < 1) throw input_error("--periods must be >= 1, got " + std::to_string(periods_));
+      spec.integ.sections = periods_;
+      spec.keep_sections = false;
+      spec.lyapunov = {true, lyapunov_method, eps_};
+    }
+    spec.params = model_from(common_);
+    spec.axis = parse_axis(sweep_);
+    spec.prec = parse_precision(common_.precision);
+    apply_run_options(run_, spec.start);
+    const auto coord = parse_plot_coord(plot_);
+    if (!(period_tol_ > 0) || !std::isfinite(period_tol_)) throw input_error("--period-tol must be a positive number");
+    if (period_max_ < 1) throw input_error("--period-max must be >= 1");
+    check_spec(spec);
+    // The convergence run at 2N is checked now, not after the first run has taken its time.
+    auto fine = spec;
+    fine.integ.steps_per_rev *= 2;
+    if (check_convergence_) {
+      try {
+        check_spec(fine);
+      } catch (const input_error& e) {
+        throw input_error(std::string("--check-convergence runs again at N = ") +
+                          std::to_string(fine.integ.steps_per_rev) + ": " + e.what());
+      }
+    }
+    auto be = backend_from(common_);
+    check_table_fits(*be, (check_convergence_ ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
+    ensure_writable_dir(common_.out);
+
+    warn_float_twin(spec.prec, spec.lyapunov.twin());
+    progress_line progress;
+    auto result = run_bifurcation(spec, *be, std::ref(progress));
+    run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
+    ctx.period_tol = period_tol_;
+    ctx.period_max = period_max_;
+    if (check_convergence_) {
+      std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
+      progress_line p2;
+      const auto r2 = run_bifurcation(fine, *be, std::ref(p2));
+      ctx.convergence_max_diff = max_scaled_difference(result, r2);
+      std::fprintf(stderr, "%s: largest section difference N vs 2N: %.3g (scaled state)\n", prog,
+                   ctx.convergence_max_diff);
+    }
+    if (lyapunov_)
+      write_lyapunov_outputs(common_.out, spec, result, *be, ctx);
+    else
+      write_bifurcation_outputs(common_.out, spec, result, *be, ctx, coord);
+    std::size_t flagged = 0;
+    for (auto f : result.flag) flagged += f;
+    std::fprintf(stderr,
+                 "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
+                 "%d threads)%s -> %s\n",
+                 prog, name.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count),
+                 result.starts, human(result.lane_steps).c_str(), result.wall_seconds,
+                 human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
+                 to_string(spec.prec).c_str(), be->threads(),
+                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
+    return 0;
+  }
+
+ private:
+  bool lyapunov_;
+  common_opts common_;
+  run_opts run_;
+  bifurcation_spec spec_;
+  std::string sweep_, plot_ = "y";
+  bool check_convergence_ = false;
+  double period_tol_ = 1e-6;
+  int period_max_ = 32;
+  int periods_ = 10000;
+  double eps_ = 1e-9;
+  std::string method_ = "twin";
+};
+
+}  // namespace
+
+std::unique_ptr<command> make_sweep_command(bool lyapunov) { return std::make_unique<sweep_command>(lyapunov); }
+
+}  // namespace rotorsweep::cli
