@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "rotorsweep/cuda_backend.hpp"
-#include "rotorsweep/params.hpp"
+#include "rotorsweep/kernels/rotor/model.hpp"
 
 namespace rotorsweep {
 
@@ -68,7 +68,7 @@ __global__ void naive_kernel(naive_params p, const T* omega, T* state, long long
 
 template <class T>
 double run_naive(std::size_t lanes, int N, int revs) {
-  const auto mp = resolve(preset("paper"));
+  const kernels::model_params mp;  // the paper's reference case
   const naive_params p{mp.k, mp.c, mp.m, mp.k1, mp.mu, mp.L, mp.R, mp.y0, mp.omega_n()};
   std::vector<T> omega(lanes), state(4 * lanes, T(0));
   for (std::size_t i = 0; i < lanes; ++i) omega[i] = T(0.3 + 0.6 * double(i % 1024) / double(std::min<std::size_t>(lanes, 1024)));

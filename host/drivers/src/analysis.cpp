@@ -1,6 +1,9 @@
 #include "rotorsweep/analysis.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <vector>
 
 namespace rotorsweep {
 
@@ -30,6 +33,54 @@ std::vector<std::int32_t> detect_periods(const std::vector<double>& sections, in
   for (std::size_t l = 0; l < lanes; ++l)
     out[l] = detect_period(sections.data() + l * S * 4, S, params[l / starts], s);
   return out;
+}
+
+int count_attractors(const double* sec, int M, const std::int32_t* periods, const std::uint8_t* flags, int K,
+                     const model_params& p, double tol) {
+  const double d = p.R - p.L;
+  const double scale[4] = {d, d, d * p.omega_n(), d * p.omega_n()};
+  auto at = [&](int k, int i, int c) { return sec[(std::size_t(k) * M + i) * 4 + c] / scale[c]; };
+  auto same = [&](int a, int b) {
+    if (periods[a] != periods[b]) return false;
+    const int per = periods[a];
+    if (per > 0) {
+      for (int j = 0; j < per; ++j) {
+        double worst = 0;
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(at(a, M - 1, c) - at(b, M - 1 - j, c)));
+        if (worst < tol) return true;
+      }
+      return false;
+    }
+    // Not periodic: the two section clouds have the same centre and spread in every
+    // component (means within 0.35 of the larger standard deviation, deviations within a
+    // factor 1.4): robust to the sampling of a chaotic attractor by M points.
+    for (int c = 0; c < 4; ++c) {
+      double mean[2] = {0, 0}, sd[2] = {0, 0};
+      for (int w = 0; w < 2; ++w) {
+        for (int i = 0; i < M; ++i) mean[w] += at(w ? b : a, i, c);
+        mean[w] /= M;
+        for (int i = 0; i < M; ++i)
+          sd[w] += (at(w ? b : a, i, c) - mean[w]) * (at(w ? b : a, i, c) - mean[w]);
+        sd[w] = std::sqrt(sd[w] / M);
+      }
+      const double big = std::max({sd[0], sd[1], tol}), small = std::max(std::min(sd[0], sd[1]), tol);
+      if (!(std::fabs(mean[0] - mean[1]) <= 0.35 * big && big <= 1.4 * small)) return false;
+    }
+    return true;
+  };
+  std::vector<int> root(K);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int a) {
+    while (root[a] != a) a = root[a] = root[root[a]];
+    return a;
+  };
+  for (int a = 0; a < K; ++a)
+    for (int b = a + 1; b < K; ++b)
+      if (!flags[a] && !flags[b] && find(a) != find(b) && same(a, b)) root[find(b)] = find(a);
+  int n = 0;
+  for (int a = 0; a < K; ++a)
+    if (!flags[a] && find(a) == a) ++n;
+  return n;
 }
 
 }  // namespace rotorsweep

@@ -1,0 +1,245 @@
+// A map's folder: the job's identity, its tiles on disk and the manifest, and the check
+// that a folder holds this job (or none) before any work.
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "map_parts.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/map.hpp"
+#include "rotorsweep/output.hpp"
+
+namespace rotorsweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+nlohmann::ordered_json axis_json(const axis_spec& a) {
+  return {{"name", a.name}, {"from", number_text(a.from)}, {"to", number_text(a.to)}, {"count", a.count}};
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+
+}  // namespace
+
+std::string map_job_json(const map_spec& s, const backend& be) {
+  nlohmann::ordered_json j;
+  // The base parameters as given (pinned derived names too), exact to the last bit.
+  nlohmann::ordered_json p;
+  for (const auto& info : param_table())
+    if (!info.derived) p[info.name] = number_text(get_param(s.params.base, info.name));
+  p["contact"] = to_string(s.params.base.contact);
+  p["blades"] = s.params.base.blades;
+  if (s.params.xi) p["pinned_xi"] = number_text(*s.params.xi);
+  if (s.params.k1_over_k) p["pinned_k1_over_k"] = number_text(*s.params.k1_over_k);
+  if (s.params.delta) p["pinned_delta"] = number_text(*s.params.delta);
+  j["parameters"] = p;
+  j["x"] = axis_json(s.x);
+  j["y"] = axis_json(s.y);
+  j["steps_per_rev"] = s.integ.steps_per_rev;
+  j["transient"] = s.integ.transient;
+  j["sections"] = s.integ.sections;
+  nlohmann::ordered_json st;
+  st["count"] = s.start.starts;
+  st["initial"] = nlohmann::ordered_json::array();
+  for (double v : s.start.initial) st["initial"].push_back(number_text(v));
+  if (s.start.box) {
+    st["box"] = nlohmann::ordered_json::array();
+    for (double v : *s.start.box) st["box"].push_back(number_text(v));
+  } else {
+    st["box"] = "default";
+  }
+  st["seed"] = s.start.seed;
+  j["starts"] = st;
+  j["continuation"] = s.continuation_x ? "x" : "none";
+  j["precision"] = to_string(s.prec);
+  nlohmann::ordered_json obs = nlohmann::ordered_json::array();
+  for (auto o : s.observables) obs.push_back(to_string(o));
+  j["observables"] = obs;
+  if (s.observes(map_observable::mle))
+    j["lyapunov"] = {{"method", to_string(s.lyapunov.method)}, {"eps", number_text(s.lyapunov.eps)}};
+  if (s.keeps_sections())
+    j["periods"] = {
+        {"tol", number_text(s.period.tol)}, {"max_period", s.period.max_period}, {"window", s.window()}};
+  if (s.start.starts > 1) j["attractor_tol"] = number_text(s.attractor_tol);
+  j["tile_rows"] = s.rows_per_tile();
+  j["backend"] = be.result_identity();
+  return j.dump(2);
+}
+
+namespace detail {
+
+std::uint64_t job_hash(const std::string& job) { return fnv1a(job); }
+
+namespace {
+fs::path tile_path(const fs::path& dir, int t) {
+  char name[32];
+  std::snprintf(name, sizeof name, "tile_%06d.bin", t);
+  return dir / "tiles" / name;
+}
+
+template <class V>
+void put(std::ofstream& o, const V& v) {
+  o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+}
+template <class V>
+bool get(std::ifstream& in, V& v) {
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+  return static_cast<bool>(in);
+}
+
+}  // namespace
+
+void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const tile_data& d) {
+  atomic_file f(tile_path(dir, d.tile));
+  auto& o = f.stream();
+  tile_header h{};
+  std::memcpy(h.magic, tile_magic, 8);
+  h.job = job;
+  h.tile = d.tile;
+  h.row0 = d.row0;
+  h.rows = d.rows;
+  h.nx = static_cast<std::int32_t>(L.s.x.count);
+  h.starts = L.s.start.starts;
+  h.has_mle = L.mle;
+  h.has_spectrum = L.spectrum;
+  h.has_period = L.period;
+  h.has_attractors = L.attractors;
+  o.write(reinterpret_cast<const char*>(&h), sizeof h);
+  if (L.mle) put(o, d.mle);
+  if (L.spectrum) put(o, d.spectrum);
+  if (L.period) put(o, d.period);
+  put(o, d.amplitude);
+  put(o, d.max_force);
+  put(o, d.contact_fraction);
+  put(o, d.flag);
+  if (L.attractors) {
+    put(o, d.attractors);
+    put(o, d.initial);
+  }
+  f.commit();
+}
+
+bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t) {
+  std::error_code ec;
+  const auto p = tile_path(dir, t);
+  const auto size = fs::file_size(p, ec);
+  if (ec || size != L.file_bytes(t)) return false;
+  std::ifstream in(p, std::ios::binary);
+  tile_header h{};
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  return in && std::memcmp(h.magic, tile_magic, 8) == 0 && h.job == job && h.tile == t &&
+         h.row0 == L.row0(t) && h.rows == L.rows(t) && h.nx == L.s.x.count && h.starts == L.s.start.starts;
+}
+
+tile_data read_tile(const fs::path& dir, const layout& L, int t) {
+  tile_data d;
+  L.allocate(d, t);
+  std::ifstream in(tile_path(dir, t), std::ios::binary);
+  tile_header h{};
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  bool ok = static_cast<bool>(in);
+  if (L.mle) ok = ok && get(in, d.mle);
+  if (L.spectrum) ok = ok && get(in, d.spectrum);
+  if (L.period) ok = ok && get(in, d.period);
+  ok = ok && get(in, d.amplitude) && get(in, d.max_force) && get(in, d.contact_fraction) && get(in, d.flag);
+  if (L.attractors) ok = ok && get(in, d.attractors) && get(in, d.initial);
+  if (!ok) throw std::runtime_error("cannot read " + tile_path(dir, t).string());
+  return d;
+}
+
+
+void write_manifest(const fs::path& dir, const std::string& job, bool complete) {
+  nlohmann::ordered_json m;
+  m["rotorsweep_map_job"] = 1;
+  m["complete"] = complete;
+  m["job"] = nlohmann::ordered_json::parse(job);
+  write_file_atomic(dir / "map_job.json", m.dump(2) + "\n");
+}
+
+}  // namespace detail
+
+namespace {
+
+std::string first_difference(const nlohmann::ordered_json& was, const nlohmann::ordered_json& now,
+                             const std::string& at = "") {
+  if (was.is_object() && now.is_object()) {
+    for (auto it = now.begin(); it != now.end(); ++it) {
+      const std::string key = at.empty() ? it.key() : at + "." + it.key();
+      if (!was.contains(it.key()))
+        return key + ": not set when the map was started, now " + it.value().dump();
+      auto d = first_difference(was[it.key()], it.value(), key);
+      if (!d.empty()) return d;
+    }
+    for (auto it = was.begin(); it != was.end(); ++it)
+      if (!now.contains(it.key()))
+        return (at.empty() ? it.key() : at + "." + it.key()) + ": was " + it.value().dump() + ", now not set";
+    return "";
+  }
+  if (was != now) return (at.empty() ? "job" : at) + ": was " + was.dump() + ", now " + now.dump();
+  return "";
+}
+
+int count_tile_files(const fs::path& dir) {
+  std::error_code ec;
+  int n = 0;
+  if (!fs::is_directory(dir / "tiles", ec)) return 0;
+  for (const auto& e : fs::directory_iterator(dir / "tiles", ec))
+    if (e.path().extension() == ".bin") ++n;
+  return n;
+}
+
+}  // namespace
+
+void finish_map_dir(const std::string& dir) {
+  const fs::path d(dir);
+  std::ifstream in(d / "map_job.json");
+  auto m = nlohmann::ordered_json::parse(in);
+  detail::write_manifest(d, m["job"].dump(), true);
+  std::error_code ec;
+  fs::remove_all(d / "tiles", ec);
+}
+
+map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text,
+                            bool resume) {
+  const fs::path dir(dir_text);
+  const std::string job = map_job_json(spec, be);
+  if (!fs::exists(dir / "map_job.json")) return map_dir_state::empty;
+  nlohmann::ordered_json m;
+  try {
+    std::ifstream in(dir / "map_job.json");
+    m = nlohmann::ordered_json::parse(in);
+  } catch (const std::exception&) {
+    throw input_error(dir_text + "/map_job.json is not a rotorsweep map job (unreadable JSON)");
+  }
+  const bool complete = m.value("complete", false);
+  if (resume) {
+    const auto diff = first_difference(m["job"], nlohmann::ordered_json::parse(job));
+    if (!diff.empty())
+      throw input_error("--resume: the map in " + dir_text + " was started with other settings (" + diff +
+                        "); repeat the original options or choose another --out");
+  } else if (!complete && count_tile_files(dir) > 0) {
+    throw input_error(dir_text + " holds an unfinished map (" + std::to_string(count_tile_files(dir)) +
+                      " of its tiles saved): add --resume to continue it, or choose another --out");
+  }
+  return complete ? map_dir_state::complete : map_dir_state::unfinished;
+}
+
+}  // namespace rotorsweep

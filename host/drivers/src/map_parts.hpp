@@ -1,0 +1,96 @@
+// The parts of a map that its units share: the job's Lyapunov settings, a row's pixels,
+// the tile layout and files, the folder's manifest. Internal to the drivers.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "rotorsweep/map.hpp"
+
+namespace rotorsweep::detail {
+
+namespace fs = std::filesystem;
+
+/// The map's Lyapunov settings: on exactly when mle is observed.
+lyapunov_settings map_lyapunov(const map_spec& s);
+/// Lanes integrated per pixel-start in the recorded revolutions: a twin counts as a lane.
+double recorded_lanes(const map_spec& s);
+/// The pixels of row r (the y value set first, then every x value), resolved and validated.
+std::vector<model_params> row_params(const map_spec& s, std::int64_t r);
+
+inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '1'};
+
+struct tile_header {
+  char magic[8];
+  std::uint64_t job;
+  std::int32_t tile, row0, rows, nx, starts;
+  std::int32_t has_mle, has_spectrum, has_period, has_attractors;
+  std::int32_t reserved;
+};
+
+
+/// One tile's results, [rows][NX][K] (attractors [rows][NX]).
+struct tile_data {
+  int tile = 0, row0 = 0, rows = 0;
+  std::vector<double> mle, spectrum, amplitude, max_force, contact_fraction, initial;
+  std::vector<std::int32_t> period, attractors;
+  std::vector<std::uint8_t> flag;
+};
+
+/// Which rows a tile holds and which results a tile file carries.
+struct layout {
+  const map_spec& s;
+  int rows_per_tile, tiles;
+  bool mle, spectrum, period, attractors;
+  explicit layout(const map_spec& spec)
+      : s(spec),
+        rows_per_tile(spec.rows_per_tile()),
+        tiles(spec.tile_count()),
+        mle(spec.observes(map_observable::mle)),
+        spectrum(mle && spec.lyapunov.method == lyapunov_method::variational),
+        period(spec.keeps_sections()),
+        attractors(spec.start.starts > 1) {}
+  int row0(int t) const { return t * rows_per_tile; }
+  int rows(int t) const {
+    return static_cast<int>(std::min<std::int64_t>(rows_per_tile, s.y.count - row0(t)));
+  }
+  std::size_t pixels(int t) const { return std::size_t(rows(t)) * std::size_t(s.x.count); }
+  std::size_t lanes(int t) const { return pixels(t) * s.start.starts; }
+
+  void allocate(tile_data& d, int t) const {
+    d.tile = t;
+    d.row0 = row0(t);
+    d.rows = rows(t);
+    const std::size_t n = lanes(t);
+    if (mle) d.mle.assign(n, 0.0);
+    if (spectrum) d.spectrum.assign(n * 4, 0.0);
+    if (period) d.period.assign(n, 0);
+    d.amplitude.assign(n, 0.0);
+    d.max_force.assign(n, 0.0);
+    d.contact_fraction.assign(n, 0.0);
+    d.flag.assign(n, 0);
+    if (attractors) {
+      d.attractors.assign(pixels(t), 0);
+      d.initial.assign(n * 4, 0.0);
+    }
+  }
+  std::size_t file_bytes(int t) const {
+    const std::size_t n = lanes(t);
+    return sizeof(tile_header) + n * 8 * (3 + (mle ? 1 : 0) + (spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
+           n * (period ? 4 : 0) + n + (attractors ? pixels(t) * 4 : 0);
+  }
+};
+
+/// The job's hash that tile files carry.
+std::uint64_t job_hash(const std::string& job_json);
+void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const tile_data& d);
+/// A tile file that belongs to this job and has every byte; anything else is not a tile.
+bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t);
+tile_data read_tile(const fs::path& dir, const layout& L, int t);
+/// The manifest dir/map_job.json: the job and whether its outputs are complete.
+void write_manifest(const fs::path& dir, const std::string& job, bool complete);
+
+}  // namespace rotorsweep::detail

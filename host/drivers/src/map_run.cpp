@@ -1,0 +1,432 @@
+// Running a map: batches of tiles through the backend, tiles saved as they finish, the
+// result assembled from the tile files.
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "map_parts.hpp"
+#include "pass.hpp"
+#include "rotorsweep/analysis.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/map.hpp"
+#include "rotorsweep/output.hpp"
+
+namespace rotorsweep {
+
+namespace fs = std::filesystem;
+using clock_type = std::chrono::steady_clock;
+using namespace detail;
+
+namespace {
+
+struct runner {
+  const map_spec& s;
+  const layout& L;
+  backend& be;
+  const map_run_options& opts;
+  double total = 0, done = 0;  // lane-steps of the whole map, and done (resumed included)
+  double run_steps = 0;        // integrated by this process
+  double estimate_rate = 0;    // from the calibration
+  clock_type::time_point t0 = clock_type::now();
+  int tiles_done = 0;
+  std::array<double, 4> box{};
+
+  bool stopping() const { return opts.stop && opts.stop->load(); }
+  double elapsed() const { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
+
+  void report(bool batch_finished) {
+    if (!opts.progress) return;
+    map_progress p;
+    p.tiles_done = tiles_done;
+    p.tiles_total = L.tiles;
+    p.lane_steps_done = done;
+    p.lane_steps_total = total;
+    const double el = elapsed();
+    p.lane_steps_per_second = el > 0 && run_steps > 0 ? run_steps / el : estimate_rate;
+    p.eta_seconds = map_eta_seconds(total - done, run_steps, el, estimate_rate);
+    p.batch_finished = batch_finished;
+    opts.progress(p);
+  }
+
+  // Transient, then the recorded revolutions (sections kept for the last M only). False when
+  // a stop was requested.
+  template <class T>
+  bool pass(ensemble<T>& e, const trig_table<T>& table) {
+    const auto ly = map_lyapunov(s);
+    const int record_from = s.integ.transient + s.integ.sections - (L.period ? s.window() : 0);
+    return detail::run_pass(
+        e, table, be, s.integ, ly, record_from, [&] { return stopping(); },
+        [&](double steps) {
+          done += steps;
+          run_steps += steps;
+          report(false);
+        });
+  }
+
+  template <class T>
+  void gather(const ensemble<T>& e, std::size_t lane, tile_data& d, std::size_t out, const model_params& p) {
+    const auto o = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p);
+    if (L.mle) d.mle[out] = o.mle;
+    if (L.spectrum) std::copy(o.spectrum.begin(), o.spectrum.end(), d.spectrum.begin() + out * 4);
+    d.flag[out] = o.flag;
+    d.max_force[out] = o.max_force;
+    d.amplitude[out] = o.amplitude;
+    d.contact_fraction[out] = o.contact_fraction;
+    if (L.period) {
+      const int M = s.window();
+      std::vector<double> sec(std::size_t(M) * 4);
+      const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
+      std::copy(src, src + M * 4, sec.begin());
+      d.period[out] = o.flag ? 0 : detect_period(sec.data(), M, p, s.period);
+    }
+  }
+
+  template <class T>
+  void attractors_of(const ensemble<T>& e, std::size_t lane0, tile_data& d, std::size_t pixel,
+                     const model_params& p) {
+    const int K = s.start.starts, M = s.window();
+    std::vector<double> sec(std::size_t(K) * M * 4);
+    const T* src = e.section_data.data() + lane0 * std::size_t(e.sections) * 4;
+    std::copy(src, src + sec.size(), sec.begin());
+    d.attractors[pixel] = count_attractors(sec.data(), M, d.period.data() + pixel * K,
+                                           d.flag.data() + pixel * K, K, p, s.attractor_tol);
+  }
+
+  // The pixel parameters of every row of a batch, in order.
+  std::vector<std::vector<model_params>> batch_rows(const std::vector<int>& tiles) const {
+    std::vector<std::vector<model_params>> rows;
+    for (int t : tiles)
+      for (int r = 0; r < L.rows(t); ++r) rows.push_back(row_params(s, L.row0(t) + r));
+    return rows;
+  }
+
+  // An ensemble for p0's blades and law, keeping the sections periods need (or `sections`).
+  template <class T>
+  ensemble<T> make_ensemble(std::size_t lanes, const model_params& p0, int sections = -1) const {
+    ensemble<T> e;
+    e.blades = p0.blades;
+    e.law = p0.contact;
+    e.resize(lanes, sections >= 0 ? sections : L.period ? s.window() : 0, s.integ.steps_per_rev);
+    return e;
+  }
+
+  // Independent pixels: one lane per pixel and start, in patch order. False when stopped.
+  template <class T>
+  bool run_independent(const std::vector<int>& tiles, const trig_table<T>& table,
+                       std::vector<tile_data>& out) {
+    const auto NX = static_cast<std::size_t>(s.x.count);
+    const int K = s.start.starts;
+    std::size_t lanes = 0;
+    for (int t : tiles) lanes += L.lanes(t);
+    const auto rows = batch_rows(tiles);
+    auto e = make_ensemble<T>(lanes, rows.front().front());
+    std::vector<std::array<double, 4>> starts(lanes);  // kept for starts.npy
+    auto first_lane = [&](std::size_t row, std::size_t c) {
+      return map_patch_order(row, c, rows.size(), NX) * K;
+    };
+    std::size_t row = 0;
+    for (int t : tiles)
+      for (int r = 0; r < L.rows(t); ++r, ++row)
+        for (std::size_t c = 0; c < NX; ++c)
+          for (int k = 0; k < K; ++k) {
+            const std::size_t lane = first_lane(row, c) + k;
+            e.set_params(lane, rows[row][c]);
+            starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k);
+            e.set_state(lane, starts[lane]);
+          }
+    e.fill_padding();
+    if (!pass(e, table)) return false;
+    row = 0;
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+      auto& d = out[i];
+      L.allocate(d, tiles[i]);
+      std::size_t o = 0;
+      for (int r = 0; r < d.rows; ++r, ++row)
+        for (std::size_t c = 0; c < NX; ++c) {
+          const std::size_t first = first_lane(row, c);
+          for (std::size_t k = 0, lane = first; k < std::size_t(K); ++k, ++lane, ++o) {
+            gather(e, lane, d, o, rows[row][c]);
+            if (L.attractors) std::copy(starts[lane].begin(), starts[lane].end(), d.initial.begin() + o * 4);
+          }
+          if (L.attractors) attractors_of(e, first, d, std::size_t(r) * NX + c, rows[row][c]);
+        }
+    }
+    return true;
+  }
+
+  // Continuation along x: one chain per row and start, through the columns in order; a
+  // chain that ran away restarts from its start state at the next column.
+  template <class T>
+  bool run_continuation(const std::vector<int>& tiles, const trig_table<T>& table,
+                        std::vector<tile_data>& out) {
+    const auto NX = static_cast<std::size_t>(s.x.count);
+    const int K = s.start.starts;
+    const auto rows = batch_rows(tiles);
+    const int first_row = L.row0(tiles.front());  // a batch is consecutive tiles
+    const std::size_t chains = rows.size() * K;
+    auto e = make_ensemble<T>(chains, rows.front().front());
+    for (std::size_t i = 0; i < tiles.size(); ++i) L.allocate(out[i], tiles[i]);
+    auto start_of = [&](std::size_t row, int k) {
+      return start_state(s.start, box, std::uint64_t(first_row + row) * NX, k);
+    };
+    for (std::size_t c = 0; c < NX; ++c) {
+      std::vector<std::array<double, 4>> initial(chains);
+      for (std::size_t row = 0; row < rows.size(); ++row)
+        for (int k = 0; k < K; ++k) {
+          const std::size_t l = row * K + k;
+          e.set_params(l, rows[row][c]);
+          if (c == 0 || e.flag[l]) e.set_state(l, start_of(row, k));
+          e.flag[l] = 0;
+          initial[l] = e.state(l);
+        }
+      e.fill_padding();
+      if (!pass(e, table)) return false;
+      std::size_t row = 0;
+      for (std::size_t i = 0; i < tiles.size(); ++i) {
+        auto& d = out[i];
+        for (int r = 0; r < d.rows; ++r, ++row) {
+          const std::size_t pixel = std::size_t(r) * NX + c;
+          for (int k = 0; k < K; ++k) {
+            const std::size_t l = row * K + k, o = pixel * K + k;
+            gather(e, l, d, o, rows[row][c]);
+            if (L.attractors) std::copy(initial[l].begin(), initial[l].end(), d.initial.begin() + o * 4);
+          }
+          if (L.attractors) attractors_of(e, row * K, d, pixel, rows[row][c]);
+        }
+      }
+    }
+    return true;
+  }
+
+  template <class T>
+  bool run_batch(const std::vector<int>& tiles, std::vector<tile_data>& out) {
+    const auto p0 = row_params(s, L.row0(tiles.front())).front();
+    const auto table = trig_table<T>::make(s.integ.steps_per_rev, p0.blades);
+    out.assign(tiles.size(), {});
+    return s.continuation_x ? run_continuation(tiles, table, out) : run_independent(tiles, table, out);
+  }
+
+  // Lane-steps/s of a short run on a spread of pixels, per revolution kind: what the map
+  // will see. Returns the expected seconds for `lane_steps_left`.
+  template <class T>
+  double calibrate(double& rate) {
+    const auto NX = static_cast<std::size_t>(s.x.count), NY = static_cast<std::size_t>(s.y.count);
+    const std::size_t pixels = NX * NY;
+    std::size_t lanes = s.continuation_x
+                            ? std::min<std::size_t>(NY * s.start.starts, be.preferred_lanes())
+                            : std::min<std::size_t>(pixels * s.start.starts, be.preferred_lanes());
+    lanes = std::max<std::size_t>(1, std::min<std::size_t>(lanes, 1 << 22));
+    const auto first = row_params(s, 0).front();
+    auto e = make_ensemble<T>(lanes, first, 0);
+    const auto xv = s.x.values(), yv = s.y.values();
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const std::size_t pix = (l * 2654435761ULL) % pixels;  // spread over the grid
+      param_set ps = s.params;
+      set_param(ps, s.y.name, yv[pix / NX]);
+      set_param(ps, s.x.name, xv[pix % NX]);
+      e.set_params(l, resolve(ps));
+      e.set_state(l, start_state(s.start, box, pix, 0));
+    }
+    e.fill_padding();
+    const auto table = trig_table<T>::make(s.integ.steps_per_rev, first.blades);
+    // Up to 4 revolutions, about one backend call's work: on a GPU one revolution of its
+    // preferred lanes is mostly transfers and launch (the estimate came out 1.5x long).
+    const int revs = std::max(
+        1,
+        int(std::lround(std::min(4.0, be.lane_steps_per_call() / (double(lanes) * s.integ.steps_per_rev)))));
+    be.advance(e, table,
+               advance_request{0, 1, 1 << 30, kernels::lyapunov_mode::none, s.lyapunov.eps});  // warm-up
+    auto timed = [&](kernels::lyapunov_mode m) {
+      const auto a = clock_type::now();
+      be.advance(e, table, advance_request{1, revs, 1 << 30, m, s.lyapunov.eps});
+      const double sec = std::max(1e-9, std::chrono::duration<double>(clock_type::now() - a).count());
+      return double(lanes) * s.integ.steps_per_rev * revs * detail::trajectories_of(m) / sec;
+    };
+    const double plain = timed(kernels::lyapunov_mode::none);
+    double recorded = plain;
+    if (L.mle) {
+      const auto ly = map_lyapunov(s);
+      detail::seed_lyapunov(e, ly);
+      recorded = timed(detail::recorded_mode(ly));
+    }
+    // Seconds per pixel-start of the whole map, then for what is left.
+    const double N = s.integ.steps_per_rev;
+    const double twin = recorded_lanes(s);
+    const double per_lane = N * s.integ.transient / plain + N * s.integ.sections * twin / recorded;
+    const double lane_steps_per_lane = N * (s.integ.transient + twin * s.integ.sections);
+    rate = lane_steps_per_lane / per_lane;
+    return (total - done) / rate;
+  }
+};
+
+
+}  // namespace
+
+double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate) {
+  const double observed = elapsed > 0 && run_steps > 0 ? run_steps / elapsed : 0;
+  if (observed <= 0 && calibration_rate <= 0) return -1;
+  if (lane_steps_left <= 0) return 0;
+  if (observed <= 0) return lane_steps_left / calibration_rate;
+  if (calibration_rate <= 0) return lane_steps_left / observed;
+  const double f = run_steps / (run_steps + lane_steps_left);
+  return lane_steps_left * (f / observed + (1 - f) / calibration_rate);
+}
+
+namespace {
+
+// Every tile saved: the result comes from the files, whichever process wrote them.
+void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& dir, std::uint64_t hash,
+                         map_result& r) {
+  const std::size_t NX = spec.x.count, NY = spec.y.count, K = spec.start.starts;
+  const std::size_t n = NX * NY * K;
+  r.nx = spec.x.count;
+  r.ny = spec.y.count;
+  r.starts = spec.start.starts;
+  r.x_values = spec.x.values();
+  r.y_values = spec.y.values();
+  if (L.mle) r.mle.assign(n, 0.0);
+  if (L.spectrum) r.spectrum.assign(n * 4, 0.0);
+  if (L.period) r.period.assign(n, 0);
+  r.amplitude.assign(n, 0.0);
+  r.max_force.assign(n, 0.0);
+  r.contact_fraction.assign(n, 0.0);
+  r.flag.assign(n, 0);
+  if (L.attractors) {
+    r.attractors.assign(NX * NY, 0);
+    r.initial_states.assign(n * 4, 0.0);
+  }
+  for (int tt = 0; tt < L.tiles; ++tt) {
+    if (!tile_valid(dir, L, hash, tt))
+      throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
+    const auto d = read_tile(dir, L, tt);
+    const std::size_t o = std::size_t(d.row0) * NX * K;
+    auto place = [&](const auto& src, auto& dst, std::size_t per) {
+      std::copy(src.begin(), src.end(), dst.begin() + o * per);
+    };
+    if (L.mle) place(d.mle, r.mle, 1);
+    if (L.spectrum) place(d.spectrum, r.spectrum, 4);
+    if (L.period) place(d.period, r.period, 1);
+    place(d.amplitude, r.amplitude, 1);
+    place(d.max_force, r.max_force, 1);
+    place(d.contact_fraction, r.contact_fraction, 1);
+    place(d.flag, r.flag, 1);
+    if (L.attractors) {
+      std::copy(d.attractors.begin(), d.attractors.end(), r.attractors.begin() + std::size_t(d.row0) * NX);
+      place(d.initial, r.initial_states, 4);
+    }
+  }
+}
+
+}  // namespace
+
+map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text,
+                    const map_run_options& opts) {
+  check_map_spec(spec);
+  const fs::path dir(dir_text);
+  ensure_writable_dir(dir);
+  const layout L(spec);
+  const std::string job = map_job_json(spec, be);
+  const std::uint64_t hash = detail::job_hash(job);
+  map_outcome outcome;
+  outcome.tiles_total = L.tiles;
+
+  const auto state = check_map_dir(spec, be, dir_text, opts.resume);
+  const bool has_manifest = state != map_dir_state::empty;
+  const bool previous_complete = state == map_dir_state::complete;
+  if (opts.resume && has_manifest && previous_complete) {
+    outcome.status = map_status::already_complete;
+    return outcome;
+  }
+  if (!opts.resume || !has_manifest) {
+    std::error_code ec;
+    fs::remove_all(dir / "tiles", ec);
+    if (opts.resume && opts.log) opts.log("--resume: no map in " + dir_text + " yet; starting it");
+  }
+  fs::create_directories(dir / "tiles");
+  write_manifest(dir, job, false);
+
+  std::vector<char> finished(L.tiles, 0);
+  runner run{spec, L, be, opts};
+  run.box = spec.start.box.value_or(default_start_box(row_params(spec, 0).front()));
+  run.total = map_lane_steps(spec);
+  auto tile_steps = [&](int t) { return run.total * double(L.rows(t)) / double(spec.y.count); };
+  for (int t = 0; t < L.tiles; ++t)
+    if (opts.resume && tile_valid(dir, L, hash, t)) {
+      finished[t] = 1;
+      ++outcome.tiles_resumed;
+      run.done += tile_steps(t);
+    }
+  run.tiles_done = outcome.tiles_resumed;
+  if (opts.resume && opts.log && has_manifest)
+    opts.log("resuming: " + std::to_string(outcome.tiles_resumed) + " of " + std::to_string(L.tiles) +
+             " tiles already saved");
+
+  if (opts.calibrate && run.done < run.total) {
+    double rate = 0;
+    outcome.estimate_seconds =
+        spec.prec == precision::float64 ? run.calibrate<double>(rate) : run.calibrate<float>(rate);
+    outcome.calibration_rate = rate;
+    run.estimate_rate = rate;
+    if (opts.log) {
+      const double left = run.total - run.done;
+      const long sec = std::lround(outcome.estimate_seconds);
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "calibration: %.3g lane-steps/s -> %.3g lane-steps to go, about %ld:%02ld:%02ld", rate,
+                    left, sec / 3600, (sec / 60) % 60, sec % 60);
+      opts.log(buf);
+    }
+  }
+  run.t0 = clock_type::now();
+  run.report(false);
+
+  // Batches of consecutive unfinished tiles, about preferred_lanes() lanes each.
+  const std::size_t want =
+      std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
+  int t = 0;
+  while (t < L.tiles) {
+    if (finished[t]) {
+      ++t;
+      continue;
+    }
+    std::vector<int> batch;
+    std::size_t lanes = 0;
+    while (t < L.tiles && !finished[t]) {
+      const std::size_t l = spec.continuation_x ? std::size_t(L.rows(t)) * spec.start.starts : L.lanes(t);
+      if (!batch.empty() && lanes + l > want) break;
+      batch.push_back(t);
+      lanes += l;
+      ++t;
+    }
+    std::vector<tile_data> data;
+    const bool ok = spec.prec == precision::float64 ? run.run_batch<double>(batch, data)
+                                                    : run.run_batch<float>(batch, data);
+    if (!ok) {
+      outcome.status = map_status::interrupted;
+      break;
+    }
+    for (const auto& d : data) {
+      write_tile(dir, L, hash, d);
+      finished[d.tile] = 1;
+      ++run.tiles_done;
+    }
+    run.report(true);
+    if (run.stopping()) {
+      outcome.status = std::count(finished.begin(), finished.end(), 1) == L.tiles ? map_status::complete
+                                                                                  : map_status::interrupted;
+      break;
+    }
+  }
+  outcome.tiles_done = run.tiles_done;
+  outcome.wall_seconds = run.elapsed();
+  outcome.lane_steps_run = run.run_steps;
+  if (outcome.status == map_status::interrupted) return outcome;
+
+  assemble_from_tiles(spec, L, dir, hash, outcome.result);
+  return outcome;
+}
+
+}  // namespace rotorsweep

@@ -1,0 +1,154 @@
+// Map jobs: the observables' names, the spec's derived settings and its checks.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "map_parts.hpp"
+#include "pass.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/map.hpp"
+
+namespace rotorsweep {
+
+namespace {
+
+constexpr std::array<std::pair<map_observable, const char*>, 6> observable_names{{
+    {map_observable::mle, "mle"},
+    {map_observable::period, "period"},
+    {map_observable::amplitude, "amplitude"},
+    {map_observable::max_force, "max_force"},
+    {map_observable::contact_fraction, "contact_fraction"},
+    {map_observable::flag, "flag"},
+}};
+
+}  // namespace
+
+std::string to_string(map_observable o) {
+  for (const auto& [v, n] : observable_names)
+    if (v == o) return n;
+  return "?";
+}
+
+std::vector<map_observable> parse_map_observables(std::string_view list) {
+  std::vector<map_observable> out;
+  std::string known;
+  for (const auto& [v, n] : observable_names) known += (known.empty() ? "" : ", ") + std::string(n);
+  std::size_t pos = 0;
+  while (pos <= list.size()) {
+    const auto comma = std::min(list.find(',', pos), list.size());
+    const std::string item(list.substr(pos, comma - pos));
+    pos = comma + 1;
+    if (item.empty())
+      throw input_error("--observables: empty name in '" + std::string(list) + "' (known: " + known + ")");
+    bool found = false;
+    for (const auto& [v, n] : observable_names)
+      if (item == n) {
+        if (std::find(out.begin(), out.end(), v) != out.end())
+          throw input_error("--observables: '" + item + "' is listed twice");
+        out.push_back(v);
+        found = true;
+      }
+    if (!found) throw input_error("--observables: unknown observable '" + item + "' (known: " + known + ")");
+  }
+  return out;
+}
+
+bool map_spec::observes(map_observable o) const {
+  return std::find(observables.begin(), observables.end(), o) != observables.end();
+}
+
+int map_spec::window() const {
+  const int m = period_window > 0 ? period_window : 4 * period.max_period;
+  return std::max(1, std::min(integ.sections, m));
+}
+
+bool map_spec::keeps_sections() const { return observes(map_observable::period) || start.starts > 1; }
+
+int map_spec::rows_per_tile() const {
+  if (tile_rows > 0) return static_cast<int>(std::min<std::int64_t>(tile_rows, y.count));
+  // About 4096 pixel-starts per tile: small enough to lose little to a kill, large enough
+  // that the tile files stay few.
+  const double per_row = double(x.count) * start.starts;
+  return static_cast<int>(std::clamp<double>(std::ceil(4096.0 / per_row), 1.0, double(y.count)));
+}
+
+int map_spec::tile_count() const {
+  const int r = rows_per_tile();
+  return static_cast<int>((y.count + r - 1) / r);
+}
+
+namespace detail {
+lyapunov_settings map_lyapunov(const map_spec& s) {
+  lyapunov_settings ly = s.lyapunov;
+  ly.enabled = s.observes(map_observable::mle);
+  return ly;
+}
+
+double recorded_lanes(const map_spec& s) {
+  return detail::trajectories_of(detail::recorded_mode(map_lyapunov(s)));
+}
+}  // namespace detail
+
+using detail::map_lyapunov;
+using detail::recorded_lanes;
+using detail::row_params;
+
+double map_lane_steps(const map_spec& s) {
+  const double twin = recorded_lanes(s);
+  return double(s.x.count) * double(s.y.count) * s.start.starts * s.integ.steps_per_rev *
+         (double(s.integ.transient) + twin * s.integ.sections);
+}
+
+namespace detail {
+std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
+  param_set ps = s.params;
+  const auto yv = s.y.values();
+  set_param(ps, s.y.name, yv[static_cast<std::size_t>(r)]);
+  try {
+    return sample_params(ps, s.x);
+  } catch (const input_error& e) {
+    throw input_error(std::string(e.what()) + ", " + s.y.name + " = " +
+                      format_number(yv[static_cast<std::size_t>(r)]));
+  }
+}
+
+}  // namespace detail
+
+void check_map_spec(const map_spec& s) {
+  const auto& in = s.integ;
+  if (s.x.name == s.y.name) throw input_error("--x and --y sweep the same parameter '" + s.x.name + "'");
+  if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
+    throw input_error("--x/--y: at most 1048576 values per axis");
+  check_run_settings(in, s.start, map_lyapunov(s));
+  if (s.start.starts > 4096)
+    throw input_error("--starts must be in 1..4096, got " + std::to_string(s.start.starts));
+  if (s.observables.empty()) throw input_error("--observables: name at least one");
+  if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))
+    throw input_error("--period-tol must be a positive number");
+  if (s.period.max_period < 1) throw input_error("--period-max must be >= 1");
+  if (s.period_window < 0) throw input_error("--period-window must be >= 0 (0 = automatic)");
+  if (!(s.attractor_tol > 0) || !std::isfinite(s.attractor_tol))
+    throw input_error("--attractor-tol must be a positive number");
+  if (s.tile_rows < 0) throw input_error("--tile-rows must be >= 0 (0 = automatic)");
+  // Memory: the assembled outputs (double) and the largest batch a tile alone makes.
+  const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;
+  const double out_bytes =
+      pixels * (6 * 8.0 + 1 + 4 + (s.lyapunov.method == lyapunov_method::variational ? 32 : 0) +
+                (s.start.starts > 1 ? 32 + 4.0 / s.start.starts : 0));
+  const double tile_lanes =
+      double(s.rows_per_tile()) * (s.continuation_x ? 1 : double(s.x.count)) * s.start.starts;
+  const double bytes = out_bytes * 2 +
+                       tile_lanes * (ensemble_lane_bytes(s.prec, s.keeps_sections() ? s.window() : 0) + 80) +
+                       table_bytes(s.prec, in.steps_per_rev, s.params.base.blades);
+  const double avail = available_memory_bytes();
+  if (bytes > 0.8 * avail)
+    throw input_error("the map needs about " + format_number(bytes / 1073741824.0) +
+                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
+                      " GiB available: use a smaller grid or fewer starts");
+  // Every pixel valid: every row resolves with every x value (the first failure is named).
+  for (std::int64_t r = 0; r < s.y.count; ++r) row_params(s, r);
+}
+
+
+}  // namespace rotorsweep
