@@ -103,8 +103,8 @@ void advance_twin_pairs(ensemble<T>& e, const trig_table<T>& t, const advance_re
 template <class Arch, kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
 void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
                      std::size_t end) {
-  // One batch per lane group: interleaving two batches measured 8% slower on Zen 1 (the FP
-  // pipes are already full), see bench/RESULTS.md.
+  // One batch per lane group: two interleaved batches ran slower on Zen 1, whose FP pipes
+  // one batch already fills.
   using P = xsimd::batch<T, Arch>;
   constexpr std::size_t W = P::size;
   alignas(64) T sx[W], sy[W], svx[W], svy[W], sc[W], sok[W];

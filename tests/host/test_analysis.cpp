@@ -52,7 +52,7 @@ TEST(period, a_known_period_one_orbit) {
   spec.integ = {1024, 200, 20};
   auto be = rs::make_backend(rs::backend_named("auto"));
   const auto r = rs::run_bifurcation(spec, *be);
-  EXPECT_GT(r.contact_fraction[0], 0.0);
+  EXPECT_GT(r.values[rs::observable::contact_fraction][0], 0.0);
   const auto per = rs::detect_periods(r.sections_data, r.sections, r.samples, r.starts, {});
   EXPECT_EQ(per[0], 1);
 }

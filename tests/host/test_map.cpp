@@ -37,7 +37,7 @@ rs::map_spec small_map(const std::string& x, const std::string& y, int N, int tr
   s.integ.steps_per_rev = N;
   s.integ.transient = transient;
   s.integ.sections = sections;
-  s.observables = rs::parse_map_observables("mle,period,amplitude,max_force,contact_fraction,flag");
+  s.observables = rs::parse_observables("mle,period,amplitude,max_force,contact_fraction,flag");
   s.lyapunov.enabled = true;
   return s;
 }
@@ -49,12 +49,12 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 
 // Every array of two maps, to the bit (NaN included), starts and attractors too.
 void expect_same_map(const rs::map_result& a, const rs::map_result& b) {
-  EXPECT_TRUE(same_bits(a.mle, b.mle));
-  EXPECT_EQ(a.period, b.period);
-  EXPECT_TRUE(same_bits(a.amplitude, b.amplitude));
-  EXPECT_TRUE(same_bits(a.max_force, b.max_force));
-  EXPECT_TRUE(same_bits(a.contact_fraction, b.contact_fraction));
-  EXPECT_EQ(a.flag, b.flag);
+  EXPECT_TRUE(same_bits(a.values[rs::observable::mle], b.values[rs::observable::mle]));
+  EXPECT_EQ(a.values[rs::observable::period], b.values[rs::observable::period]);
+  EXPECT_TRUE(same_bits(a.values[rs::observable::amplitude], b.values[rs::observable::amplitude]));
+  EXPECT_TRUE(same_bits(a.values[rs::observable::max_force], b.values[rs::observable::max_force]));
+  EXPECT_TRUE(same_bits(a.values[rs::observable::contact_fraction], b.values[rs::observable::contact_fraction]));
+  EXPECT_EQ(a.values[rs::observable::flag], b.values[rs::observable::flag]);
   EXPECT_EQ(a.attractors, b.attractors);
   EXPECT_EQ(a.initial_states, b.initial_states);
 }
@@ -87,7 +87,7 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
   const auto out = rs::run_map(spec, *be, scratch(GetParam().label + "_rows").string(), quiet());
   ASSERT_EQ(out.status, rs::map_status::complete);
   const auto& m = out.result;
-  ASSERT_EQ(m.mle.size(), 15u);
+  ASSERT_EQ(m.values[rs::observable::mle].size(), 15u);
   const auto yv = spec.y.values();
   int chaotic = 0, periodic = 0;
   for (int r = 0; r < 3; ++r) {
@@ -97,14 +97,14 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
     const auto periods = rs::detect_periods(ref.sections_data, ref.sections, ref.samples, 1, spec.period);
     for (int c = 0; c < 5; ++c) {
       const std::size_t i = r * 5 + c;
-      EXPECT_EQ(m.mle[i], ref.mle[c]) << r << "," << c;
-      EXPECT_EQ(m.amplitude[i], ref.amplitude[c]);
-      EXPECT_EQ(m.max_force[i], ref.max_force[c]);
-      EXPECT_EQ(m.contact_fraction[i], ref.contact_fraction[c]);
-      EXPECT_EQ(m.flag[i], ref.flag[c]);
-      EXPECT_EQ(m.period[i], periods[c]) << r << "," << c;
-      chaotic += m.mle[i] > 0.1;
-      periodic += m.period[i] > 0;
+      EXPECT_EQ(m.values[rs::observable::mle][i], ref.values[rs::observable::mle][c]) << r << "," << c;
+      EXPECT_EQ(m.values[rs::observable::amplitude][i], ref.values[rs::observable::amplitude][c]);
+      EXPECT_EQ(m.values[rs::observable::max_force][i], ref.values[rs::observable::max_force][c]);
+      EXPECT_EQ(m.values[rs::observable::contact_fraction][i], ref.values[rs::observable::contact_fraction][c]);
+      EXPECT_EQ(m.values[rs::observable::flag][i], ref.values[rs::observable::flag][c]);
+      EXPECT_EQ(m.values[rs::observable::period][i], periods[c]) << r << "," << c;
+      chaotic += m.values[rs::observable::mle][i] > 0.1;
+      periodic += m.values[rs::observable::period][i] > 0;
     }
   }
   EXPECT_GT(chaotic, 0) << "the grid must hold chaotic pixels";
@@ -119,7 +119,7 @@ TEST_P(map_backend_test, observers_cover_all_recorded_revolutions) {
   auto be = make();
   for (const char* obs : {"amplitude,max_force,contact_fraction", "period,contact_fraction"}) {
     auto spec = small_map("omega=0.6:0.8:3", "y0=0.0100001:0.0100002:2", 256, 20, 40);
-    spec.observables = rs::parse_map_observables(obs);
+    spec.observables = rs::parse_observables(obs);
     spec.lyapunov.enabled = false;
     spec.period_window = 16;  // of the 40 sections
     ASSERT_LT(spec.window(), spec.integ.sections);
@@ -130,10 +130,10 @@ TEST_P(map_backend_test, observers_cover_all_recorded_revolutions) {
       const auto ref = rs::run_bifurcation(row_sweep(spec, r), *be);
       for (int c = 0; c < 3; ++c) {
         const std::size_t i = r * 3 + c;
-        EXPECT_EQ(out.result.contact_fraction[i], ref.contact_fraction[c]) << obs << " " << r << "," << c;
-        EXPECT_EQ(out.result.max_force[i], ref.max_force[c]) << obs;
-        EXPECT_EQ(out.result.amplitude[i], ref.amplitude[c]) << obs;
-        touching += ref.contact_fraction[c] > 0;
+        EXPECT_EQ(out.result.values[rs::observable::contact_fraction][i], ref.values[rs::observable::contact_fraction][c]) << obs << " " << r << "," << c;
+        EXPECT_EQ(out.result.values[rs::observable::max_force][i], ref.values[rs::observable::max_force][c]) << obs;
+        EXPECT_EQ(out.result.values[rs::observable::amplitude][i], ref.values[rs::observable::amplitude][c]) << obs;
+        touching += ref.values[rs::observable::contact_fraction][c] > 0;
       }
     }
     EXPECT_EQ(touching, 6) << "every pixel of this grid rubs";
@@ -143,7 +143,7 @@ TEST_P(map_backend_test, observers_cover_all_recorded_revolutions) {
 TEST_P(map_backend_test, continuation_rows_are_bifurcation_chains) {
   auto be = make();
   auto spec = small_map("omega=0.6:0.8:4", "y0=0.01000005:0.0100002:2", 256, 10, 20);
-  spec.observables = rs::parse_map_observables("amplitude,max_force,period");
+  spec.observables = rs::parse_observables("amplitude,max_force,period");
   spec.lyapunov.enabled = false;
   spec.continuation_x = true;
   const auto out = rs::run_map(spec, *be, scratch(GetParam().label + "_cont").string(), quiet());
@@ -153,8 +153,8 @@ TEST_P(map_backend_test, continuation_rows_are_bifurcation_chains) {
     b.continuation = true;
     const auto ref = rs::run_bifurcation(b, *be);
     for (int c = 0; c < 4; ++c) {
-      EXPECT_EQ(out.result.amplitude[r * 4 + c], ref.amplitude[c]) << r << "," << c;
-      EXPECT_EQ(out.result.max_force[r * 4 + c], ref.max_force[c]);
+      EXPECT_EQ(out.result.values[rs::observable::amplitude][r * 4 + c], ref.values[rs::observable::amplitude][c]) << r << "," << c;
+      EXPECT_EQ(out.result.values[rs::observable::max_force][r * 4 + c], ref.values[rs::observable::max_force][c]);
     }
   }
 }
@@ -209,7 +209,7 @@ TEST_P(map_backend_test, patch_order_of_the_lanes_changes_no_pixel) {
   expect_same_map(patched.result, rows.result);
   const auto& a = patched.result;
   int differ = 0;  // the pixels must differ, or a misplaced one would go unseen
-  for (std::size_t i = 1; i < a.amplitude.size(); ++i) differ += a.amplitude[i] != a.amplitude[i - 1];
+  for (std::size_t i = 1; i < a.values[rs::observable::amplitude].size(); ++i) differ += a.values[rs::observable::amplitude][i] != a.values[rs::observable::amplitude][i - 1];
   EXPECT_GT(differ, 30);
 }
 
@@ -262,10 +262,10 @@ TEST(map, spec_errors_are_input_errors) {
   t.x.count = 1 << 19;
   t.y.count = 1 << 19;  // 2.7e11 pixels: more memory than any machine
   EXPECT_THROW(rs::check_map_spec(t), rs::input_error);
-  EXPECT_THROW(rs::parse_map_observables("mle,chaos"), rs::input_error);
-  EXPECT_THROW(rs::parse_map_observables("mle,mle"), rs::input_error);
-  EXPECT_THROW(rs::parse_map_observables("mle,"), rs::input_error);
-  EXPECT_EQ(rs::parse_map_observables("flag,mle").size(), 2u);
+  EXPECT_THROW(rs::parse_observables("mle,chaos"), rs::input_error);
+  EXPECT_THROW(rs::parse_observables("mle,mle"), rs::input_error);
+  EXPECT_THROW(rs::parse_observables("mle,"), rs::input_error);
+  EXPECT_EQ(rs::parse_observables("flag,mle").size(), 2u);
 }
 
 TEST(map, lane_steps_count_twins_and_tiles_cover_the_grid) {
@@ -287,7 +287,7 @@ TEST(map, lane_steps_count_twins_and_tiles_cover_the_grid) {
 TEST(map, identical_starts_find_one_attractor) {
   auto be = rs::make_backend(rs::backend_named("scalar", 0));
   auto spec = small_map("omega=0.35:0.8:4", "y0=0.0100001:0.0100002:2", 128, 30, 64);
-  spec.observables = rs::parse_map_observables("period");
+  spec.observables = rs::parse_observables("period");
   spec.lyapunov.enabled = false;
   spec.start.starts = 3;
   spec.start.box = std::array<double, 4>{0, 0, 0, 0};

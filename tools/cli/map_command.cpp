@@ -64,7 +64,7 @@ class map_command final : public command {
   map->add_option("--y", y_, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();
   map->add_option(
          "--observables", observables_,
-         "comma-separated: mle, period, amplitude, max_force, contact_fraction, flag (one integration)")
+         "comma-separated: " + observable_names() + " (one integration)")
       ->capture_default_str();
   map->add_option("--continuation", continuation_, "x: each row is a chain along x (the paper's method)");
   map->add_option("--sections,--periods", spec_.integ.sections,
@@ -107,13 +107,13 @@ class map_command final : public command {
       spec_.params = model_from(common_);
       spec_.x = parse_axis(x_);
       spec_.y = parse_axis(y_);
-      spec_.observables = parse_map_observables(observables_);
+      spec_.observables = parse_observables(observables_);
       if (!continuation_.empty() && continuation_ != "x")
         throw input_error("--continuation: only x is supported (each row is a chain along x), got '" +
                               continuation_ + "'");
       spec_.continuation_x = continuation_ == "x";
       spec_.prec = parse_precision(common_.precision);
-      spec_.lyapunov = {spec_.observes(map_observable::mle), parse_lyapunov_method(method_), eps_};
+      spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
       apply_run_options(run_, spec_.start);
       check_map_spec(spec_);
       auto be = backend_from(common_);
@@ -165,7 +165,7 @@ class map_command final : public command {
       write_map_outputs(common_.out, spec_, outcome, *be, ctx);
       finish_map_dir(common_.out);
       std::size_t flagged = 0;
-      for (auto f : outcome.result.flag) flagged += f;
+      for (double f : outcome.result.values[observable::flag]) flagged += f != 0;
       std::fprintf(
           stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
           prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),

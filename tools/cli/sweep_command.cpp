@@ -84,8 +84,7 @@ class sweep_command final : public command {
     spec.prec = parse_precision(common_.precision);
     apply_run_options(run_, spec.start);
     const auto coord = parse_plot_coord(plot_);
-    if (!(period_tol_ > 0) || !std::isfinite(period_tol_)) throw input_error("--period-tol must be a positive number");
-    if (period_max_ < 1) throw input_error("--period-max must be >= 1");
+    spec.period = {period_tol_, period_max_};
     check_spec(spec);
     // The convergence run at 2N is checked now, not after the first run has taken its time.
     auto fine = spec;
@@ -106,8 +105,6 @@ class sweep_command final : public command {
     progress_line progress;
     auto result = run_bifurcation(spec, *be, std::ref(progress));
     run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
-    ctx.period_tol = period_tol_;
-    ctx.period_max = period_max_;
     if (check_convergence_) {
       std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
       progress_line p2;
@@ -121,7 +118,7 @@ class sweep_command final : public command {
     else
       write_bifurcation_outputs(common_.out, spec, result, *be, ctx, coord);
     std::size_t flagged = 0;
-    for (auto f : result.flag) flagged += f;
+    for (double f : result.values[observable::flag]) flagged += f != 0;
     std::fprintf(stderr,
                  "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
                  "%d threads)%s -> %s\n",

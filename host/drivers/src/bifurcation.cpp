@@ -91,14 +91,12 @@ void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifur
   const int S = e.sections;
   const T* src = e.section_data.data() + lane * S * 4;
   std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
-  const auto o =
-      detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts]);
-  if (spec.lyapunov.enabled) r.mle[out] = o.mle;
-  if (spec.lyapunov.spectrum()) std::copy(o.spectrum.begin(), o.spectrum.end(), r.spectrum.begin() + out * 4);
-  r.flag[out] = o.flag;
-  r.max_force[out] = o.max_force;
-  r.amplitude[out] = o.amplitude;
-  r.contact_fraction[out] = o.contact_fraction;
+  std::array<double, 4> spectrum{};
+  const auto v = detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts],
+                                        &spectrum);
+  for (const auto& o : observable_table())
+    if (o.id != observable::period && r.values.has(o.id)) r.values[o.id][out] = v[int(o.id)];
+  if (spec.lyapunov.spectrum()) std::copy(spectrum.begin(), spectrum.end(), r.spectrum.begin() + out * 4);
 }
 
 template <class T>
@@ -198,6 +196,9 @@ void check_spec(const bifurcation_spec& spec) {
   const auto& in = spec.integ;
   check_run_settings(in, spec.start, spec.lyapunov);
   if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
+  if (!(spec.period.tol > 0) || !std::isfinite(spec.period.tol))
+    throw input_error("--period-tol must be a positive number");
+  if (spec.period.max_period < 1) throw input_error("--period-max must be >= 1");
   // Memory: outputs in double plus the ensemble (state, coefficients, observers, sections).
   const double lanes_out = double(spec.axis.count) * spec.start.starts;
   const int kept = spec.keep_sections ? in.sections : 0;
@@ -236,13 +237,10 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   const std::size_t out = static_cast<std::size_t>(r.count) * r.starts;
   if (!spec.keep_sections) r.sections = 0;
   r.sections_data.assign(out * r.sections * 4, 0.0);
-  if (spec.lyapunov.enabled) r.mle.assign(out, 0.0);
+  for (const auto& o : observable_table())
+    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections)) r.values.allocate(o.id, out);
   if (spec.lyapunov.spectrum()) r.spectrum.assign(out * 4, 0.0);
   r.initial_states = start_states(spec, r.samples);
-  r.max_force.assign(out, 0.0);
-  r.amplitude.assign(out, 0.0);
-  r.contact_fraction.assign(out, 0.0);
-  r.flag.assign(out, 0);
   const auto t0 = std::chrono::steady_clock::now();
   if (spec.prec == precision::float64)
     run_typed<double>(spec, be, progress, r);
@@ -250,6 +248,10 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
     run_typed<float>(spec, be, progress, r);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.lane_steps = planned_lane_steps(spec);
+  if (r.values.has(observable::period)) {
+    const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, spec.period);
+    std::copy(periods.begin(), periods.end(), r.values[observable::period].begin());
+  }
   return r;
 }
 

@@ -73,7 +73,7 @@ std::string map_job_json(const map_spec& s, const backend& be) {
   nlohmann::ordered_json obs = nlohmann::ordered_json::array();
   for (auto o : s.observables) obs.push_back(to_string(o));
   j["observables"] = obs;
-  if (s.observes(map_observable::mle))
+  if (s.observes(observable::mle))
     j["lyapunov"] = {{"method", to_string(s.lyapunov.method)}, {"eps", number_text(s.lyapunov.eps)}};
   if (s.keeps_sections())
     j["periods"] = {
@@ -105,7 +105,80 @@ bool get(std::ifstream& in, V& v) {
   return static_cast<bool>(in);
 }
 
+// An observable's values in a tile file: reals as float64, whole numbers in their own type.
+std::size_t tile_value_bytes(observable o) {
+  switch (info_of(o).type) {
+    case observable_type::int32:
+      return 4;
+    case observable_type::uint8:
+      return 1;
+    default:
+      return 8;
+  }
+}
+
+template <class V>
+void put_as(std::ofstream& o, const std::vector<double>& v) {
+  const std::vector<V> tmp(v.begin(), v.end());
+  put(o, tmp);
+}
+
+template <class V>
+bool get_as(std::ifstream& in, std::vector<double>& v) {
+  std::vector<V> tmp(v.size());
+  if (!get(in, tmp)) return false;
+  std::copy(tmp.begin(), tmp.end(), v.begin());
+  return true;
+}
+
+void put_column(std::ofstream& o, observable ob, const std::vector<double>& v) {
+  switch (tile_value_bytes(ob)) {
+    case 4:
+      return put_as<std::int32_t>(o, v);
+    case 1:
+      return put_as<std::uint8_t>(o, v);
+    default:
+      return put(o, v);
+  }
+}
+
+bool get_column(std::ifstream& in, observable ob, std::vector<double>& v) {
+  switch (tile_value_bytes(ob)) {
+    case 4:
+      return get_as<std::int32_t>(in, v);
+    case 1:
+      return get_as<std::uint8_t>(in, v);
+    default:
+      return get(in, v);
+  }
+}
+
 }  // namespace
+
+bool layout::computes(observable o) const { return computed(o, mle, period); }
+
+void layout::allocate(tile_data& d, int t) const {
+  d.tile = t;
+  d.row0 = row0(t);
+  d.rows = rows(t);
+  const std::size_t n = lanes(t);
+  for (const auto& o : observable_table())
+    if (computes(o.id)) d.values.allocate(o.id, n);
+  if (spectrum) d.spectrum.assign(n * 4, 0.0);
+  if (attractors) {
+    d.attractors.assign(pixels(t), 0);
+    d.initial.assign(n * 4, 0.0);
+  }
+}
+
+std::size_t layout::file_bytes(int t) const {
+  const std::size_t n = lanes(t);
+  std::size_t per_lane = 0;
+  for (const auto& o : observable_table())
+    if (computes(o.id)) per_lane += tile_value_bytes(o.id);
+  return sizeof(tile_header) + n * per_lane + n * 8 * ((spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
+         (attractors ? pixels(t) * 4 : 0);
+}
 
 void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const tile_data& d) {
   atomic_file f(tile_path(dir, d.tile));
@@ -123,13 +196,9 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
   h.has_period = L.period;
   h.has_attractors = L.attractors;
   o.write(reinterpret_cast<const char*>(&h), sizeof h);
-  if (L.mle) put(o, d.mle);
+  for (const auto& ob : observable_table())
+    if (L.computes(ob.id)) put_column(o, ob.id, d.values[ob.id]);
   if (L.spectrum) put(o, d.spectrum);
-  if (L.period) put(o, d.period);
-  put(o, d.amplitude);
-  put(o, d.max_force);
-  put(o, d.contact_fraction);
-  put(o, d.flag);
   if (L.attractors) {
     put(o, d.attractors);
     put(o, d.initial);
@@ -156,15 +225,13 @@ tile_data read_tile(const fs::path& dir, const layout& L, int t) {
   tile_header h{};
   in.read(reinterpret_cast<char*>(&h), sizeof h);
   bool ok = static_cast<bool>(in);
-  if (L.mle) ok = ok && get(in, d.mle);
+  for (const auto& ob : observable_table())
+    if (L.computes(ob.id)) ok = ok && get_column(in, ob.id, d.values[ob.id]);
   if (L.spectrum) ok = ok && get(in, d.spectrum);
-  if (L.period) ok = ok && get(in, d.period);
-  ok = ok && get(in, d.amplitude) && get(in, d.max_force) && get(in, d.contact_fraction) && get(in, d.flag);
   if (L.attractors) ok = ok && get(in, d.attractors) && get(in, d.initial);
   if (!ok) throw std::runtime_error("cannot read " + tile_path(dir, t).string());
   return d;
 }
-
 
 void write_manifest(const fs::path& dir, const std::string& job, bool complete) {
   nlohmann::ordered_json m;

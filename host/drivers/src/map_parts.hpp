@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rotorsweep/map.hpp"
+#include "rotorsweep/observables.hpp"
 
 namespace rotorsweep::detail {
 
@@ -21,7 +22,8 @@ double recorded_lanes(const map_spec& s);
 /// The pixels of row r (the y value set first, then every x value), resolved and validated.
 std::vector<model_params> row_params(const map_spec& s, std::int64_t r);
 
-inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '1'};
+// 02: the observables' columns in the table's order.
+inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '2'};
 
 struct tile_header {
   char magic[8];
@@ -35,9 +37,9 @@ struct tile_header {
 /// One tile's results, [rows][NX][K] (attractors [rows][NX]).
 struct tile_data {
   int tile = 0, row0 = 0, rows = 0;
-  std::vector<double> mle, spectrum, amplitude, max_force, contact_fraction, initial;
-  std::vector<std::int32_t> period, attractors;
-  std::vector<std::uint8_t> flag;
+  observable_columns values;
+  std::vector<double> spectrum, initial;
+  std::vector<std::int32_t> attractors;
 };
 
 /// Which rows a tile holds and which results a tile file carries.
@@ -49,7 +51,7 @@ struct layout {
       : s(spec),
         rows_per_tile(spec.rows_per_tile()),
         tiles(spec.tile_count()),
-        mle(spec.observes(map_observable::mle)),
+        mle(spec.observes(observable::mle)),
         spectrum(mle && spec.lyapunov.method == lyapunov_method::variational),
         period(spec.keeps_sections()),
         attractors(spec.start.starts > 1) {}
@@ -59,29 +61,10 @@ struct layout {
   }
   std::size_t pixels(int t) const { return std::size_t(rows(t)) * std::size_t(s.x.count); }
   std::size_t lanes(int t) const { return pixels(t) * s.start.starts; }
-
-  void allocate(tile_data& d, int t) const {
-    d.tile = t;
-    d.row0 = row0(t);
-    d.rows = rows(t);
-    const std::size_t n = lanes(t);
-    if (mle) d.mle.assign(n, 0.0);
-    if (spectrum) d.spectrum.assign(n * 4, 0.0);
-    if (period) d.period.assign(n, 0);
-    d.amplitude.assign(n, 0.0);
-    d.max_force.assign(n, 0.0);
-    d.contact_fraction.assign(n, 0.0);
-    d.flag.assign(n, 0);
-    if (attractors) {
-      d.attractors.assign(pixels(t), 0);
-      d.initial.assign(n * 4, 0.0);
-    }
-  }
-  std::size_t file_bytes(int t) const {
-    const std::size_t n = lanes(t);
-    return sizeof(tile_header) + n * 8 * (3 + (mle ? 1 : 0) + (spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
-           n * (period ? 4 : 0) + n + (attractors ? pixels(t) * 4 : 0);
-  }
+  /// Whether the map computes (and its tiles carry) observable o.
+  bool computes(observable o) const;
+  void allocate(tile_data& d, int t) const;
+  std::size_t file_bytes(int t) const;
 };
 
 /// The job's hash that tile files carry.

@@ -68,19 +68,18 @@ struct runner {
 
   template <class T>
   void gather(const ensemble<T>& e, std::size_t lane, tile_data& d, std::size_t out, const model_params& p) {
-    const auto o = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p);
-    if (L.mle) d.mle[out] = o.mle;
-    if (L.spectrum) std::copy(o.spectrum.begin(), o.spectrum.end(), d.spectrum.begin() + out * 4);
-    d.flag[out] = o.flag;
-    d.max_force[out] = o.max_force;
-    d.amplitude[out] = o.amplitude;
-    d.contact_fraction[out] = o.contact_fraction;
+    std::array<double, 4> spectrum{};
+    const auto v = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p, &spectrum);
+    for (const auto& o : observable_table())
+      if (o.id != observable::period && L.computes(o.id)) d.values[o.id][out] = v[int(o.id)];
+    if (L.spectrum) std::copy(spectrum.begin(), spectrum.end(), d.spectrum.begin() + out * 4);
     if (L.period) {
       const int M = s.window();
       std::vector<double> sec(std::size_t(M) * 4);
       const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
       std::copy(src, src + M * 4, sec.begin());
-      d.period[out] = o.flag ? 0 : detect_period(sec.data(), M, p, s.period);
+      d.values[observable::period][out] =
+          v[int(observable::flag)] != 0 ? 0 : detect_period(sec.data(), M, p, s.period);
     }
   }
 
@@ -91,8 +90,13 @@ struct runner {
     std::vector<double> sec(std::size_t(K) * M * 4);
     const T* src = e.section_data.data() + lane0 * std::size_t(e.sections) * 4;
     std::copy(src, src + sec.size(), sec.begin());
-    d.attractors[pixel] = count_attractors(sec.data(), M, d.period.data() + pixel * K,
-                                           d.flag.data() + pixel * K, K, p, s.attractor_tol);
+    std::vector<std::int32_t> periods(std::size_t(K), 0);
+    std::vector<std::uint8_t> flags(std::size_t(K), 0);
+    for (std::size_t k = 0; k < std::size_t(K); ++k) {
+      periods[k] = static_cast<std::int32_t>(d.values[observable::period][pixel * K + k]);
+      flags[k] = static_cast<std::uint8_t>(d.values[observable::flag][pixel * K + k]);
+    }
+    d.attractors[pixel] = count_attractors(sec.data(), M, periods.data(), flags.data(), K, p, s.attractor_tol);
   }
 
   // The pixel parameters of every row of a batch, in order.
@@ -287,13 +291,9 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
   r.starts = spec.start.starts;
   r.x_values = spec.x.values();
   r.y_values = spec.y.values();
-  if (L.mle) r.mle.assign(n, 0.0);
+  for (const auto& ob : observable_table())
+    if (L.computes(ob.id)) r.values.allocate(ob.id, n);
   if (L.spectrum) r.spectrum.assign(n * 4, 0.0);
-  if (L.period) r.period.assign(n, 0);
-  r.amplitude.assign(n, 0.0);
-  r.max_force.assign(n, 0.0);
-  r.contact_fraction.assign(n, 0.0);
-  r.flag.assign(n, 0);
   if (L.attractors) {
     r.attractors.assign(NX * NY, 0);
     r.initial_states.assign(n * 4, 0.0);
@@ -306,13 +306,9 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
     auto place = [&](const auto& src, auto& dst, std::size_t per) {
       std::copy(src.begin(), src.end(), dst.begin() + o * per);
     };
-    if (L.mle) place(d.mle, r.mle, 1);
+    for (const auto& ob : observable_table())
+      if (L.computes(ob.id)) place(d.values[ob.id], r.values[ob.id], 1);
     if (L.spectrum) place(d.spectrum, r.spectrum, 4);
-    if (L.period) place(d.period, r.period, 1);
-    place(d.amplitude, r.amplitude, 1);
-    place(d.max_force, r.max_force, 1);
-    place(d.contact_fraction, r.contact_fraction, 1);
-    place(d.flag, r.flag, 1);
     if (L.attractors) {
       std::copy(d.attractors.begin(), d.attractors.end(), r.attractors.begin() + std::size_t(d.row0) * NX);
       place(d.initial, r.initial_states, 4);

@@ -11,50 +11,7 @@
 
 namespace rotorsweep {
 
-namespace {
-
-constexpr std::array<std::pair<map_observable, const char*>, 6> observable_names{{
-    {map_observable::mle, "mle"},
-    {map_observable::period, "period"},
-    {map_observable::amplitude, "amplitude"},
-    {map_observable::max_force, "max_force"},
-    {map_observable::contact_fraction, "contact_fraction"},
-    {map_observable::flag, "flag"},
-}};
-
-}  // namespace
-
-std::string to_string(map_observable o) {
-  for (const auto& [v, n] : observable_names)
-    if (v == o) return n;
-  return "?";
-}
-
-std::vector<map_observable> parse_map_observables(std::string_view list) {
-  std::vector<map_observable> out;
-  std::string known;
-  for (const auto& [v, n] : observable_names) known += (known.empty() ? "" : ", ") + std::string(n);
-  std::size_t pos = 0;
-  while (pos <= list.size()) {
-    const auto comma = std::min(list.find(',', pos), list.size());
-    const std::string item(list.substr(pos, comma - pos));
-    pos = comma + 1;
-    if (item.empty())
-      throw input_error("--observables: empty name in '" + std::string(list) + "' (known: " + known + ")");
-    bool found = false;
-    for (const auto& [v, n] : observable_names)
-      if (item == n) {
-        if (std::find(out.begin(), out.end(), v) != out.end())
-          throw input_error("--observables: '" + item + "' is listed twice");
-        out.push_back(v);
-        found = true;
-      }
-    if (!found) throw input_error("--observables: unknown observable '" + item + "' (known: " + known + ")");
-  }
-  return out;
-}
-
-bool map_spec::observes(map_observable o) const {
+bool map_spec::observes(observable o) const {
   return std::find(observables.begin(), observables.end(), o) != observables.end();
 }
 
@@ -63,7 +20,7 @@ int map_spec::window() const {
   return std::max(1, std::min(integ.sections, m));
 }
 
-bool map_spec::keeps_sections() const { return observes(map_observable::period) || start.starts > 1; }
+bool map_spec::keeps_sections() const { return observes(observable::period) || start.starts > 1; }
 
 int map_spec::rows_per_tile() const {
   if (tile_rows > 0) return static_cast<int>(std::min<std::int64_t>(tile_rows, y.count));
@@ -81,7 +38,7 @@ int map_spec::tile_count() const {
 namespace detail {
 lyapunov_settings map_lyapunov(const map_spec& s) {
   lyapunov_settings ly = s.lyapunov;
-  ly.enabled = s.observes(map_observable::mle);
+  ly.enabled = s.observes(observable::mle);
   return ly;
 }
 

@@ -1,5 +1,7 @@
 #include "rotorsweep/output.hpp"
 
+#include <algorithm>
+
 #include <cstring>
 #include <fcntl.h>
 #include <stdexcept>
@@ -98,9 +100,26 @@ void write_npy(const std::filesystem::path& path, std::span<const double> data,
   } else if (dtype == npy_dtype::f4) {
     const std::vector<float> tmp(data.begin(), data.end());
     write_npy_raw(path, std::span<const float>(tmp), shape, dtype);
+  } else if (dtype == npy_dtype::i4) {
+    // Whole numbers held exactly in double (periods, counts).
+    std::vector<std::int32_t> tmp(data.size());
+    std::transform(data.begin(), data.end(), tmp.begin(), [](double v) { return static_cast<std::int32_t>(v); });
+    write_npy_raw(path, std::span<const std::int32_t>(tmp), shape, dtype);
   } else {
-    throw std::logic_error("write_npy: doubles go out as f8 or f4");
+    std::vector<std::uint8_t> tmp(data.size());
+    std::transform(data.begin(), data.end(), tmp.begin(), [](double v) { return static_cast<std::uint8_t>(v); });
+    write_npy_raw(path, std::span<const std::uint8_t>(tmp), shape, dtype);
   }
+}
+
+const std::vector<array_format>& array_formats() {
+  static const std::vector<array_format> formats{{"npy", ".npy", &write_npy}};
+  return formats;
+}
+
+void write_array(const std::filesystem::path& dir, const std::string& stem, std::span<const double> data,
+                 const std::vector<std::int64_t>& shape, npy_dtype type) {
+  for (const auto& f : array_formats()) f.write(dir / (stem + f.extension), data, shape, type);
 }
 
 

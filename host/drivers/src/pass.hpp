@@ -9,6 +9,7 @@
 
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/observables.hpp"
 
 namespace rotorsweep::detail {
 
@@ -73,39 +74,36 @@ bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   return run(in.transient, in.transient + in.sections);
 }
 
-// A lane's observables after a pass of `sections` recorded revolutions at model p, in
-// double; NaN (flag set) for a lane that was stopped.
-struct lane_observables {
-  std::uint8_t flag = 0;
-  double max_force = 0, amplitude = 0, contact_fraction = 0;
-  double mle = 0;                    // lyapunov only
-  std::array<double, 4> spectrum{};  // variational only, descending
-};
-
+// Every observable of a lane after a pass of `sections` recorded revolutions at model p, in
+// double, but its period (which needs the kept sections); NaN where the lane was stopped.
+// spectrum, when given, receives the variational spectrum, descending.
 template <class T>
-lane_observables observables_of(const ensemble<T>& e, std::size_t lane, const lyapunov_settings& ly,
-                                int sections, const model_params& p) {
-  lane_observables o;
+lane_values observables_of(const ensemble<T>& e, std::size_t lane, const lyapunov_settings& ly, int sections,
+                           const model_params& p, std::array<double, 4>* spectrum = nullptr) {
+  lane_values v{};
   const bool bad = e.flag[lane] != 0;
   const double nan = std::nan("");
-  o.flag = e.flag[lane];
-  o.max_force = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
-  o.amplitude = bad ? nan : std::sqrt(double(e.max_r2[lane]));
-  o.contact_fraction =
+  v[int(observable::flag)] = e.flag[lane];
+  v[int(observable::max_force)] = bad ? nan : double(e.max_force_h[lane]) * e.force_scale[lane];
+  v[int(observable::amplitude)] = bad ? nan : std::sqrt(double(e.max_r2[lane]));
+  v[int(observable::contact_fraction)] =
       bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
   if (ly.enabled) {
     const double t = sections * 6.283185307179586 / p.spin();
+    double& mle = v[int(observable::mle)];
     if (ly.method == lyapunov_method::variational) {
-      for (int k = 0; k < 4; ++k) o.spectrum[k] = bad ? nan : e.log_r[k][lane] / t;
-      std::sort(o.spectrum.begin(), o.spectrum.end(), [](double a, double b) { return a > b; });
-      o.mle = o.spectrum[0];
+      std::array<double, 4> sp;
+      for (int k = 0; k < 4; ++k) sp[k] = bad ? nan : e.log_r[k][lane] / t;
+      std::sort(sp.begin(), sp.end(), [](double a, double b) { return a > b; });
+      mle = sp[0];
+      if (spectrum) *spectrum = sp;
     } else if (ly.method == lyapunov_method::tangent) {
-      o.mle = bad ? nan : e.log_r[0][lane] / t;
+      mle = bad ? nan : e.log_r[0][lane] / t;
     } else {
-      o.mle = bad ? nan : e.log_sum[lane] / t;
+      mle = bad ? nan : e.log_sum[lane] / t;
     }
   }
-  return o;
+  return v;
 }
 
 }  // namespace rotorsweep::detail

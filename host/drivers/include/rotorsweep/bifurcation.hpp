@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "rotorsweep/analysis.hpp"
 #include "rotorsweep/backend.hpp"
+#include "rotorsweep/observables.hpp"
 #include "rotorsweep/params.hpp"
 #include "rotorsweep/sweep.hpp"
 
@@ -72,6 +74,7 @@ struct bifurcation_spec {
   precision prec = precision::float64;
   bool keep_sections = true;  // false: integrate the recorded revolutions without storing them
   lyapunov_settings lyapunov;
+  period_settings period;  // periods of the kept sections
 };
 
 /// Everything a sweep produced, in double whatever the precision (float values are exact).
@@ -81,14 +84,12 @@ struct bifurcation_result {
   std::int64_t count = 0;
   int starts = 1;
   int sections = 0;
-  std::vector<double> sections_data;     // [count][starts][sections][4]
-  std::vector<double> initial_states;    // [count][starts][4]
-  std::vector<double> max_force;         // [count][starts], N
-  std::vector<double> amplitude;         // [count][starts], max sqrt(x^2 + y^2), m
-  std::vector<double> contact_fraction;  // [count][starts]
-  std::vector<std::uint8_t> flag;        // [count][starts], 1 = non-finite or runaway
-  std::vector<double> mle;               // [count][starts], 1/s (lyapunov runs only)
-  std::vector<double> spectrum;          // [count][starts][4], 1/s, descending (variational)
+  std::vector<double> sections_data;   // [count][starts][sections][4]
+  std::vector<double> initial_states;  // [count][starts][4]
+  // Every observable the run computed (observables.hpp), [count][starts]: mle with a
+  // Lyapunov method, period where sections are kept, the observers always.
+  observable_columns values;
+  std::vector<double> spectrum;  // [count][starts][4], 1/s, descending (variational)
   double wall_seconds = 0;
   double lane_steps = 0;
 };

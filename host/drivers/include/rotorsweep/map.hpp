@@ -15,15 +15,9 @@
 #include "rotorsweep/analysis.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/observables.hpp"
 
 namespace rotorsweep {
-
-/// What a map can show per pixel.
-enum class map_observable { mle, period, amplitude, max_force, contact_fraction, flag };
-
-std::string to_string(map_observable o);
-/// Parses a comma-separated list ("mle,period"); input_error on an unknown or repeated name.
-std::vector<map_observable> parse_map_observables(std::string_view list);
 
 /// A map job. The grid is NY rows (y values) by NX columns (x values); row 0 is y.from.
 struct map_spec {
@@ -38,10 +32,10 @@ struct map_spec {
   period_settings period;
   int period_window = 0;        // M: last sections kept for periods and attractors (0 = automatic)
   double attractor_tol = 1e-3;  // scaled state: starts on the same periodic orbit
-  std::vector<map_observable> observables;
+  std::vector<observable> observables;
   int tile_rows = 0;  // rows per tile (0 = automatic)
 
-  bool observes(map_observable o) const;
+  bool observes(observable o) const;
   /// M after defaults: min(sections, max(2 max_period, 4 max_period)).
   int window() const;
   /// Whether sections must be kept (periods or attractors asked for).
@@ -62,11 +56,10 @@ struct map_result {
   std::int64_t nx = 0, ny = 0;
   int starts = 1;
   std::vector<double> x_values, y_values;
-  std::vector<double> mle;           // 1/s; empty unless observed
-  std::vector<double> spectrum;      // [..][4], variational mle only
-  std::vector<std::int32_t> period;  // 0 = not periodic; empty unless kept
-  std::vector<double> amplitude, max_force, contact_fraction;
-  std::vector<std::uint8_t> flag;
+  // Every observable the map computed (observables.hpp): mle when observed, period when
+  // sections are kept, the observers always.
+  observable_columns values;
+  std::vector<double> spectrum;          // [..][4], variational mle only
   std::vector<std::int32_t> attractors;  // [NY][NX]; K > 1 only
   std::vector<double> initial_states;    // [..][4]; K > 1 only
 };

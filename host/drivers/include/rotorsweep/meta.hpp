@@ -20,8 +20,6 @@ struct run_context {
   std::string preset;
   std::string plot;
   double convergence_max_diff = -1;  // scaled state, < 0 = not checked
-  double period_tol = 1e-6;
-  int period_max = 32;
 };
 
 /// meta.json text for a finished sweep.

@@ -40,7 +40,8 @@ enum class npy_dtype { f8, f4, u1, i4 };
 /// The NPY 1.0 header (magic, version, length, dict padded to 64 bytes) for a C-order array.
 std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape);
 
-/// Writes doubles as float64 (f8) or float32 (f4), atomically.
+/// Writes doubles as float64 (f8) or float32 (f4), or whole numbers held in doubles as int32
+/// (i4) or uint8 (u1), atomically.
 void write_npy(const std::filesystem::path& path, std::span<const double> data,
                const std::vector<std::int64_t>& shape, npy_dtype dtype = npy_dtype::f8);
 /// Writes bytes as uint8, atomically.
@@ -50,6 +51,21 @@ void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> 
 /// Writes 32-bit integers as int32, atomically.
 void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> data,
                const std::vector<std::int64_t>& shape);
+
+/// An array file format: how a named array of a run is written. Every array a run writes goes
+/// through write_array, which writes it in each format of array_formats() (NPY): a format is
+/// its writer and its row there.
+struct array_format {
+  const char* name;
+  const char* extension;
+  void (*write)(const std::filesystem::path& file, std::span<const double> data,
+                const std::vector<std::int64_t>& shape, npy_dtype type);
+};
+const std::vector<array_format>& array_formats();
+
+/// dir/stem.<extension> for every array format.
+void write_array(const std::filesystem::path& dir, const std::string& stem, std::span<const double> data,
+                 const std::vector<std::int64_t>& shape, npy_dtype type = npy_dtype::f8);
 
 /// Creates `dir` if needed and proves it writable; input_error otherwise.
 void ensure_writable_dir(const std::filesystem::path& dir);

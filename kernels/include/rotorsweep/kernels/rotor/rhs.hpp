@@ -154,9 +154,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void finish_rhs(const state4<T>& s, const lane_c
 /// rhs of one lane once its stage's farthest blade f is known, with q (penetration_shared),
 /// u and the farthest blade's key Dm: the farthest blade's contact, and the others only where
 /// the runner-up touches too (0.15 % of the reference case's stages). A warp whose lanes touch
-/// with different blades then runs the contact code once per stage instead of once per blade:
-/// H200, 1M lanes, float 1.05x and double 1.03x over a loop over the blades (float) and an
-/// index-chosen farthest blade (double); the same bytes in double (bench/RESULTS.md).
+/// with different blades then runs the contact code once per stage instead of once per blade.
 template <contact_law Law, int Blades, bool Jac, class T, class Trig>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void rhs_reached(const state4<T>& s, const lane_coeffs<T>& p,
                                                  const Trig& trig, int blades, const T& u, const T& q,
