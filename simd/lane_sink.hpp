@@ -13,6 +13,7 @@
 
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/kernels/rotor/advance_lane.hpp"
+#include "rotorsweep/lane_fields.hpp"
 
 namespace rotorsweep::detail {
 namespace {
@@ -21,20 +22,10 @@ namespace {
 template <class T>
 inline kernels::soa_lanes<T> lanes_of(ensemble<T>& e) {
   kernels::soa_lanes<T> d{};
-  d.x = e.x.data();
-  d.y = e.y.data();
-  d.vx = e.vx.data();
-  d.vy = e.vy.data();
-  d.max_force_h = e.max_force_h.data();
-  d.max_r2 = e.max_r2.data();
-  d.tx = e.tx.data();
-  d.ty = e.ty.data();
-  d.tvx = e.tvx.data();
-  d.tvy = e.tvy.data();
-  d.log_sum = e.log_sum.data();
-  for (int f = 0; f < kernels::coeff_count; ++f) d.coeffs[f] = e.coeffs[f].data();
-  for (int k = 0; k < 16; ++k) d.tangent[k] = e.tangent[k].data();
-  for (int k = 0; k < 4; ++k) d.log_r[k] = e.log_r[k].data();
+  kernels::lane_outputs<T> out{};
+  for_each_value_field(e, d, [](int, std::vector<T>& host, T*& view, field_use, int) { view = host.data(); });
+  for_each_count_field(e, d, out,
+                       [](int, std::vector<double>& host, double*& view, field_use, int) { view = host.data(); });
   return d;
 }
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "cuda_check.hpp"
-#include "lane_fields.hpp"
+#include "rotorsweep/lane_fields.hpp"
 
 namespace rotorsweep::cuda {
 

@@ -103,10 +103,10 @@ class range_runner {
   // The kernels' view of part i's lanes in buffer b at lane offset o.
   device_lanes<T> view(device_buffers<T>& b, std::size_t o, std::size_t m) {
     device_lanes<T> d{};
-    for_each_value_field(e_, d.soa, [&](int row, T*, T*& dev, field_use, int) {
+    for_each_value_field(e_, d.soa, [&](int row, std::vector<T>&, T*& dev, field_use, int) {
       dev = b.values + std::size_t(row) * b.lanes + o;
     });
-    for_each_count_field(e_, d.soa, d.out, [&](int row, double*, double*& dev, field_use, int) {
+    for_each_count_field(e_, d.soa, d.out, [&](int row, std::vector<double>&, double*& dev, field_use, int) {
       dev = b.counts + std::size_t(row) * b.lanes + o;
     });
     d.out.sections = b.sections_data + o * 4 * e_.sections;
@@ -127,13 +127,13 @@ class range_runner {
     const lane_stream& sl = stream(k);
     const cudaStream_t st = sl.stream;
     device_lanes<T> d = view(b, o, m);
-    for_each_value_field(e_, d.soa, [&](int, T* host, T* dev, field_use use, int index) {
+    for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
       if (!field_moves(use, index, req_.lyapunov) || (coeffs_there_ && use == field_use::coefficient)) return;
-      check(cudaMemcpyAsync(dev, host + c, sizeof(T) * m, cudaMemcpyHostToDevice, st), "cudaMemcpyAsync(up)");
+      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(T) * m, cudaMemcpyHostToDevice, st), "cudaMemcpyAsync(up)");
     });
-    for_each_count_field(e_, d.soa, d.out, [&](int, double* host, double* dev, field_use use, int index) {
+    for_each_count_field(e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
       if (!field_moves(use, index, req_.lyapunov)) return;
-      check(cudaMemcpyAsync(dev, host + c, sizeof(double) * m, cudaMemcpyHostToDevice, st),
+      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st),
             "cudaMemcpyAsync(up)");
     });
     check(cudaMemcpyAsync(d.out.flag, e_.flag.data() + c, m, cudaMemcpyHostToDevice, st), "cudaMemcpyAsync(up)");
@@ -161,14 +161,14 @@ class range_runner {
     const lane_stream& sl = stream(k);
     const cudaStream_t st = sl.stream;
     device_lanes<T> d = view(b, o, m);
-    for_each_value_field(e_, d.soa, [&](int, T* host, T* dev, field_use use, int index) {
+    for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
       // Coefficients are read-only.
       if (!field_moves(use, index, req_.lyapunov) || use == field_use::coefficient) return;
-      check(cudaMemcpyAsync(host + c, dev, sizeof(T) * m, cudaMemcpyDeviceToHost, st), "cudaMemcpyAsync(down)");
+      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(T) * m, cudaMemcpyDeviceToHost, st), "cudaMemcpyAsync(down)");
     });
-    for_each_count_field(e_, d.soa, d.out, [&](int, double* host, double* dev, field_use use, int index) {
+    for_each_count_field(e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
       if (!field_moves(use, index, req_.lyapunov)) return;
-      check(cudaMemcpyAsync(host + c, dev, sizeof(double) * m, cudaMemcpyDeviceToHost, st),
+      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(double) * m, cudaMemcpyDeviceToHost, st),
             "cudaMemcpyAsync(down)");
     });
     check(cudaMemcpyAsync(e_.flag.data() + c, d.out.flag, m, cudaMemcpyDeviceToHost, st), "cudaMemcpyAsync(down)");

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rotorsweep/kernels/rotor/trig.hpp"
+#include "rotorsweep/lane_fields.hpp"
 
 namespace rotorsweep {
 
@@ -14,14 +15,12 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
   lanes = n;
   padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   sections = sections_per_lane;
-  for (auto* v : {&x, &y, &vx, &vy, &max_force_h, &max_r2, &tx, &ty, &tvx, &tvy}) v->assign(padded, T(0));
-  log_sum.assign(padded, 0.0);
-  for (auto& v : tangent) v.assign(padded, T(0));
-  for (auto& v : log_r) v.assign(padded, 0.0);
-  for (auto& c : coeffs) c.assign(padded, T(0));
+  kernels::soa_lanes<T> view{};
+  kernels::lane_outputs<T> out{};
+  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.assign(padded, T(0)); });
+  for_each_count_field(*this, view, out,
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { v.assign(padded, 0.0); });
   force_scale.assign(padded, 1.0);
-  contact_steps.assign(padded, 0.0);
-  observed_steps.assign(padded, 0.0);
   flag.assign(padded, 0);
   section_data.assign(padded * static_cast<std::size_t>(sections) * 4, T(0));
 }
