@@ -140,7 +140,7 @@ endif()
 target_include_directories(rotorsweep_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cuda/include)
 add_library(rotorsweep::cuda ALIAS rotorsweep_cuda)
 
-# drivers: parameters, sweeps, maps, analysis, writers, plots, job files, the bench table.
+# drivers: parameters, sweeps, maps, analysis, writers, plots, the bench table.
 file(GLOB ROTORSWEEP_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/src/*.cpp)
 add_library(rotorsweep_drivers STATIC ${ROTORSWEEP_DRIVER_SOURCES})
 target_include_directories(rotorsweep_drivers
@@ -148,7 +148,7 @@ target_include_directories(rotorsweep_drivers
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(rotorsweep_drivers
   PUBLIC rotorsweep::runtime
-  PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+  PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json)
 add_library(rotorsweep::drivers ALIAS rotorsweep_drivers)
 
 # backends: the composition root that registers every backend of this build.
@@ -160,7 +160,7 @@ add_library(rotorsweep::backends ALIAS rotorsweep_backends)
 
 file(GLOB ROTORSWEEP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/*.cpp)
 add_executable(rotorsweep ${ROTORSWEEP_CLI_SOURCES})
-target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings CLI11::CLI11)
+target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings CLI11::CLI11 tomlplusplus::tomlplusplus)
 
 if(ROTORSWEEP_ENABLE_TESTS)
   enable_testing()

@@ -128,14 +128,14 @@ class cuda_backend final : public backend {
 std::unique_ptr<backend> make_cuda_backend(const backend_options& opts) {
   const auto devs = cuda_devices();
   if (devs.empty())
-    throw input_error(std::string(opts.gpus.empty() ? "--backend cuda" : "--gpus") +
+    throw input_error(std::string(opts.gpus.empty() ? field("backend") + " cuda" : field("gpus")) +
                       ": no usable CUDA GPU found on this machine");
   std::vector<int> use = opts.gpus;
   if (use.empty())
     for (const auto& d : devs) use.push_back(d.index);
   for (int g : use)
     if (g < 0 || g >= static_cast<int>(devs.size()))
-      throw input_error("--gpus: there is no GPU " + std::to_string(g) + " (this machine has " +
+      throw input_error(field("gpus") + ": there is no GPU " + std::to_string(g) + " (this machine has " +
                         std::to_string(devs.size()) + ")");
   return std::make_unique<cuda_backend>(use, opts.gpu);
 }

@@ -20,7 +20,7 @@ void register_cuda_backend() {
   k.usable = [] { return false; };
   k.make = [](const backend_options& o) -> std::unique_ptr<backend> {
     throw input_error(
-        std::string(o.gpus.empty() ? "" : "--gpus: ") +
+        std::string(o.gpus.empty() ? "" : field("gpus") + ": ") +
         "backend 'cuda' is not built into this rotorsweep (configure with -DROTORSWEEP_ENABLE_CUDA=ON)");
   };
   k.variants = [](int) { return std::vector<backend_variant>{}; };

@@ -54,9 +54,9 @@ std::unique_ptr<backend> make_simd_backend(int threads, const std::string& arch)
     if (!arch.empty() && arch != k.table->name) continue;
     if (k.supported) return std::make_unique<simd_backend>(k.table, threads);
     if (!arch.empty())
-      throw input_error("--simd-arch " + arch + ": this CPU does not support it (compiled: " + known + ")");
+      throw input_error(field("simd_arch") + " " + arch + ": this CPU does not support it (compiled: " + known + ")");
   }
-  if (!arch.empty()) throw input_error("unknown --simd-arch '" + arch + "' (compiled: " + known + ")");
+  if (!arch.empty()) throw input_error("unknown " + field("simd_arch") + " '" + arch + "' (compiled: " + known + ")");
   throw input_error("no SIMD instruction set of this build runs on this CPU");
 }
 

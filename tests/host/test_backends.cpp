@@ -425,9 +425,12 @@ TEST(check_table_fits, refuses_a_table_beyond_the_backends_limit_naming_the_opti
     rs::check_table_fits(tiny, 64, 3);  // 1161 stage values alone
     FAIL() << "a 64-step table was taken";
   } catch (const rs::input_error& e) {
-    const std::string m = e.what();
-    for (const char* w : {"--steps-per-rev 64", "3 blades", "tiny", "1000"})
+    // The library names the field; the CLI spells it as its flag.
+    const std::string m = e.what(), flags = e.with_flags();
+    for (const char* w : {"steps_per_rev 64", "3 blades", "tiny", "1000"})
       EXPECT_NE(m.find(w), std::string::npos) << w << " not in: " << m;
+    EXPECT_NE(flags.find("--steps-per-rev 64"), std::string::npos) << flags;
+    EXPECT_EQ(m.find("--"), std::string::npos) << m;
   }
   // The CPU backends take any table the options allow.
   const auto cpu = rs::make_backend(rs::backend_named("scalar", 1));

@@ -98,3 +98,12 @@ TEST(sweep, samples_resolve_derived_names_and_validate_each) {
   EXPECT_DOUBLE_EQ(s[1].k1, 55 * 100.0);
   EXPECT_THROW(rs::sample_params(ps, rs::parse_axis("R=0.2:0.05:4")), rs::input_error);
 }
+
+TEST(input_error, the_library_names_fields_and_the_cli_spells_them_as_flags) {
+  const rs::input_error e(rs::field("steps_per_rev") + " must be in 4..16777216; see " + rs::field("period_tol"));
+  EXPECT_STREQ(e.what(), "steps_per_rev must be in 4..16777216; see period_tol");
+  EXPECT_EQ(e.with_flags(), "--steps-per-rev must be in 4..16777216; see --period-tol");
+  // A message without fields reads the same either way, underscores and all.
+  const rs::input_error plain("file my_map.json: bad");
+  EXPECT_EQ(plain.with_flags(), std::string(plain.what()));
+}

@@ -10,7 +10,7 @@
 
 #include "cli.hpp"
 #include "rotorsweep/builtin_backends.hpp"
-#include "rotorsweep/config_file.hpp"
+#include "job_file.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", prog, msg.c_str(), prog);
     return 2;
   } catch (const rs::input_error& e) {
-    std::fprintf(stderr, "%s: error: %s\n", prog, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
     return 2;
   }
 
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       if (subcommands[i]->parsed()) return commands[i]->run({argc, argv});
     return 2;
   } catch (const rs::input_error& e) {
-    std::fprintf(stderr, "%s: error: %s\n", prog, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());

@@ -136,7 +136,7 @@ class map_command final : public command {
       ro.progress = std::ref(printer);
       ro.log = [&](const std::string& m) {
         printer.end_line();
-        std::fprintf(stderr, "%s: %s\n", prog, m.c_str());
+        std::fprintf(stderr, "%s: %s\n", prog, input_error::render(m, true).c_str());
       };
       const double total = map_lane_steps(spec_);
       std::fprintf(

@@ -94,7 +94,7 @@ class sweep_command final : public command {
         check_spec(fine);
       } catch (const input_error& e) {
         throw input_error(std::string("--check-convergence runs again at N = ") +
-                          std::to_string(fine.integ.steps_per_rev) + ": " + e.what());
+                          std::to_string(fine.integ.steps_per_rev) + ": " + e.message());
       }
     }
     auto be = backend_from(common_);

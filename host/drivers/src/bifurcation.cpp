@@ -23,7 +23,7 @@ std::string to_string(lyapunov_method m) {
 lyapunov_method parse_lyapunov_method(std::string_view t) {
   for (auto m : {lyapunov_method::twin, lyapunov_method::variational, lyapunov_method::tangent})
     if (t == to_string(m)) return m;
-  throw input_error("unknown --method '" + std::string(t) + "' (known: twin, variational, tangent)");
+  throw input_error("unknown " + field("method") + " '" + std::string(t) + "' (known: twin, variational, tangent)");
 }
 
 precision parse_precision(std::string_view t) {
@@ -178,18 +178,18 @@ double table_bytes(precision p, int steps_per_rev, int blades) {
 void check_run_settings(const integrator_settings& in, const start_settings& st,
                         const lyapunov_settings& ly) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
-    throw input_error("--steps-per-rev must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
-  if (in.transient < 0) throw input_error("--transient must be >= 0, got " + std::to_string(in.transient));
-  if (in.sections < 1) throw input_error("--sections must be >= 1, got " + std::to_string(in.sections));
-  if (double(in.transient) + in.sections > 2e9) throw input_error("--transient + --sections is too large");
-  if (st.starts < 1) throw input_error("--starts must be >= 1, got " + std::to_string(st.starts));
+    throw input_error(field("steps_per_rev") + " must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
+  if (in.transient < 0) throw input_error(field("transient") + " must be >= 0, got " + std::to_string(in.transient));
+  if (in.sections < 1) throw input_error(field("sections") + " must be >= 1, got " + std::to_string(in.sections));
+  if (double(in.transient) + in.sections > 2e9) throw input_error(field("transient") + " + " + field("sections") + " is too large");
+  if (st.starts < 1) throw input_error(field("starts") + " must be >= 1, got " + std::to_string(st.starts));
   for (double v : st.initial)
-    if (!std::isfinite(v)) throw input_error("--initial must be four finite numbers");
+    if (!std::isfinite(v)) throw input_error(field("initial") + " must be four finite numbers");
   if (st.box)
     for (double v : *st.box)
-      if (!std::isfinite(v) || v < 0) throw input_error("--start-box must be four finite numbers >= 0");
+      if (!std::isfinite(v) || v < 0) throw input_error(field("start_box") + " must be four finite numbers >= 0");
   if (ly.enabled && !(ly.eps > 0 && ly.eps < 1))
-    throw input_error("--eps must be in (0, 1), got " + format_number(ly.eps));
+    throw input_error(field("eps") + " must be in (0, 1), got " + format_number(ly.eps));
 }
 
 void check_spec(const bifurcation_spec& spec) {
@@ -197,8 +197,8 @@ void check_spec(const bifurcation_spec& spec) {
   check_run_settings(in, spec.start, spec.lyapunov);
   if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
   if (!(spec.period.tol > 0) || !std::isfinite(spec.period.tol))
-    throw input_error("--period-tol must be a positive number");
-  if (spec.period.max_period < 1) throw input_error("--period-max must be >= 1");
+    throw input_error(field("period_tol") + " must be a positive number");
+  if (spec.period.max_period < 1) throw input_error(field("period_max") + " must be >= 1");
   // Memory: outputs in double plus the ensemble (state, coefficients, observers, sections).
   const double lanes_out = double(spec.axis.count) * spec.start.starts;
   const int kept = spec.keep_sections ? in.sections : 0;

@@ -65,7 +65,7 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
   try {
     return sample_params(ps, s.x);
   } catch (const input_error& e) {
-    throw input_error(std::string(e.what()) + ", " + s.y.name + " = " +
+    throw input_error(e.message() + ", " + s.y.name + " = " +
                       format_number(yv[static_cast<std::size_t>(r)]));
   }
 }
@@ -74,20 +74,20 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
 
 void check_map_spec(const map_spec& s) {
   const auto& in = s.integ;
-  if (s.x.name == s.y.name) throw input_error("--x and --y sweep the same parameter '" + s.x.name + "'");
+  if (s.x.name == s.y.name) throw input_error(field("x") + " and " + field("y") + " sweep the same parameter '" + s.x.name + "'");
   if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
-    throw input_error("--x/--y: at most 1048576 values per axis");
+    throw input_error(field("x") + "/" + field("y") + ": at most 1048576 values per axis");
   check_run_settings(in, s.start, map_lyapunov(s));
   if (s.start.starts > 4096)
-    throw input_error("--starts must be in 1..4096, got " + std::to_string(s.start.starts));
-  if (s.observables.empty()) throw input_error("--observables: name at least one");
+    throw input_error(field("starts") + " must be in 1..4096, got " + std::to_string(s.start.starts));
+  if (s.observables.empty()) throw input_error(field("observables") + ": name at least one");
   if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))
-    throw input_error("--period-tol must be a positive number");
-  if (s.period.max_period < 1) throw input_error("--period-max must be >= 1");
-  if (s.period_window < 0) throw input_error("--period-window must be >= 0 (0 = automatic)");
+    throw input_error(field("period_tol") + " must be a positive number");
+  if (s.period.max_period < 1) throw input_error(field("period_max") + " must be >= 1");
+  if (s.period_window < 0) throw input_error(field("period_window") + " must be >= 0 (0 = automatic)");
   if (!(s.attractor_tol > 0) || !std::isfinite(s.attractor_tol))
-    throw input_error("--attractor-tol must be a positive number");
-  if (s.tile_rows < 0) throw input_error("--tile-rows must be >= 0 (0 = automatic)");
+    throw input_error(field("attractor_tol") + " must be a positive number");
+  if (s.tile_rows < 0) throw input_error(field("tile_rows") + " must be >= 0 (0 = automatic)");
   // Memory: the assembled outputs (double) and the largest batch a tile alone makes.
   const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;
   const double out_bytes =

@@ -136,7 +136,7 @@ void write_npy(const std::filesystem::path& path, std::span<const std::int32_t> 
 void ensure_writable_dir(const std::filesystem::path& dir) {
   std::error_code ec;
   if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
-    throw input_error("--out " + dir.string() + " exists and is not a directory");
+    throw input_error(field("out") + " " + dir.string() + " exists and is not a directory");
   std::filesystem::create_directories(dir, ec);
   if (ec) throw input_error("cannot create output directory " + dir.string() + ": " + ec.message());
   const auto probe = dir / (".rotorsweep-write-test." + std::to_string(::getpid()));

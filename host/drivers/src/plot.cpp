@@ -18,7 +18,7 @@ plot_coord parse_plot_coord(std::string_view t) {
   if (t == "vx") return plot_coord::vx;
   if (t == "vy") return plot_coord::vy;
   if (t == "r") return plot_coord::r;
-  throw input_error("unknown --plot coordinate '" + std::string(t) + "' (known: x, y, vx, vy, r)");
+  throw input_error("unknown " + field("plot") + " coordinate '" + std::string(t) + "' (known: x, y, vx, vy, r)");
 }
 
 std::string to_string(plot_coord c) {

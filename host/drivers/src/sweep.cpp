@@ -54,7 +54,7 @@ std::vector<model_params> sample_params(const param_set& base, const axis_spec& 
     try {
       validate(p);
     } catch (const input_error& e) {
-      throw input_error(std::string(e.what()) + " at " + axis.name + " = " +
+      throw input_error(e.message() + " at " + axis.name + " = " +
                         format_number(vals[i]));
     }
     out.push_back(p);

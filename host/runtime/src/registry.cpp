@@ -63,11 +63,11 @@ std::vector<backend_variant> backend_variants(int threads) {
 }
 
 std::unique_ptr<backend> make_backend(const backend_options& opts) {
-  if (opts.threads < 0) throw input_error("--threads must be >= 0 (0 = all cores)");
+  if (opts.threads < 0) throw input_error(field("threads") + " must be >= 0 (0 = all cores)");
   if (!opts.gpus.empty() && opts.name != "cuda" && opts.name != "auto")
-    throw input_error("--gpus applies to the cuda backend, not '" + opts.name + "'");
+    throw input_error(field("gpus") + " applies to the cuda backend, not '" + opts.name + "'");
   if (!opts.simd_arch.empty() && opts.name != "simd" && opts.name != "auto")
-    throw input_error("--simd-arch applies to the simd backend, not '" + opts.name + "'");
+    throw input_error(field("simd_arch") + " applies to the simd backend, not '" + opts.name + "'");
   const auto kinds = registered_backends();
   std::string name = opts.name;
   if (name == "auto") {

@@ -1,4 +1,4 @@
-#include "rotorsweep/config_file.hpp"
+#include "job_file.hpp"
 
 #include <cstdio>
 #include <toml++/toml.h>
