@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB ROTORSWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/host/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cuda/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/host/runtime/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cuda/*.cpp)
 add_executable(rotorsweep_tests test_main.cpp ${ROTORSWEEP_TEST_SOURCES})
 target_include_directories(rotorsweep_tests PRIVATE ${CMAKE_SOURCE_DIR}/cuda/src)
 target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep_cuda_plan rotorsweep::warnings GTest::gtest)

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "backend_fixture.hpp"
+#include "../runtime/backend_fixture.hpp"
 #include "rotorsweep/analysis.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "backend_fixture.hpp"
+#include "../runtime/backend_fixture.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/throughput.hpp"
 
