@@ -24,8 +24,7 @@ namespace {
 constexpr int steps_per_rev = 4096;
 
 template <class T>
-void bm_backend(benchmark::State& state, rs::backend_options opts,
-                rs::kernels::lyapunov_mode mode) {
+void bm_backend(benchmark::State& state, rs::backend_options opts, rs::kernels::lyapunov_mode mode) {
   const auto lanes = static_cast<std::size_t>(state.range(0));
   auto be = rs::make_backend(opts);
   auto e = rs::reference_ensemble<T>(lanes, steps_per_rev);
@@ -102,27 +101,37 @@ void register_all() {
     const std::string t = threads == 1 ? "1t" : "allt";
     for (const auto& v : rs::backend_variants(threads)) {
       if (v.test_only) continue;
-      lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>, v.options, rs::kernels::lyapunov_mode::none));
-      lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options, rs::kernels::lyapunov_mode::none));
+      lanes(benchmark::RegisterBenchmark(("double/" + v.label + "/" + t).c_str(), bm_backend<double>,
+                                         v.options, rs::kernels::lyapunov_mode::none));
+      lanes(benchmark::RegisterBenchmark(("float/" + v.label + "/" + t).c_str(), bm_backend<float>, v.options,
+                                         rs::kernels::lyapunov_mode::none));
     }
     // Lyapunov costs beside the plain run of the same lanes (counter: base lane-steps/s).
     for (const auto& v : rs::backend_variants(threads)) {
       if (v.test_only) continue;
       for (auto [name, mode] : {std::pair{"twin", rs::kernels::lyapunov_mode::twin},
                                 std::pair{"variational", rs::kernels::lyapunov_mode::variational},
-                                std::pair{"tangent", rs::kernels::lyapunov_mode::tangent}})
-      {
+                                std::pair{"tangent", rs::kernels::lyapunov_mode::tangent}}) {
         benchmark::RegisterBenchmark(("double/" + v.label + "/" + t + "/" + name).c_str(), bm_backend<double>,
                                      v.options, mode)
-            ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+            ->Arg(4096)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.3);
         benchmark::RegisterBenchmark(("float/" + v.label + "/" + t + "/" + name).c_str(), bm_backend<float>,
                                      v.options, mode)
-            ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+            ->Arg(4096)
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.3);
       }
     }
     // The baseline's rate does not depend on the lane count; 4096 lanes keep it short.
     benchmark::RegisterBenchmark(("double/odeint/" + t).c_str(), bm_odeint, threads)
-        ->Arg(4096)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(0.3);
+        ->Arg(4096)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(0.3);
   }
 }
 

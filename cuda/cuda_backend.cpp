@@ -1,6 +1,8 @@
 // The CUDA backend: lanes split over the GPUs in contiguous ranges of whole warps, each range
 // through its GPU in chunks that fit its memory (src/range_run.cpp), kernels compiled apart
 // (src/device_kernels.cuh). Host code: it needs the CUDA runtime, not nvcc.
+#include "rotorsweep/cuda_backend.hpp"
+
 #include <cuda_runtime.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <thread>
 
 #include "rotorsweep/backend.hpp"
-#include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 #include "src/cuda_check.hpp"
 #include "src/launch_plan.hpp"

@@ -15,7 +15,8 @@ namespace rotorsweep {
 namespace {
 
 void check(cudaError_t e, const char* what) {
-  if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e));
+  if (e != cudaSuccess)
+    throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e));
 }
 
 struct naive_params {
@@ -51,7 +52,8 @@ __global__ void naive_kernel(naive_params p, const T* omega, T* state, long long
   if (i >= lanes) return;
   const T w = omega[i] * T(p.wn);
   const T h = T(6.283185307179586) / (T(N) * w);
-  T s[4] = {state[4 * i], state[4 * i + 1], state[4 * i + 2], state[4 * i + 3]}, k1[4], k2[4], k3[4], k4[4], tmp[4];
+  T s[4] = {state[4 * i], state[4 * i + 1], state[4 * i + 2], state[4 * i + 3]}, k1[4], k2[4], k3[4], k4[4],
+    tmp[4];
   for (long long n = 0; n < static_cast<long long>(N) * revs; ++n) {
     const T t = T(n) * h;
     naive_rhs(p, w, t, s, k1);
@@ -71,7 +73,8 @@ double run_naive(std::size_t lanes, int N, int revs) {
   const kernels::model_params mp;  // the paper's reference case
   const naive_params p{mp.k, mp.c, mp.m, mp.k1, mp.mu, mp.L, mp.R, mp.y0, mp.omega_n()};
   std::vector<T> omega(lanes), state(4 * lanes, T(0));
-  for (std::size_t i = 0; i < lanes; ++i) omega[i] = T(0.3 + 0.6 * double(i % 1024) / double(std::min<std::size_t>(lanes, 1024)));
+  for (std::size_t i = 0; i < lanes; ++i)
+    omega[i] = T(0.3 + 0.6 * double(i % 1024) / double(std::min<std::size_t>(lanes, 1024)));
   T *d_omega = nullptr, *d_state = nullptr;
   check(cudaMalloc(&d_omega, sizeof(T) * lanes), "cudaMalloc");
   check(cudaMalloc(&d_state, sizeof(T) * 4 * lanes), "cudaMalloc");
@@ -102,7 +105,8 @@ double run_naive(std::size_t lanes, int N, int revs) {
 
 double cuda_baseline_lane_steps_per_s(std::size_t lanes, int steps_per_rev, int revs, bool single) {
   check(cudaSetDevice(0), "cudaSetDevice");
-  return single ? run_naive<float>(lanes, steps_per_rev, revs) : run_naive<double>(lanes, steps_per_rev, revs);
+  return single ? run_naive<float>(lanes, steps_per_rev, revs)
+                : run_naive<double>(lanes, steps_per_rev, revs);
 }
 
 }  // namespace rotorsweep

@@ -24,16 +24,22 @@ inline kernels::soa_lanes<T> lanes_of(ensemble<T>& e) {
   kernels::soa_lanes<T> d{};
   kernels::lane_outputs<T> out{};
   for_each_value_field(e, d, [](int, std::vector<T>& host, T*& view, field_use, int) { view = host.data(); });
-  for_each_count_field(e, d, out,
-                       [](int, std::vector<double>& host, double*& view, field_use, int) { view = host.data(); });
+  for_each_count_field(
+      e, d, out, [](int, std::vector<double>& host, double*& view, field_use, int) { view = host.data(); });
   return d;
 }
 
 /// The ensemble's outputs as the kernels' lane_outputs view.
 template <class T>
 inline kernels::lane_outputs<T> outputs_of(ensemble<T>& e, const advance_request& req) {
-  return {e.section_data.data(), e.contact_steps.data(), e.observed_steps.data(), e.flag.data(),
-          e.sections,            e.steps_per_rev,        req.first_rev,          req.transient};
+  return {e.section_data.data(),
+          e.contact_steps.data(),
+          e.observed_steps.data(),
+          e.flag.data(),
+          e.sections,
+          e.steps_per_rev,
+          req.first_rev,
+          req.transient};
 }
 
 /// Runs body(begin, end) over [0, n) cut into `threads` contiguous ranges whose bounds are

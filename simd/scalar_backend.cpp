@@ -3,10 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "rotorsweep/backend.hpp"
-#include "rotorsweep/kernels/rotor/advance_lane.hpp"
 #include "lane_sink.hpp"
+#include "rotorsweep/backend.hpp"
 #include "rotorsweep/cpu_backends.hpp"
+#include "rotorsweep/kernels/rotor/advance_lane.hpp"
 
 namespace rotorsweep {
 
@@ -62,7 +62,9 @@ void register_scalar_backend() {
   k.make = [](const backend_options& o) -> std::unique_ptr<backend> {
     return std::make_unique<scalar_backend>(o.threads);
   };
-  k.variants = [](int threads) { return std::vector<backend_variant>{{"scalar", backend_named("scalar", threads)}}; };
+  k.variants = [](int threads) {
+    return std::vector<backend_variant>{{"scalar", backend_named("scalar", threads)}};
+  };
   k.describe = [] { return std::vector<std::string>{}; };
   register_backend(std::move(k));
 }

@@ -4,9 +4,9 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "lane_sink.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/kernels/rotor/advance_lane.hpp"
-#include "lane_sink.hpp"
 #include "simd_table.hpp"
 
 namespace rotorsweep::simd {

@@ -6,8 +6,8 @@
 #include <vector>
 #include <xsimd/config/xsimd_cpuid.hpp>
 
-#include "rotorsweep/error.hpp"
 #include "rotorsweep/cpu_backends.hpp"
+#include "rotorsweep/error.hpp"
 #include "simd_isas.hpp"
 #include "simd_table.hpp"
 
@@ -54,9 +54,11 @@ std::unique_ptr<backend> make_simd_backend(int threads, const std::string& arch)
     if (!arch.empty() && arch != k.table->name) continue;
     if (k.supported) return std::make_unique<simd_backend>(k.table, threads);
     if (!arch.empty())
-      throw input_error(field("simd_arch") + " " + arch + ": this CPU does not support it (compiled: " + known + ")");
+      throw input_error(field("simd_arch") + " " + arch +
+                        ": this CPU does not support it (compiled: " + known + ")");
   }
-  if (!arch.empty()) throw input_error("unknown " + field("simd_arch") + " '" + arch + "' (compiled: " + known + ")");
+  if (!arch.empty())
+    throw input_error("unknown " + field("simd_arch") + " '" + arch + "' (compiled: " + known + ")");
   throw input_error("no SIMD instruction set of this build runs on this CPU");
 }
 

@@ -9,7 +9,8 @@
 namespace rotorsweep::cuda {
 
 inline void check(cudaError_t e, const char* what) {
-  if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e));
+  if (e != cudaSuccess)
+    throw std::runtime_error(std::string("CUDA: ") + what + " failed: " + cudaGetErrorString(e));
 }
 
 }  // namespace rotorsweep::cuda

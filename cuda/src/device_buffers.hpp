@@ -17,8 +17,8 @@ struct device_buffers {
   std::size_t lanes = 0;
   int sections = -1;
   std::size_t table_n = 0;
-  T* values = nullptr;         // [value_rows][lanes]
-  double* counts = nullptr;    // [count_rows][lanes]
+  T* values = nullptr;       // [value_rows][lanes]
+  double* counts = nullptr;  // [count_rows][lanes]
   unsigned char* flag = nullptr;
   T* sections_data = nullptr;  // [lanes][sections][4]
   T* table = nullptr;

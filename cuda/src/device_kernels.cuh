@@ -25,7 +25,8 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, Mode>)
   // The warp's threads with a lane take their steps in batches (warp_batch.hpp).
   const warp_schedule warp{__ballot_sync(0xffffffffu, i < d.lanes)};
   if (i < d.lanes)
-    kernels::advance_lane<Law, Blades, Mode, tuning.window>(d.soa, i, table, blades, N, revs, d.out, eps, warp);
+    kernels::advance_lane<Law, Blades, Mode, tuning.window>(d.soa, i, table, blades, N, revs, d.out, eps,
+                                                            warp);
 }
 
 // The twin method with pixel i's base in thread 2i and its twin in thread 2i + 1: both run
@@ -93,4 +94,3 @@ void launch_kernels(const device_lanes<T>& d, const kernel_launch<T>& k) {
 }
 
 }  // namespace rotorsweep::cuda
-

@@ -41,8 +41,8 @@ class range_runner {
     if (plan_.pieced) check(cudaStreamSynchronize(g.slots[0].stream), "cudaStreamSynchronize");
     // Coefficients stay on the device between calls while the ensemble keeps the tag this
     // GPU gave it and the same lanes are in the buffer (a single chunk).
-    coeffs_there_ = plan_.single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin &&
-                    b0.coeff_lanes == n_;
+    coeffs_there_ =
+        plan_.single && b0.coeff_tag == e.coeff_version && b0.coeff_first == begin && b0.coeff_lanes == n_;
     k0_ = std::max(req.first_rev, req.transient) - req.transient;
     k1_ = std::min(req.first_rev + req.revs, req.transient + S) - req.transient;
     if (plan_.own_streams) make_piece_streams();
@@ -129,14 +129,17 @@ class range_runner {
     device_lanes<T> d = view(b, o, m);
     for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
       if (!field_moves(use, index, req_.lyapunov) || (coeffs_there_ && use == field_use::coefficient)) return;
-      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(T) * m, cudaMemcpyHostToDevice, st), "cudaMemcpyAsync(up)");
-    });
-    for_each_count_field(e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
-      if (!field_moves(use, index, req_.lyapunov)) return;
-      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st),
+      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(T) * m, cudaMemcpyHostToDevice, st),
             "cudaMemcpyAsync(up)");
     });
-    check(cudaMemcpyAsync(d.out.flag, e_.flag.data() + c, m, cudaMemcpyHostToDevice, st), "cudaMemcpyAsync(up)");
+    for_each_count_field(
+        e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
+          if (!field_moves(use, index, req_.lyapunov)) return;
+          check(cudaMemcpyAsync(dev, host.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st),
+                "cudaMemcpyAsync(up)");
+        });
+    check(cudaMemcpyAsync(d.out.flag, e_.flag.data() + c, m, cudaMemcpyHostToDevice, st),
+          "cudaMemcpyAsync(up)");
     if (plan_.pieced && c == begin_) check(cudaEventRecord(g_.first, st), "cudaEventRecord");
     check(cudaEventRecord(sl.start, st), "cudaEventRecord");
     kernel_launch<T> kl{st, b.table, e_.law, e_.blades, t_.steps_per_rev, 0, static_cast<T>(req_.eps), m};
@@ -164,14 +167,17 @@ class range_runner {
     for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
       // Coefficients are read-only.
       if (!field_moves(use, index, req_.lyapunov) || use == field_use::coefficient) return;
-      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(T) * m, cudaMemcpyDeviceToHost, st), "cudaMemcpyAsync(down)");
-    });
-    for_each_count_field(e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
-      if (!field_moves(use, index, req_.lyapunov)) return;
-      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(double) * m, cudaMemcpyDeviceToHost, st),
+      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(T) * m, cudaMemcpyDeviceToHost, st),
             "cudaMemcpyAsync(down)");
     });
-    check(cudaMemcpyAsync(e_.flag.data() + c, d.out.flag, m, cudaMemcpyDeviceToHost, st), "cudaMemcpyAsync(down)");
+    for_each_count_field(
+        e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
+          if (!field_moves(use, index, req_.lyapunov)) return;
+          check(cudaMemcpyAsync(host.data() + c, dev, sizeof(double) * m, cudaMemcpyDeviceToHost, st),
+                "cudaMemcpyAsync(down)");
+        });
+    check(cudaMemcpyAsync(e_.flag.data() + c, d.out.flag, m, cudaMemcpyDeviceToHost, st),
+          "cudaMemcpyAsync(down)");
     if (k1_ > k0_) {
       // Only the sections this call wrote; the pitch is a lane's whole section block.
       const int S = e_.sections;
@@ -211,8 +217,9 @@ double run_range(gpu_state& g, ensemble<T>& e, const trig_table<T>& t, const adv
 }
 
 template double run_range<double>(gpu_state&, ensemble<double>&, const trig_table<double>&,
-                                  const advance_request&, const gpu_launch_options&, std::size_t, std::size_t);
-template double run_range<float>(gpu_state&, ensemble<float>&, const trig_table<float>&, const advance_request&,
-                                 const gpu_launch_options&, std::size_t, std::size_t);
+                                  const advance_request&, const gpu_launch_options&, std::size_t,
+                                  std::size_t);
+template double run_range<float>(gpu_state&, ensemble<float>&, const trig_table<float>&,
+                                 const advance_request&, const gpu_launch_options&, std::size_t, std::size_t);
 
 }  // namespace rotorsweep::cuda

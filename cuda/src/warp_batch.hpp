@@ -91,8 +91,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE batch_moved batch_move(batch_place& q, state4<T>
     }
     m.screened = true;
     const T r2 = radius2(s);
-    if (clear_of_ring<Blades, device_reads>(s, p, lin, tb.table + (tb.screens + static_cast<unsigned>(q.n) * sstride),
-                              blades)) {
+    if (clear_of_ring<Blades, device_reads>(
+            s, p, lin, tb.table + (tb.screens + static_cast<unsigned>(q.n) * sstride), blades)) {
       matrix_step();
       observe(ob, T(0), r2);  // the start state is a stage: it touches nowhere
       ++q.n;

@@ -99,30 +99,31 @@ void expect_pieces_give_the_bytes_of_one_piece() {
     settings[3].launch_revolutions = 2;
     settings[4].chunk_lanes = 320;  // chunks in two slots instead of pieces
     for (const auto& launch : settings) {
-    const auto pieces = run(launch, mode);
-    int touching = 0;
-    for (int i = 0; i < lanes; ++i) touching += one.contact_steps[std::size_t(i)] > 0;
-    EXPECT_GT(touching, 50) << "mode " << int(mode);
-    using E = rs::ensemble<T>;
-    const std::pair<const char*, std::vector<T> E::*> fields[] = {{"x", &E::x},
-                                                                  {"y", &E::y},
-                                                                  {"vx", &E::vx},
-                                                                  {"vy", &E::vy},
-                                                                  {"max_force_h", &E::max_force_h},
-                                                                  {"max_r2", &E::max_r2},
-                                                                  {"section_data", &E::section_data},
-                                                                  {"tx", &E::tx},
-                                                                  {"ty", &E::ty},
-                                                                  {"tvx", &E::tvx},
-                                                                  {"tvy", &E::tvy}};
-    for (const auto& [name, f] : fields) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
-    const std::pair<const char*, std::vector<double> E::*> counts[] = {{"contact_steps", &E::contact_steps},
-                                                                       {"observed_steps", &E::observed_steps},
-                                                                       {"log_sum", &E::log_sum}};
-    for (const auto& [name, f] : counts) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
-    EXPECT_EQ(one.flag, pieces.flag) << "mode " << int(mode);
-    EXPECT_EQ(one.tangent, pieces.tangent) << "mode " << int(mode);
-    EXPECT_EQ(one.log_r, pieces.log_r) << "mode " << int(mode);
+      const auto pieces = run(launch, mode);
+      int touching = 0;
+      for (int i = 0; i < lanes; ++i) touching += one.contact_steps[std::size_t(i)] > 0;
+      EXPECT_GT(touching, 50) << "mode " << int(mode);
+      using E = rs::ensemble<T>;
+      const std::pair<const char*, std::vector<T> E::*> fields[] = {{"x", &E::x},
+                                                                    {"y", &E::y},
+                                                                    {"vx", &E::vx},
+                                                                    {"vy", &E::vy},
+                                                                    {"max_force_h", &E::max_force_h},
+                                                                    {"max_r2", &E::max_r2},
+                                                                    {"section_data", &E::section_data},
+                                                                    {"tx", &E::tx},
+                                                                    {"ty", &E::ty},
+                                                                    {"tvx", &E::tvx},
+                                                                    {"tvy", &E::tvy}};
+      for (const auto& [name, f] : fields) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
+      const std::pair<const char*, std::vector<double> E::*> counts[] = {
+          {"contact_steps", &E::contact_steps},
+          {"observed_steps", &E::observed_steps},
+          {"log_sum", &E::log_sum}};
+      for (const auto& [name, f] : counts) EXPECT_EQ(one.*f, pieces.*f) << name << ", mode " << int(mode);
+      EXPECT_EQ(one.flag, pieces.flag) << "mode " << int(mode);
+      EXPECT_EQ(one.tangent, pieces.tangent) << "mode " << int(mode);
+      EXPECT_EQ(one.log_r, pieces.log_r) << "mode " << int(mode);
     }
   }
 }

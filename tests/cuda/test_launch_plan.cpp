@@ -44,7 +44,8 @@ TEST(launch_plan, small_calls_go_whole_and_options_turn_pieces_off) {
   EXPECT_FALSE(cu::plan_launches(1 << 22, 1 << 22, h100_wave, lyapunov_mode::none, 10, whole).pieced);
   gpu_launch_options two_streams;
   two_streams.piece_streams = false;
-  EXPECT_FALSE(cu::plan_launches(1 << 22, 1 << 22, h100_wave, lyapunov_mode::none, 10, two_streams).own_streams);
+  EXPECT_FALSE(
+      cu::plan_launches(1 << 22, 1 << 22, h100_wave, lyapunov_mode::none, 10, two_streams).own_streams);
 }
 
 TEST(launch_plan, chunks_that_do_not_fit_take_turns_in_whole_warps) {

@@ -38,8 +38,10 @@ force2 kernel_force(const k::model_params& p, const k::state4<double>& s, int k_
 // DESIGN 1 written out directly, blade by blade.
 double law_p(const k::model_params& p, double dlt) {
   switch (p.contact) {
-    case k::contact_law::linear: return p.k1 * dlt;
-    case k::contact_law::exp: return p.exp_a * std::exp(p.exp_b * dlt) + p.exp_c * std::exp(p.exp_d * dlt);
+    case k::contact_law::linear:
+      return p.k1 * dlt;
+    case k::contact_law::exp:
+      return p.exp_a * std::exp(p.exp_b * dlt) + p.exp_c * std::exp(p.exp_d * dlt);
     case k::contact_law::exp0:
       return p.exp_a * std::exp(p.exp_b * dlt) + p.exp_c * std::exp(p.exp_d * dlt) - (p.exp_a + p.exp_c);
   }
@@ -103,7 +105,8 @@ TEST(contact, friction_sign_follows_tangential_velocity) {
 TEST(contact, matches_hand_computation_at_generic_states) {
   auto p = reference();
   p.mu = 0.3;
-  const k::state4<double> states[] = {{0.004, 0.003, 0.2, -0.1}, {-0.006, 0.002, -0.05, 0.3}, {0.001, 0.0005, 1.0, 0.7}};
+  const k::state4<double> states[] = {
+      {0.004, 0.003, 0.2, -0.1}, {-0.006, 0.002, -0.05, 0.3}, {0.001, 0.0005, 1.0, 0.7}};
   for (const auto& s : states)
     for (int ki : {0, 100, 1365, 2048, 3000, 5000, 8191}) {
       const auto f = kernel_force<k::contact_law::linear>(p, s, ki);
@@ -162,8 +165,9 @@ TEST(contact, grazing_penetration_without_cancellation) {
   const auto qd = k::make_coeffs(p, N);
   const auto qf = k::cast_coeffs<float>(qd);
   const float uf = 0.0f + qf.e;
-  const float Df = k::penetration_key<float>(k::penetration_shared<float>(0.0f, uf, qf),
-                                             k::blade_reach<float>(0.0f, uf, float(e[0]), float(e[1]), float(e[2]), qf), qf);
+  const float Df = k::penetration_key<float>(
+      k::penetration_shared<float>(0.0f, uf, qf),
+      k::blade_reach<float>(0.0f, uf, float(e[0]), float(e[1]), float(e[2]), qf), qf);
   const float dltf = Df / (std::sqrt(qf.R2 + Df) + qf.R);
   EXPECT_NEAR(double(dltf), expect, 1e-6 * expect);
 }
@@ -185,18 +189,22 @@ TEST(jacobian, matches_finite_differences_in_contact) {
       k::state4<double> ds;
       double f;
       if (law == k::contact_law::linear) {
-        if (A) k::rhs<k::contact_law::linear, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
-        else k::rhs<k::contact_law::linear, 3>(s, q, trig.data(), 3, ds, f);
+        if (A)
+          k::rhs<k::contact_law::linear, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
+        else
+          k::rhs<k::contact_law::linear, 3>(s, q, trig.data(), 3, ds, f);
       } else {
-        if (A) k::rhs<k::contact_law::exp0, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
-        else k::rhs<k::contact_law::exp0, 3>(s, q, trig.data(), 3, ds, f);
+        if (A)
+          k::rhs<k::contact_law::exp0, 3, double, double, true>(s, q, trig.data(), 3, ds, f, A);
+        else
+          k::rhs<k::contact_law::exp0, 3>(s, q, trig.data(), 3, ds, f);
       }
       return ds;
     };
     // A state with blade 0 about 1 mm into the ring at this phase.
     const double ph = ki * M_PI / N;
-    const k::state4<double> s{(p.R + 1e-3) * std::cos(ph) - p.L * std::cos(ph), (p.R + 1e-3) * std::sin(ph) - p.L * std::sin(ph) - p.y0,
-                              0.03, -0.02};
+    const k::state4<double> s{(p.R + 1e-3) * std::cos(ph) - p.L * std::cos(ph),
+                              (p.R + 1e-3) * std::sin(ph) - p.L * std::sin(ph) - p.y0, 0.03, -0.02};
     k::jac2<double> A;
     double f;
     k::state4<double> ds;

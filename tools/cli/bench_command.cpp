@@ -18,7 +18,8 @@ namespace {
 class bench_command final : public command {
  public:
   CLI::App* add(CLI::App& app) override {
-    auto* bench = app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
+    auto* bench =
+        app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
     bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     bench->add_option("--lanes", lanes_, "lane counts (comma-separated)")
         ->delimiter(',')
@@ -67,7 +68,8 @@ class bench_command final : public command {
     }
     std::vector<kernels::lyapunov_mode> modes;
     for (const auto& m : modes_) modes.push_back(parse_bench_mode(m));
-    const auto rows = throughput_table(lanes_, steps_, revs_, precs, ::isatty(STDERR_FILENO), backends_, modes);
+    const auto rows =
+        throughput_table(lanes_, steps_, revs_, precs, ::isatty(STDERR_FILENO), backends_, modes);
     std::printf(
         "reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 "
         "revolutions\n%s",

@@ -76,7 +76,8 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
 void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,
                      const std::string& what) {
   sc->add_option("--transient", integ.transient, "revolutions before recording")->capture_default_str();
-  sc->add_option("--steps-per-rev", integ.steps_per_rev, "RK4 steps per revolution (N)")->capture_default_str();
+  sc->add_option("--steps-per-rev", integ.steps_per_rev, "RK4 steps per revolution (N)")
+      ->capture_default_str();
   sc->add_option("--initial", r.initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
   sc->add_option("--starts", start.starts,
                  "initial states per " + what +
@@ -95,10 +96,12 @@ std::array<double, 4> parse4(const std::string& text, const char* what) {
   std::string item;
   int n = 0;
   while (std::getline(ss, item, ',')) {
-    if (n == 4) throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+    if (n == 4)
+      throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
     v[n++] = parse_double(item, what);
   }
-  if (n != 4) throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+  if (n != 4)
+    throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
   return v;
 }
 }  // namespace

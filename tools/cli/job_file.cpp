@@ -1,7 +1,8 @@
 #include "job_file.hpp"
 
-#include <cstdio>
 #include <toml++/toml.h>
+
+#include <cstdio>
 
 #include "rotorsweep/error.hpp"
 
@@ -83,7 +84,8 @@ std::vector<std::string> config_tokens(const std::string& path, const std::strin
     const auto& t = *v.as_table();
     if (key == "model") {
       for (auto&& [mk, mv] : t) {
-        if (mv.is_table()) throw input_error(where(mv, std::string(mk.str())) + ": nested tables are not allowed in [model]");
+        if (mv.is_table())
+          throw input_error(where(mv, std::string(mk.str())) + ": nested tables are not allowed in [model]");
         out.push_back("--set");
         out.push_back(std::string(mk.str()) + "=" + scalar_text(mv, where(mv, std::string(mk.str()))));
       }

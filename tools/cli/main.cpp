@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "rotorsweep/builtin_backends.hpp"
 #include "job_file.hpp"
+#include "rotorsweep/builtin_backends.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 

@@ -58,120 +58,120 @@ class map_command final : public command {
   map_command() { spec_.integ.sections = 1000; }
 
   CLI::App* add(CLI::App& app) override {
-  auto* map = app.add_subcommand("map", "2-D parameter map of per-pixel observables (resumable)");
-  map->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  map->add_option("--x", x_, "NAME=FROM:TO:NX across, e.g. omega=0.1:1.0:256")->required();
-  map->add_option("--y", y_, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();
-  map->add_option(
-         "--observables", observables_,
-         "comma-separated: " + observable_names() + " (one integration)")
-      ->capture_default_str();
-  map->add_option("--continuation", continuation_, "x: each row is a chain along x (the paper's method)");
-  map->add_option("--sections,--periods", spec_.integ.sections,
-                  "revolutions recorded after the transient: the averaging length of mle and the observers")
-      ->capture_default_str();
-  add_run_options(map, spec_.integ, spec_.start, run_, "pixel");
-  map->add_option("--eps", eps_, "twin distance in the scaled state (x/delta, v/(delta w_n))")
-      ->capture_default_str();
-  map->add_option("--method", method_,
-                  "mle by twin (the paper's) | variational (also spectrum.npy) | tangent (1 tangent vector, "
-                  "the cheapest)")
-      ->capture_default_str();
-  map->add_option("--period-tol", spec_.period.tol, "period detection tolerance in the scaled state")
-      ->capture_default_str();
-  map->add_option("--period-max", spec_.period.max_period,
-                  "largest period detected (period.npy: 0 = not periodic)")
-      ->capture_default_str();
-  map->add_option("--period-window", spec_.period_window,
-                  "last sections used for periods and attractors (0 = min(sections, 4 x period-max))")
-      ->capture_default_str();
-  map->add_option("--attractor-tol", spec_.attractor_tol,
-                  "scaled distance below which two starts share an orbit")
-      ->capture_default_str();
-  map->add_option("--tile-rows", spec_.tile_rows, "grid rows per saved tile (0 = about 4096 pixel-starts)")
-      ->capture_default_str();
+    auto* map = app.add_subcommand("map", "2-D parameter map of per-pixel observables (resumable)");
+    map->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    map->add_option("--x", x_, "NAME=FROM:TO:NX across, e.g. omega=0.1:1.0:256")->required();
+    map->add_option("--y", y_, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();
+    map->add_option("--observables", observables_,
+                    "comma-separated: " + observable_names() + " (one integration)")
+        ->capture_default_str();
+    map->add_option("--continuation", continuation_, "x: each row is a chain along x (the paper's method)");
+    map->add_option("--sections,--periods", spec_.integ.sections,
+                    "revolutions recorded after the transient: the averaging length of mle and the observers")
+        ->capture_default_str();
+    add_run_options(map, spec_.integ, spec_.start, run_, "pixel");
+    map->add_option("--eps", eps_, "twin distance in the scaled state (x/delta, v/(delta w_n))")
+        ->capture_default_str();
+    map->add_option(
+           "--method", method_,
+           "mle by twin (the paper's) | variational (also spectrum.npy) | tangent (1 tangent vector, "
+           "the cheapest)")
+        ->capture_default_str();
+    map->add_option("--period-tol", spec_.period.tol, "period detection tolerance in the scaled state")
+        ->capture_default_str();
+    map->add_option("--period-max", spec_.period.max_period,
+                    "largest period detected (period.npy: 0 = not periodic)")
+        ->capture_default_str();
+    map->add_option("--period-window", spec_.period_window,
+                    "last sections used for periods and attractors (0 = min(sections, 4 x period-max))")
+        ->capture_default_str();
+    map->add_option("--attractor-tol", spec_.attractor_tol,
+                    "scaled distance below which two starts share an orbit")
+        ->capture_default_str();
+    map->add_option("--tile-rows", spec_.tile_rows, "grid rows per saved tile (0 = about 4096 pixel-starts)")
+        ->capture_default_str();
     map->add_option("--batch-lanes", batch_,
-                  "lanes per backend call (0 = what the backend prefers: ~4096 on the "
-                  "CPU, ~2 x 2048 per SM on a GPU); results do not depend on it")
-      ->capture_default_str();
-  map->add_flag("--resume", resume_,
-                "continue the map in --out, skipping its saved tiles (settings must match)");
-  map->add_flag("--log", log_, "log colour scale for amplitude, max_force and contact_fraction images");
-  add_common(map, common_, true);
+                    "lanes per backend call (0 = what the backend prefers: ~4096 on the "
+                    "CPU, ~2 x 2048 per SM on a GPU); results do not depend on it")
+        ->capture_default_str();
+    map->add_flag("--resume", resume_,
+                  "continue the map in --out, skipping its saved tiles (settings must match)");
+    map->add_flag("--log", log_, "log colour scale for amplitude, max_force and contact_fraction images");
+    add_common(map, common_, true);
 
     return map;
   }
 
   int run(const invocation& inv) override {
-      if (batch_ < 0) throw input_error("--batch-lanes must be >= 0 (0 = automatic)");
-      spec_.params = model_from(common_);
-      spec_.x = parse_axis(x_);
-      spec_.y = parse_axis(y_);
-      spec_.observables = parse_observables(observables_);
-      if (!continuation_.empty() && continuation_ != "x")
-        throw input_error("--continuation: only x is supported (each row is a chain along x), got '" +
-                              continuation_ + "'");
-      spec_.continuation_x = continuation_ == "x";
-      spec_.prec = parse_precision(common_.precision);
-      spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
-      apply_run_options(run_, spec_.start);
-      check_map_spec(spec_);
-      auto be = backend_from(common_);
-      check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);
-      ensure_writable_dir(common_.out);
-      auto nothing_to_do = [&] {
-        std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
-                     common_.out.c_str());
-        return 0;
-      };
-      // The folder is checked here too, so that its errors come before the header line.
-      if (check_map_dir(spec_, *be, common_.out, resume_) == map_dir_state::complete && resume_)
-        return nothing_to_do();
-
-      map_progress_printer printer;
-      map_run_options ro;
-      ro.resume = resume_;
-      ro.batch_lanes = static_cast<std::size_t>(batch_);
-      ro.stop = &stop_requested;
-      ro.progress = std::ref(printer);
-      ro.log = [&](const std::string& m) {
-        printer.end_line();
-        std::fprintf(stderr, "%s: %s\n", prog, input_error::render(m, true).c_str());
-      };
-      const double total = map_lane_steps(spec_);
-      std::fprintf(
-          stderr,
-          "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
-          prog, spec_.x.name.c_str(), spec_.y.name.c_str(), static_cast<long long>(spec_.x.count),
-          static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
-          spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
-          be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
-      warn_float_twin(spec_.prec, spec_.lyapunov.twin());
-      // The handler stays until the outputs are written (the guard's scope): a stop asked for
-      // after the last tile lets them be written (a second signal still stops at once), rather
-      // than killing the process silently between its tiles and its files.
-      const stop_signals guard;
-      auto outcome = run_map(spec_, *be, common_.out, ro);
-      printer.end_line();
-      if (outcome.status == map_status::already_complete) return nothing_to_do();
-      if (outcome.status == map_status::interrupted) {
-        std::fprintf(stderr,
-                     "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
-                     "continue\n",
-                     prog, outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
-        return 130;
-      }
-      map_context ctx{inv.text(), common_.preset, log_};
-      write_map_outputs(common_.out, spec_, outcome, *be, ctx);
-      finish_map_dir(common_.out);
-      std::size_t flagged = 0;
-      for (double f : outcome.result.values[observable::flag]) flagged += f != 0;
-      std::fprintf(
-          stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
-          prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
-          outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
-          flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
+    if (batch_ < 0) throw input_error("--batch-lanes must be >= 0 (0 = automatic)");
+    spec_.params = model_from(common_);
+    spec_.x = parse_axis(x_);
+    spec_.y = parse_axis(y_);
+    spec_.observables = parse_observables(observables_);
+    if (!continuation_.empty() && continuation_ != "x")
+      throw input_error("--continuation: only x is supported (each row is a chain along x), got '" +
+                        continuation_ + "'");
+    spec_.continuation_x = continuation_ == "x";
+    spec_.prec = parse_precision(common_.precision);
+    spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
+    apply_run_options(run_, spec_.start);
+    check_map_spec(spec_);
+    auto be = backend_from(common_);
+    check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);
+    ensure_writable_dir(common_.out);
+    auto nothing_to_do = [&] {
+      std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
+                   common_.out.c_str());
       return 0;
+    };
+    // The folder is checked here too, so that its errors come before the header line.
+    if (check_map_dir(spec_, *be, common_.out, resume_) == map_dir_state::complete && resume_)
+      return nothing_to_do();
+
+    map_progress_printer printer;
+    map_run_options ro;
+    ro.resume = resume_;
+    ro.batch_lanes = static_cast<std::size_t>(batch_);
+    ro.stop = &stop_requested;
+    ro.progress = std::ref(printer);
+    ro.log = [&](const std::string& m) {
+      printer.end_line();
+      std::fprintf(stderr, "%s: %s\n", prog, input_error::render(m, true).c_str());
+    };
+    const double total = map_lane_steps(spec_);
+    std::fprintf(
+        stderr,
+        "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
+        prog, spec_.x.name.c_str(), spec_.y.name.c_str(), static_cast<long long>(spec_.x.count),
+        static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
+        spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
+        be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
+    warn_float_twin(spec_.prec, spec_.lyapunov.twin());
+    // The handler stays until the outputs are written (the guard's scope): a stop asked for
+    // after the last tile lets them be written (a second signal still stops at once), rather
+    // than killing the process silently between its tiles and its files.
+    const stop_signals guard;
+    auto outcome = run_map(spec_, *be, common_.out, ro);
+    printer.end_line();
+    if (outcome.status == map_status::already_complete) return nothing_to_do();
+    if (outcome.status == map_status::interrupted) {
+      std::fprintf(stderr,
+                   "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
+                   "continue\n",
+                   prog, outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
+      return 130;
+    }
+    map_context ctx{inv.text(), common_.preset, log_};
+    write_map_outputs(common_.out, spec_, outcome, *be, ctx);
+    finish_map_dir(common_.out);
+    std::size_t flagged = 0;
+    for (double f : outcome.result.values[observable::flag]) flagged += f != 0;
+    std::fprintf(
+        stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
+        prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
+        outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
+        flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
+    return 0;
   }
 
  private:

@@ -33,8 +33,9 @@ class sweep_command final : public command {
   explicit sweep_command(bool lyapunov) : lyapunov_(lyapunov) {}
 
   CLI::App* add(CLI::App& app) override {
-    auto* sc = lyapunov_ ? app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter")
-                         : app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
+    auto* sc = lyapunov_
+                   ? app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter")
+                   : app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
     sc->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     sc->add_option("--sweep", sweep_,
                    std::string("NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:") +
@@ -45,7 +46,8 @@ class sweep_command final : public command {
     add_run_options(sc, spec_.integ, spec_.start, run_, "sample");
     add_common(sc, common_, true);
     if (lyapunov_) {
-      sc->add_option("--periods", periods_, "revolutions averaged after the transient")->capture_default_str();
+      sc->add_option("--periods", periods_, "revolutions averaged after the transient")
+          ->capture_default_str();
       sc->add_option("--eps", eps_, "twin distance in the scaled state (x/delta, v/(delta w_n))")
           ->capture_default_str();
       sc->add_option("--method", method_,
@@ -56,7 +58,8 @@ class sweep_command final : public command {
     } else {
       sc->add_option("--sections", spec_.integ.sections, "recorded Poincare sections (phase 2 pi)")
           ->capture_default_str();
-      sc->add_option("--plot", plot_, "coordinate up the diagram: x | y | vx | vy | r")->capture_default_str();
+      sc->add_option("--plot", plot_, "coordinate up the diagram: x | y | vx | vy | r")
+          ->capture_default_str();
       sc->add_option("--period-tol", period_tol_,
                      "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
           ->capture_default_str();
@@ -126,7 +129,8 @@ class sweep_command final : public command {
                  result.starts, human(result.lane_steps).c_str(), result.wall_seconds,
                  human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
                  to_string(spec.prec).c_str(), be->threads(),
-                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
+                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "",
+                 common_.out.c_str());
     return 0;
   }
 
@@ -146,6 +150,8 @@ class sweep_command final : public command {
 
 }  // namespace
 
-std::unique_ptr<command> make_sweep_command(bool lyapunov) { return std::make_unique<sweep_command>(lyapunov); }
+std::unique_ptr<command> make_sweep_command(bool lyapunov) {
+  return std::make_unique<sweep_command>(lyapunov);
+}
 
 }  // namespace rotorsweep::cli

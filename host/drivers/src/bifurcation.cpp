@@ -23,7 +23,8 @@ std::string to_string(lyapunov_method m) {
 lyapunov_method parse_lyapunov_method(std::string_view t) {
   for (auto m : {lyapunov_method::twin, lyapunov_method::variational, lyapunov_method::tangent})
     if (t == to_string(m)) return m;
-  throw input_error("unknown " + field("method") + " '" + std::string(t) + "' (known: twin, variational, tangent)");
+  throw input_error("unknown " + field("method") + " '" + std::string(t) +
+                    "' (known: twin, variational, tangent)");
 }
 
 precision parse_precision(std::string_view t) {
@@ -92,8 +93,8 @@ void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifur
   const T* src = e.section_data.data() + lane * S * 4;
   std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
   std::array<double, 4> spectrum{};
-  const auto v = detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections, r.samples[out / r.starts],
-                                        &spectrum);
+  const auto v = detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections,
+                                        r.samples[out / r.starts], &spectrum);
   for (const auto& o : observable_table())
     if (o.id != observable::period && r.values.has(o.id)) r.values[o.id][out] = v[int(o.id)];
   if (spec.lyapunov.spectrum()) std::copy(spectrum.begin(), spectrum.end(), r.spectrum.begin() + out * 4);
@@ -178,16 +179,21 @@ double table_bytes(precision p, int steps_per_rev, int blades) {
 void check_run_settings(const integrator_settings& in, const start_settings& st,
                         const lyapunov_settings& ly) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
-    throw input_error(field("steps_per_rev") + " must be in 4..16777216, got " + std::to_string(in.steps_per_rev));
-  if (in.transient < 0) throw input_error(field("transient") + " must be >= 0, got " + std::to_string(in.transient));
-  if (in.sections < 1) throw input_error(field("sections") + " must be >= 1, got " + std::to_string(in.sections));
-  if (double(in.transient) + in.sections > 2e9) throw input_error(field("transient") + " + " + field("sections") + " is too large");
+    throw input_error(field("steps_per_rev") + " must be in 4..16777216, got " +
+                      std::to_string(in.steps_per_rev));
+  if (in.transient < 0)
+    throw input_error(field("transient") + " must be >= 0, got " + std::to_string(in.transient));
+  if (in.sections < 1)
+    throw input_error(field("sections") + " must be >= 1, got " + std::to_string(in.sections));
+  if (double(in.transient) + in.sections > 2e9)
+    throw input_error(field("transient") + " + " + field("sections") + " is too large");
   if (st.starts < 1) throw input_error(field("starts") + " must be >= 1, got " + std::to_string(st.starts));
   for (double v : st.initial)
     if (!std::isfinite(v)) throw input_error(field("initial") + " must be four finite numbers");
   if (st.box)
     for (double v : *st.box)
-      if (!std::isfinite(v) || v < 0) throw input_error(field("start_box") + " must be four finite numbers >= 0");
+      if (!std::isfinite(v) || v < 0)
+        throw input_error(field("start_box") + " must be four finite numbers >= 0");
   if (ly.enabled && !(ly.eps > 0 && ly.eps < 1))
     throw input_error(field("eps") + " must be in (0, 1), got " + format_number(ly.eps));
 }

@@ -6,7 +6,9 @@
 
 namespace rotorsweep::detail {
 
-inline constexpr bool has_descender(int ch) { return ch == 'g' || ch == 'j' || ch == 'p' || ch == 'q' || ch == 'y'; }
+inline constexpr bool has_descender(int ch) {
+  return ch == 'g' || ch == 'j' || ch == 'p' || ch == 'q' || ch == 'y';
+}
 
 inline constexpr std::uint8_t font5x7[95][7] = {
     {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00},  // ' '

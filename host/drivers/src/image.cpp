@@ -1,8 +1,9 @@
 #include "rotorsweep/image.hpp"
 
+#include <png.h>
+
 #include <algorithm>
 #include <cstdio>
-#include <png.h>
 #include <stdexcept>
 
 #include "font5x7.hpp"
@@ -10,7 +11,8 @@
 
 namespace rotorsweep {
 
-rgb_image::rgb_image(int width, int height, rgb bg) : w_(width), h_(height), px_(std::size_t(width) * height * 3) {
+rgb_image::rgb_image(int width, int height, rgb bg)
+    : w_(width), h_(height), px_(std::size_t(width) * height * 3) {
   for (std::size_t i = 0; i < px_.size(); i += 3) {
     px_[i] = bg.r;
     px_[i + 1] = bg.g;

@@ -36,7 +36,6 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
-
 }  // namespace
 
 std::string map_job_json(const map_spec& s, const backend& be) {
@@ -300,11 +299,12 @@ map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::
   if (resume) {
     const auto diff = first_difference(m["job"], nlohmann::ordered_json::parse(job));
     if (!diff.empty())
-      throw input_error(field("resume") + ": the map in " + dir_text + " was started with other settings (" + diff +
-                        "); repeat the original options or choose another " + field("out"));
+      throw input_error(field("resume") + ": the map in " + dir_text + " was started with other settings (" +
+                        diff + "); repeat the original options or choose another " + field("out"));
   } else if (!complete && count_tile_files(dir) > 0) {
     throw input_error(dir_text + " holds an unfinished map (" + std::to_string(count_tile_files(dir)) +
-                      " of its tiles saved): add " + field("resume") + " to continue it, or choose another " + field("out"));
+                      " of its tiles saved): add " + field("resume") + " to continue it, or choose another " +
+                      field("out"));
   }
   return complete ? map_dir_state::complete : map_dir_state::unfinished;
 }

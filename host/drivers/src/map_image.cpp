@@ -107,7 +107,8 @@ void draw_colour_bar(rgb_image& img, const map_image_spec& m, const colour_scale
                      int bar_w, int legend_w) {
   for (int py = 0; py < ph; ++py) {
     const double u = 1.0 - (py + 0.5) / ph;
-    img.hline(bx, bx + bar_w - 1, top + py, m.scale == map_scale::diverging ? cool_warm(2 * u - 1) : viridis(u));
+    img.hline(bx, bx + bar_w - 1, top + py,
+              m.scale == map_scale::diverging ? cool_warm(2 * u - 1) : viridis(u));
   }
   img.hline(bx - 1, bx + bar_w, top - 1, black);
   img.hline(bx - 1, bx + bar_w, top + ph, black);
@@ -148,12 +149,14 @@ void draw_category_legend(rgb_image& img, const map_image_spec& m, const std::ve
   };
   const std::size_t shown = std::min<std::size_t>(present.size(), std::size_t(std::max(1, (ph - 60) / 15)));
   for (std::size_t k = 0; k < shown; ++k) entry(category_colour(present[k]), std::to_string(present[k]));
-  if (shown < present.size()) entry(rgb{255, 255, 255}, "... " + std::to_string(present.size() - shown) + " more");
+  if (shown < present.size())
+    entry(rgb{255, 255, 255}, "... " + std::to_string(present.size() - shown) + " more");
   if (zero_present || m.always_zero_entry) entry(m.zero_colour, m.zero_label);
 }
 
 // The legend strip under the plot: ranges, the scale, what magenta means.
-void draw_range_strip(rgb_image& img, const map_image_spec& m, const colour_scale& cs, std::size_t categories) {
+void draw_range_strip(rgb_image& img, const map_image_spec& m, const colour_scale& cs,
+                      std::size_t categories) {
   const int W = img.width(), H = img.height();
   const int ly = H - 44;
   img.fill_rect(0, ly - 6, W - 1, H - 1, rgb{245, 245, 245});

@@ -60,7 +60,8 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     return out;
   };
   std::vector<std::uint8_t> flag0(pixels);
-  for (std::size_t i = 0; i < pixels; ++i) flag0[i] = static_cast<std::uint8_t>(r.values[observable::flag][i * K]);
+  for (std::size_t i = 0; i < pixels; ++i)
+    flag0[i] = static_cast<std::uint8_t>(r.values[observable::flag][i * K]);
   const std::string grid = spec.x.name + " x " + spec.y.name;
   const std::string of_k = K > 1 ? " (start 0 of " + std::to_string(K) + ")" : "";
   auto image = [&](std::vector<double> values, const std::string& value_label, const std::string& title) {
@@ -91,7 +92,8 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
   if (K > 1) {
     write_array(d, "starts", r.initial_states, with4());
     const std::vector<double> a(r.attractors.begin(), r.attractors.end());
-    auto m = image(a, "attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid);
+    auto m =
+        image(a, "attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid);
     m.title = "distinct attractors among " + std::to_string(K) + " starts over " + grid;
     m.scale = map_scale::categorical;
     m.flagged.clear();

@@ -33,7 +33,6 @@ struct tile_header {
   std::int32_t reserved;
 };
 
-
 /// One tile's results, [rows][NX][K] (attractors [rows][NX]).
 struct tile_data {
   int tile = 0, row0 = 0, rows = 0;

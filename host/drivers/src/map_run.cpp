@@ -96,7 +96,8 @@ struct runner {
       periods[k] = static_cast<std::int32_t>(d.values[observable::period][pixel * K + k]);
       flags[k] = static_cast<std::uint8_t>(d.values[observable::flag][pixel * K + k]);
     }
-    d.attractors[pixel] = count_attractors(sec.data(), M, periods.data(), flags.data(), K, p, s.attractor_tol);
+    d.attractors[pixel] =
+        count_attractors(sec.data(), M, periods.data(), flags.data(), K, p, s.attractor_tol);
   }
 
   // The pixel parameters of every row of a batch, in order.
@@ -265,7 +266,6 @@ struct runner {
     return (total - done) / rate;
   }
 };
-
 
 }  // namespace
 

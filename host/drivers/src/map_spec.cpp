@@ -65,8 +65,7 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
   try {
     return sample_params(ps, s.x);
   } catch (const input_error& e) {
-    throw input_error(e.message() + ", " + s.y.name + " = " +
-                      format_number(yv[static_cast<std::size_t>(r)]));
+    throw input_error(e.message() + ", " + s.y.name + " = " + format_number(yv[static_cast<std::size_t>(r)]));
   }
 }
 
@@ -74,7 +73,8 @@ std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
 
 void check_map_spec(const map_spec& s) {
   const auto& in = s.integ;
-  if (s.x.name == s.y.name) throw input_error(field("x") + " and " + field("y") + " sweep the same parameter '" + s.x.name + "'");
+  if (s.x.name == s.y.name)
+    throw input_error(field("x") + " and " + field("y") + " sweep the same parameter '" + s.x.name + "'");
   if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
     throw input_error(field("x") + "/" + field("y") + ": at most 1048576 values per axis");
   check_run_settings(in, s.start, map_lyapunov(s));
@@ -106,6 +106,5 @@ void check_map_spec(const map_spec& s) {
   // Every pixel valid: every row resolves with every x value (the first failure is named).
   for (std::int64_t r = 0; r < s.y.count; ++r) row_params(s, r);
 }
-
 
 }  // namespace rotorsweep

@@ -47,7 +47,10 @@ nlohmann::ordered_json observables_json(const observable_columns& values) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   for (const auto& o : observable_table())
     if (values.has(o.id))
-      out.push_back({{"name", o.name}, {"file", std::string(o.name) + ".npy"}, {"unit", o.unit}, {"meaning", o.meaning}});
+      out.push_back({{"name", o.name},
+                     {"file", std::string(o.name) + ".npy"},
+                     {"unit", o.unit},
+                     {"meaning", o.meaning}});
   return out;
 }
 
@@ -111,17 +114,16 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   j["backend"] = backend_json(be, spec.prec);
   const std::size_t flagged = flagged_lanes(r.values);
   if (spec.lyapunov.enabled)
-    j["lyapunov"] = {
-        {"method", to_string(spec.lyapunov.method)},
-        {"eps_scaled", spec.lyapunov.eps},
-        {"renormalised", spec.lyapunov.method == lyapunov_method::variational
-                             ? "QR (Gram-Schmidt) every revolution, scaled state"
-                         : spec.lyapunov.method == lyapunov_method::tangent
-                             ? "normalised every revolution, scaled state"
-                             : "at every section (phase 2 pi)"},
-        {"averaged_revolutions", spec.integ.sections},
-        {"unit", "1/s"},
-        {"file", "mle.npy"}};
+    j["lyapunov"] = {{"method", to_string(spec.lyapunov.method)},
+                     {"eps_scaled", spec.lyapunov.eps},
+                     {"renormalised", spec.lyapunov.method == lyapunov_method::variational
+                                          ? "QR (Gram-Schmidt) every revolution, scaled state"
+                                      : spec.lyapunov.method == lyapunov_method::tangent
+                                          ? "normalised every revolution, scaled state"
+                                          : "at every section (phase 2 pi)"},
+                     {"averaged_revolutions", spec.integ.sections},
+                     {"unit", "1/s"},
+                     {"file", "mle.npy"}};
   else
     j["periods"] = {
         {"file", "period.npy"},
@@ -137,8 +139,6 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
                  {"lane_steps_per_second", r.wall_seconds > 0 ? r.lane_steps / r.wall_seconds : 0.0}};
   return j.dump(2) + "\n";
 }
-
-
 
 std::string map_meta_json(const map_spec& spec, const map_outcome& o, const backend& be,
                           const map_context& ctx) {

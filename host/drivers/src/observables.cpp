@@ -16,8 +16,8 @@ constexpr std::array<observable_info, observable_count> table{{
     {observable::mle, "mle", "1/s", "largest Lyapunov exponent over the recorded revolutions", N::lyapunov,
      T::precision_real, L::diverging, "lambda_max [1/s]", "largest Lyapunov exponent", ""},
     {observable::period, "period", "rev",
-     "smallest period p of the recorded sections within the period tolerance; 0 = not periodic", N::sections, T::int32,
-     L::categorical, "period [rev]", "period of the Poincare sections", "not periodic"},
+     "smallest period p of the recorded sections within the period tolerance; 0 = not periodic", N::sections,
+     T::int32, L::categorical, "period [rev]", "period of the Poincare sections", "not periodic"},
     {observable::amplitude, "amplitude", "m", "maximum sqrt(x^2 + y^2) over the recorded revolutions",
      N::nothing, T::precision_real, L::magnitude, "max amplitude [m]", "max amplitude sqrt(x^2+y^2)", ""},
     {observable::max_force, "max_force", "N", "maximum total contact force over the recorded revolutions",
@@ -51,9 +51,12 @@ std::vector<observable> parse_observables(std::string_view list) {
     const std::string item(list.substr(pos, comma - pos));
     pos = comma + 1;
     if (item.empty())
-      throw input_error(field("observables") + ": empty name in '" + std::string(list) + "' (known: " + known + ")");
-    const auto it = std::find_if(table.begin(), table.end(), [&](const observable_info& i) { return item == i.name; });
-    if (it == table.end()) throw input_error(field("observables") + ": unknown observable '" + item + "' (known: " + known + ")");
+      throw input_error(field("observables") + ": empty name in '" + std::string(list) +
+                        "' (known: " + known + ")");
+    const auto it =
+        std::find_if(table.begin(), table.end(), [&](const observable_info& i) { return item == i.name; });
+    if (it == table.end())
+      throw input_error(field("observables") + ": unknown observable '" + item + "' (known: " + known + ")");
     if (std::find(out.begin(), out.end(), it->id) != out.end())
       throw input_error(field("observables") + ": '" + item + "' is listed twice");
     out.push_back(it->id);

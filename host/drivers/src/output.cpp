@@ -1,12 +1,12 @@
 #include "rotorsweep/output.hpp"
 
-#include <algorithm>
-
-#include <cstring>
 #include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 #include "rotorsweep/error.hpp"
 
@@ -47,8 +47,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
 }
 
 std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape) {
-  const char* descr = dtype == npy_dtype::f8 ? "<f8" : dtype == npy_dtype::f4 ? "<f4"
-                      : dtype == npy_dtype::u1 ? "|u1" : "<i4";
+  const char* descr = dtype == npy_dtype::f8   ? "<f8"
+                      : dtype == npy_dtype::f4 ? "<f4"
+                      : dtype == npy_dtype::u1 ? "|u1"
+                                               : "<i4";
   std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (";
   for (std::size_t i = 0; i < shape.size(); ++i) {
     dict += std::to_string(shape[i]);
@@ -80,14 +82,15 @@ std::int64_t elements(const std::vector<std::int64_t>& shape) {
 
 namespace {
 template <class E>
-void write_npy_raw(const std::filesystem::path& path, std::span<const E> data, const std::vector<std::int64_t>& shape,
-                   npy_dtype dtype) {
+void write_npy_raw(const std::filesystem::path& path, std::span<const E> data,
+                   const std::vector<std::int64_t>& shape, npy_dtype dtype) {
   if (elements(shape) != static_cast<std::int64_t>(data.size()))
     throw std::logic_error("write_npy: shape does not match data for " + path.string());
   atomic_file f(path);
   const std::string h = npy_header(dtype, shape);
   f.stream().write(h.data(), static_cast<std::streamsize>(h.size()));
-  f.stream().write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(E)));
+  f.stream().write(reinterpret_cast<const char*>(data.data()),
+                   static_cast<std::streamsize>(data.size() * sizeof(E)));
   f.commit();
 }
 }  // namespace
@@ -103,11 +106,13 @@ void write_npy(const std::filesystem::path& path, std::span<const double> data,
   } else if (dtype == npy_dtype::i4) {
     // Whole numbers held exactly in double (periods, counts).
     std::vector<std::int32_t> tmp(data.size());
-    std::transform(data.begin(), data.end(), tmp.begin(), [](double v) { return static_cast<std::int32_t>(v); });
+    std::transform(data.begin(), data.end(), tmp.begin(),
+                   [](double v) { return static_cast<std::int32_t>(v); });
     write_npy_raw(path, std::span<const std::int32_t>(tmp), shape, dtype);
   } else {
     std::vector<std::uint8_t> tmp(data.size());
-    std::transform(data.begin(), data.end(), tmp.begin(), [](double v) { return static_cast<std::uint8_t>(v); });
+    std::transform(data.begin(), data.end(), tmp.begin(),
+                   [](double v) { return static_cast<std::uint8_t>(v); });
     write_npy_raw(path, std::span<const std::uint8_t>(tmp), shape, dtype);
   }
 }
@@ -121,7 +126,6 @@ void write_array(const std::filesystem::path& dir, const std::string& stem, std:
                  const std::vector<std::int64_t>& shape, npy_dtype type) {
   for (const auto& f : array_formats()) f.write(dir / (stem + f.extension), data, shape, type);
 }
-
 
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
                const std::vector<std::int64_t>& shape) {

@@ -81,8 +81,7 @@ std::vector<std::string> preset_names() { return {"paper", "paper-exp"}; }
 
 void set_param(param_set& ps, std::string_view name, double value) {
   if (!std::isfinite(value))
-    throw input_error("parameter " + std::string(name) + " must be finite, got " +
-                      format_number(value));
+    throw input_error("parameter " + std::string(name) + " must be finite, got " + format_number(value));
   if (name == "xi") {
     ps.xi = value;
   } else if (name == "k1_over_k") {
@@ -95,8 +94,7 @@ void set_param(param_set& ps, std::string_view name, double value) {
     if (name == "k1") ps.k1_over_k.reset();
     if (name == "R") ps.delta.reset();
   } else {
-    throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names() +
-                      ")");
+    throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names() + ")");
   }
 }
 
@@ -107,8 +105,7 @@ void set_param_text(param_set& ps, std::string_view name, std::string_view value
     ps.base.blades = static_cast<int>(parse_int(value, "blades", 1, 64));
   } else {
     if (!is_sweepable(name))
-      throw input_error("unknown parameter '" + std::string(name) + "' (known: " +
-                        known_names() + ")");
+      throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names() + ")");
     set_param(ps, name, parse_double(value, name));
   }
 }
@@ -147,8 +144,8 @@ void validate(const model_params& p) {
   need(p.k > 0, "k must be > 0: it sets w_n = sqrt(k/m) (got " + format_number(p.k) + ")");
   need(p.omega > 0, "omega must be > 0 (got " + format_number(p.omega) + ")");
   need(p.L > 0, "L must be > 0 (got " + format_number(p.L) + ")");
-  need(p.R > p.L, "R must be greater than L (R = " + format_number(p.R) +
-                      ", L = " + format_number(p.L) + ")");
+  need(p.R > p.L,
+       "R must be greater than L (R = " + format_number(p.R) + ", L = " + format_number(p.L) + ")");
   need(p.k1 >= 0, "k1 must be >= 0 (got " + format_number(p.k1) + ")");
   need(p.mu >= 0, "mu must be >= 0 (got " + format_number(p.mu) + ")");
   need(p.blades >= 1 && p.blades <= 64, "blades must be in 1..64");
@@ -156,9 +153,12 @@ void validate(const model_params& p) {
 
 std::string to_string(contact_law law) {
   switch (law) {
-    case contact_law::linear: return "linear";
-    case contact_law::exp: return "exp";
-    case contact_law::exp0: return "exp0";
+    case contact_law::linear:
+      return "linear";
+    case contact_law::exp:
+      return "exp";
+    case contact_law::exp0:
+      return "exp0";
   }
   return "?";
 }
@@ -182,8 +182,7 @@ double parse_double(std::string_view text, std::string_view what) {
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size())
     throw input_error(std::string(what) + ": expected a number, got '" + s + "'");
-  if (!std::isfinite(v))
-    throw input_error(std::string(what) + " must be finite, got '" + s + "'");
+  if (!std::isfinite(v)) throw input_error(std::string(what) + " must be finite, got '" + s + "'");
   return v;
 }
 
@@ -193,11 +192,10 @@ long long parse_int(std::string_view text, std::string_view what, long long lo, 
   const auto* e = text.data() + text.size();
   const auto r = std::from_chars(b, e, v);
   if (text.empty() || r.ec != std::errc() || r.ptr != e)
-    throw input_error(std::string(what) + ": expected an integer, got '" + std::string(text) +
-                      "'");
+    throw input_error(std::string(what) + ": expected an integer, got '" + std::string(text) + "'");
   if (v < lo || v > hi)
-    throw input_error(std::string(what) + " must be in " + std::to_string(lo) + ".." +
-                      std::to_string(hi) + ", got " + std::to_string(v));
+    throw input_error(std::string(what) + " must be in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                      ", got " + std::to_string(v));
   return v;
 }
 

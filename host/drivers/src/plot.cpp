@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "plot_frame.hpp"
 #include "rotorsweep/colormap.hpp"
 #include "rotorsweep/error.hpp"
-#include "plot_frame.hpp"
 
 namespace rotorsweep {
 
@@ -18,7 +18,8 @@ plot_coord parse_plot_coord(std::string_view t) {
   if (t == "vx") return plot_coord::vx;
   if (t == "vy") return plot_coord::vy;
   if (t == "r") return plot_coord::r;
-  throw input_error("unknown " + field("plot") + " coordinate '" + std::string(t) + "' (known: x, y, vx, vy, r)");
+  throw input_error("unknown " + field("plot") + " coordinate '" + std::string(t) +
+                    "' (known: x, y, vx, vy, r)");
 }
 
 std::string to_string(plot_coord c) {
@@ -52,7 +53,6 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     t.push_back(std::fabs(v) < step * 1e-9 ? 0.0 : v);
   return t;
 }
-
 
 rgb_image curve_image(const std::vector<double>& x, const std::vector<double>& y, int starts,
                       const std::string& x_name, const std::string& y_name, const std::string& title,

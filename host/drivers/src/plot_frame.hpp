@@ -50,7 +50,9 @@ inline double coord_value(const double* s, plot_coord c) {
   return 0;
 }
 
-inline const char* coord_unit(plot_coord c) { return (c == plot_coord::vx || c == plot_coord::vy) ? "m/s" : "m"; }
+inline const char* coord_unit(plot_coord c) {
+  return (c == plot_coord::vx || c == plot_coord::vy) ? "m/s" : "m";
+}
 
 struct frame {
   int left, right, top, bottom;
@@ -68,7 +70,7 @@ inline void draw_grid(rgb_image& img, const frame& f) {
 
 // Frame, ticks with labels, axis names and title.
 inline void draw_axes(rgb_image& img, const frame& f, const std::string& x_name, const std::string& y_name,
-               const std::string& title) {
+                      const std::string& title) {
   img.hline(f.left - 1, f.right + 1, f.top - 1, black);
   img.hline(f.left - 1, f.right + 1, f.bottom + 1, black);
   img.vline(f.left - 1, f.top - 1, f.bottom + 1, black);

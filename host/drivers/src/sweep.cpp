@@ -22,15 +22,13 @@ std::vector<double> axis_spec::values() const {
 axis_spec parse_axis(std::string_view text) {
   const std::string t(text);
   const auto eq = t.find('=');
-  if (eq == std::string::npos)
-    throw input_error("sweep '" + t + "': expected NAME=FROM:TO:COUNT");
+  if (eq == std::string::npos) throw input_error("sweep '" + t + "': expected NAME=FROM:TO:COUNT");
   axis_spec a;
   a.name = t.substr(0, eq);
   if (!is_sweepable(a.name)) {
     std::string known;
     for (const auto& p : param_table()) known += (known.empty() ? "" : ", ") + p.name;
-    throw input_error("sweep '" + t + "': unknown parameter '" + a.name +
-                      "' (sweepable: " + known + ")");
+    throw input_error("sweep '" + t + "': unknown parameter '" + a.name + "' (sweepable: " + known + ")");
   }
   const std::string rest = t.substr(eq + 1);
   const auto c1 = rest.find(':');
@@ -54,8 +52,7 @@ std::vector<model_params> sample_params(const param_set& base, const axis_spec& 
     try {
       validate(p);
     } catch (const input_error& e) {
-      throw input_error(e.message() + " at " + axis.name + " = " +
-                        format_number(vals[i]));
+      throw input_error(e.message() + " at " + axis.name + " = " + format_number(vals[i]));
     }
     out.push_back(p);
   }

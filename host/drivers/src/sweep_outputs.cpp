@@ -21,7 +21,8 @@ std::vector<std::int64_t> with_tail(std::vector<std::int64_t> s, std::initialize
 }
 
 // axis, starts and every observable the sweep computed: what every sweep writes.
-void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec, const bifurcation_result& r) {
+void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec,
+                      const bifurcation_result& r) {
   const auto lane_shape = lane_shape_of(r);
   write_array(d, "axis", r.axis_values, {r.count});
   write_array(d, "starts", r.initial_states, with_tail(lane_shape, {4}));
@@ -35,8 +36,9 @@ void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& sp
 
 }  // namespace
 
-void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec, const bifurcation_result& r,
-                               const backend& be, const run_context& ctx, plot_coord coord) {
+void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& spec,
+                               const bifurcation_result& r, const backend& be, const run_context& ctx,
+                               plot_coord coord) {
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   write_array(d, "poincare", r.sections_data, with_tail(lane_shape_of(r), {r.sections, 4}), dt);
@@ -61,8 +63,8 @@ void write_lyapunov_outputs(const std::string& dir, const bifurcation_spec& spec
                                                   : to_string(spec.lyapunov.method)) +
                             ", " + std::to_string(spec.integ.sections) +
                             " revolutions, N = " + std::to_string(spec.integ.steps_per_rev) + ")";
-  write_png(d / "lyapunov.png", curve_image(r.axis_values, r.values[observable::mle], r.starts, spec.axis.name,
-                                            "lambda_max [1/s]", title, true));
+  write_png(d / "lyapunov.png", curve_image(r.axis_values, r.values[observable::mle], r.starts,
+                                            spec.axis.name, "lambda_max [1/s]", title, true));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
 }
 

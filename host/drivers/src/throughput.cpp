@@ -78,7 +78,8 @@ kernels::lyapunov_mode parse_bench_mode(const std::string& name) {
   for (auto m : {kernels::lyapunov_mode::none, kernels::lyapunov_mode::twin,
                  kernels::lyapunov_mode::variational, kernels::lyapunov_mode::tangent})
     if (bench_mode_name(m) == name) return m;
-  throw input_error(field("modes") + ": unknown mode '" + name + "' (known: plain, twin, variational, tangent)");
+  throw input_error(field("modes") + ": unknown mode '" + name +
+                    "' (known: plain, twin, variational, tangent)");
 }
 
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int N, int revs,

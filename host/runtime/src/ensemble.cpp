@@ -17,7 +17,8 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
   sections = sections_per_lane;
   kernels::soa_lanes<T> view{};
   kernels::lane_outputs<T> out{};
-  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.assign(padded, T(0)); });
+  for_each_value_field(*this, view,
+                       [&](int, std::vector<T>& v, T*&, field_use, int) { v.assign(padded, T(0)); });
   for_each_count_field(*this, view, out,
                        [&](int, std::vector<double>& v, double*&, field_use, int) { v.assign(padded, 0.0); });
   force_scale.assign(padded, 1.0);

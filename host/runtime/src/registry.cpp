@@ -30,7 +30,8 @@ const backend_kind* find_kind(const std::vector<backend_kind>& kinds, const std:
 void register_backend(backend_kind kind) {
   auto& r = the_registry();
   std::lock_guard<std::mutex> lock(r.mutex);
-  r.kinds.erase(std::remove_if(r.kinds.begin(), r.kinds.end(), [&](const backend_kind& k) { return k.name == kind.name; }),
+  r.kinds.erase(std::remove_if(r.kinds.begin(), r.kinds.end(),
+                               [&](const backend_kind& k) { return k.name == kind.name; }),
                 r.kinds.end());
   r.kinds.push_back(std::move(kind));
   std::stable_sort(r.kinds.begin(), r.kinds.end(),

@@ -25,7 +25,8 @@ std::vector<double> cycle(int period, int count, double noise = 0) {
 TEST(period, exact_on_synthetic_sequences) {
   const auto p = rs::resolve(rs::preset("paper"));
   rs::period_settings st;
-  for (int per : {1, 2, 3, 5, 7, 16}) EXPECT_EQ(rs::detect_period(cycle(per, 100).data(), 100, p, st), per) << per;
+  for (int per : {1, 2, 3, 5, 7, 16})
+    EXPECT_EQ(rs::detect_period(cycle(per, 100).data(), 100, p, st), per) << per;
   // Noise below the tolerance keeps the period, above it loses it.
   EXPECT_EQ(rs::detect_period(cycle(3, 100, 1e-10).data(), 100, p, st), 3);
   EXPECT_EQ(rs::detect_period(cycle(3, 100, 1e-6).data(), 100, p, st), 0);

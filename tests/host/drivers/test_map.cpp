@@ -53,7 +53,8 @@ void expect_same_map(const rs::map_result& a, const rs::map_result& b) {
   EXPECT_EQ(a.values[rs::observable::period], b.values[rs::observable::period]);
   EXPECT_TRUE(same_bits(a.values[rs::observable::amplitude], b.values[rs::observable::amplitude]));
   EXPECT_TRUE(same_bits(a.values[rs::observable::max_force], b.values[rs::observable::max_force]));
-  EXPECT_TRUE(same_bits(a.values[rs::observable::contact_fraction], b.values[rs::observable::contact_fraction]));
+  EXPECT_TRUE(
+      same_bits(a.values[rs::observable::contact_fraction], b.values[rs::observable::contact_fraction]));
   EXPECT_EQ(a.values[rs::observable::flag], b.values[rs::observable::flag]);
   EXPECT_EQ(a.attractors, b.attractors);
   EXPECT_EQ(a.initial_states, b.initial_states);
@@ -100,7 +101,8 @@ TEST_P(map_backend_test, pixels_equal_the_sweep_of_their_row) {
       EXPECT_EQ(m.values[rs::observable::mle][i], ref.values[rs::observable::mle][c]) << r << "," << c;
       EXPECT_EQ(m.values[rs::observable::amplitude][i], ref.values[rs::observable::amplitude][c]);
       EXPECT_EQ(m.values[rs::observable::max_force][i], ref.values[rs::observable::max_force][c]);
-      EXPECT_EQ(m.values[rs::observable::contact_fraction][i], ref.values[rs::observable::contact_fraction][c]);
+      EXPECT_EQ(m.values[rs::observable::contact_fraction][i],
+                ref.values[rs::observable::contact_fraction][c]);
       EXPECT_EQ(m.values[rs::observable::flag][i], ref.values[rs::observable::flag][c]);
       EXPECT_EQ(m.values[rs::observable::period][i], periods[c]) << r << "," << c;
       chaotic += m.values[rs::observable::mle][i] > 0.1;
@@ -130,9 +132,13 @@ TEST_P(map_backend_test, observers_cover_all_recorded_revolutions) {
       const auto ref = rs::run_bifurcation(row_sweep(spec, r), *be);
       for (int c = 0; c < 3; ++c) {
         const std::size_t i = r * 3 + c;
-        EXPECT_EQ(out.result.values[rs::observable::contact_fraction][i], ref.values[rs::observable::contact_fraction][c]) << obs << " " << r << "," << c;
-        EXPECT_EQ(out.result.values[rs::observable::max_force][i], ref.values[rs::observable::max_force][c]) << obs;
-        EXPECT_EQ(out.result.values[rs::observable::amplitude][i], ref.values[rs::observable::amplitude][c]) << obs;
+        EXPECT_EQ(out.result.values[rs::observable::contact_fraction][i],
+                  ref.values[rs::observable::contact_fraction][c])
+            << obs << " " << r << "," << c;
+        EXPECT_EQ(out.result.values[rs::observable::max_force][i], ref.values[rs::observable::max_force][c])
+            << obs;
+        EXPECT_EQ(out.result.values[rs::observable::amplitude][i], ref.values[rs::observable::amplitude][c])
+            << obs;
         touching += ref.values[rs::observable::contact_fraction][c] > 0;
       }
     }
@@ -153,8 +159,11 @@ TEST_P(map_backend_test, continuation_rows_are_bifurcation_chains) {
     b.continuation = true;
     const auto ref = rs::run_bifurcation(b, *be);
     for (int c = 0; c < 4; ++c) {
-      EXPECT_EQ(out.result.values[rs::observable::amplitude][r * 4 + c], ref.values[rs::observable::amplitude][c]) << r << "," << c;
-      EXPECT_EQ(out.result.values[rs::observable::max_force][r * 4 + c], ref.values[rs::observable::max_force][c]);
+      EXPECT_EQ(out.result.values[rs::observable::amplitude][r * 4 + c],
+                ref.values[rs::observable::amplitude][c])
+          << r << "," << c;
+      EXPECT_EQ(out.result.values[rs::observable::max_force][r * 4 + c],
+                ref.values[rs::observable::max_force][c]);
     }
   }
 }
@@ -209,7 +218,8 @@ TEST_P(map_backend_test, patch_order_of_the_lanes_changes_no_pixel) {
   expect_same_map(patched.result, rows.result);
   const auto& a = patched.result;
   int differ = 0;  // the pixels must differ, or a misplaced one would go unseen
-  for (std::size_t i = 1; i < a.values[rs::observable::amplitude].size(); ++i) differ += a.values[rs::observable::amplitude][i] != a.values[rs::observable::amplitude][i - 1];
+  for (std::size_t i = 1; i < a.values[rs::observable::amplitude].size(); ++i)
+    differ += a.values[rs::observable::amplitude][i] != a.values[rs::observable::amplitude][i - 1];
   EXPECT_GT(differ, 30);
 }
 

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
-
-#include <filesystem>
-#include <cstring>
-#include <fstream>
 #include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/image.hpp"

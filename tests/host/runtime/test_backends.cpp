@@ -96,7 +96,8 @@ TEST_P(backend_test, phase_stepping_matches_physical_time_rk4) {
     const auto expect = ref.sections(N, revs);
     ASSERT_EQ(expect.size(), r.sections_data.size());
     EXPECT_LT(scaled_relative_difference(r.sections_data, expect), 1e-9) << "omega " << om;
-    EXPECT_GT(r.values[rs::observable::contact_fraction][0], 0.0) << "the check must exercise contact at omega " << om;
+    EXPECT_GT(r.values[rs::observable::contact_fraction][0], 0.0)
+        << "the check must exercise contact at omega " << om;
   }
 }
 
@@ -237,8 +238,11 @@ TEST_P(backend_test, agrees_with_scalar_double_on_periodic_orbits_over_100_revol
     const auto a = rs::run_bifurcation(spec, *be);
     const auto b = rs::run_bifurcation(spec, *ref);
     EXPECT_LT(scaled_relative_difference(a.sections_data, b.sections_data), 1e-12) << om;
-    EXPECT_NEAR(a.values[rs::observable::max_force][0], b.values[rs::observable::max_force][0], 1e-9 * b.values[rs::observable::max_force][0]) << om;
-    EXPECT_EQ(a.values[rs::observable::contact_fraction][0], b.values[rs::observable::contact_fraction][0]) << om;
+    EXPECT_NEAR(a.values[rs::observable::max_force][0], b.values[rs::observable::max_force][0],
+                1e-9 * b.values[rs::observable::max_force][0])
+        << om;
+    EXPECT_EQ(a.values[rs::observable::contact_fraction][0], b.values[rs::observable::contact_fraction][0])
+        << om;
   }
 }
 
@@ -303,13 +307,15 @@ TEST_P(backend_test, twin_exponents_stay_with_their_pixels_for_any_pixel_count) 
     for (int i = 0; i < count; ++i) {
       const double c = count == 1 ? 1.0 : 1.0 + 2.0 * i / (count - 1);
       EXPECT_NEAR(a.values[rs::observable::mle][i], -c / 2, 2e-3) << count << " " << i;
-      EXPECT_NEAR(a.values[rs::observable::mle][i], b.values[rs::observable::mle][i], 1e-9) << count << " " << i;
+      EXPECT_NEAR(a.values[rs::observable::mle][i], b.values[rs::observable::mle][i], 1e-9)
+          << count << " " << i;
     }
     const auto pa = lyapunov_run(*be, "omega=0.36:0.38:" + std::to_string(count), 200, method::twin, {});
     const auto pb = lyapunov_run(*ref, "omega=0.36:0.38:" + std::to_string(count), 200, method::twin, {});
     for (int i = 0; i < count; ++i) {
       EXPECT_LT(pa.values[rs::observable::mle][i], -0.01) << count << " " << i;  // periodic
-      EXPECT_NEAR(pa.values[rs::observable::mle][i], pb.values[rs::observable::mle][i], 1e-6) << count << " " << i;
+      EXPECT_NEAR(pa.values[rs::observable::mle][i], pb.values[rs::observable::mle][i], 1e-6)
+          << count << " " << i;
     }
   }
 }
@@ -350,21 +356,28 @@ TEST_P(backend_test, variational_spectrum_sums_to_minus_2c_over_m_everywhere) {
 
 TEST_P(backend_test, twin_and_variational_agree_at_a_chaotic_point_and_are_negative_at_a_periodic_one) {
   auto be = make();
-  const double tw = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::twin, {}).values[rs::observable::mle][0];
-  const double va = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::variational, {}).values[rs::observable::mle][0];
-  const double ta = lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::tangent, {}).values[rs::observable::mle][0];
+  const double tw =
+      lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::twin, {}).values[rs::observable::mle][0];
+  const double va =
+      lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::variational, {}).values[rs::observable::mle][0];
+  const double ta =
+      lyapunov_run(*be, "omega=0.7:0.7:1", 2000, method::tangent, {}).values[rs::observable::mle][0];
   EXPECT_GT(tw, 0.3);
   EXPECT_NEAR(tw, va, 0.05);
   EXPECT_NEAR(ta, va, 0.05);  // chaos: the same exponent, not the same rounding
   for (auto m : {method::twin, method::variational, method::tangent})
-    EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, m, {}).values[rs::observable::mle][0], -0.1) << rs::to_string(m);
+    EXPECT_LT(lyapunov_run(*be, "omega=0.37:0.37:1", 400, m, {}).values[rs::observable::mle][0], -0.1)
+        << rs::to_string(m);
 }
 
 TEST_P(backend_test, tangent_exponent_without_contact_is_minus_c_over_2m) {
   auto be = make();
-  EXPECT_NEAR(lyapunov_run(*be, "omega=0.5:0.5:1", 300, method::tangent, {"y0=0"}).values[rs::observable::mle][0], -1.0, 2e-3);
-  EXPECT_NEAR(lyapunov_run(*be, "omega=0.3:0.3:1", 300, method::tangent, {"y0=0", "xi=0.05"}).values[rs::observable::mle][0], -0.5,
-              2e-3);
+  EXPECT_NEAR(
+      lyapunov_run(*be, "omega=0.5:0.5:1", 300, method::tangent, {"y0=0"}).values[rs::observable::mle][0],
+      -1.0, 2e-3);
+  EXPECT_NEAR(lyapunov_run(*be, "omega=0.3:0.3:1", 300, method::tangent, {"y0=0", "xi=0.05"})
+                  .values[rs::observable::mle][0],
+              -0.5, 2e-3);
 }
 
 TEST_P(backend_test, one_tangent_vector_follows_the_first_of_four) {

@@ -19,9 +19,9 @@ inline constexpr int observable_count = 6;
 
 /// What a lane must have run for an observable to exist.
 enum class observable_needs {
-  nothing,    // the observers every run keeps
-  lyapunov,   // a Lyapunov method riding along (mle)
-  sections,   // kept Poincare sections (period)
+  nothing,   // the observers every run keeps
+  lyapunov,  // a Lyapunov method riding along (mle)
+  sections,  // kept Poincare sections (period)
 };
 
 /// How an observable's values are stored in files: floats follow --precision (float64, or
@@ -33,9 +33,9 @@ enum class observable_look { magnitude, diverging, categorical, flag };
 
 struct observable_info {
   observable id;
-  const char* name;         // file stem, --observables name, meta.json
-  const char* unit;         // SI unit, "" when dimensionless
-  const char* meaning;      // one line for --help, meta.json and the docs
+  const char* name;     // file stem, --observables name, meta.json
+  const char* unit;     // SI unit, "" when dimensionless
+  const char* meaning;  // one line for --help, meta.json and the docs
   observable_needs needs;
   observable_type type;
   observable_look look;

@@ -97,8 +97,8 @@ struct backend_variant {
 /// A kind of backend as it registers itself (backends point down to this; the drivers ask
 /// the registry and never name a backend's own headers).
 struct backend_kind {
-  std::string name;  // "scalar", "simd", "cuda"
-  int rank = 0;      // `auto` takes the usable kind of the highest rank
+  std::string name;              // "scalar", "simd", "cuda"
+  int rank = 0;                  // `auto` takes the usable kind of the highest rank
   bool cpu_threads = true;       // its thread count is the CPU's (a GPU backend's is its GPUs)
   std::function<bool()> usable;  // compiled in and runnable on this machine
   std::function<std::unique_ptr<backend>(const backend_options&)> make;

@@ -28,7 +28,8 @@ void for_each_value_field(ensemble<T>& e, kernels::soa_lanes<T>& d, F&& f) {
   f(row++, e.y, d.y, field_use::always, 0);
   f(row++, e.vx, d.vx, field_use::always, 0);
   f(row++, e.vy, d.vy, field_use::always, 0);
-  for (int c = 0; c < kernels::coeff_count; ++c) f(row++, e.coeffs[c], d.coeffs[c], field_use::coefficient, c);
+  for (int c = 0; c < kernels::coeff_count; ++c)
+    f(row++, e.coeffs[c], d.coeffs[c], field_use::coefficient, c);
   f(row++, e.max_force_h, d.max_force_h, field_use::always, 0);
   f(row++, e.max_r2, d.max_r2, field_use::always, 0);
   f(row++, e.tx, d.tx, field_use::twin, 0);

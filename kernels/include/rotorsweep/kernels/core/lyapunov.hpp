@@ -35,7 +35,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4
 /// ln |R_jj|, the spectrum once divided by the time. The first vector's sum does not depend
 /// on the others, so V = 1 gives the largest exponent alone.
 template <int V, class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void orthonormalise(state4<T>* y, T* log_r, const T& inv_dl, const T& inv_dv) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void orthonormalise(state4<T>* y, T* log_r, const T& inv_dl,
+                                                    const T& inv_dv) {
   using std::log;
   using std::sqrt;
   const T wl = inv_dl * inv_dl, wv = inv_dv * inv_dv;

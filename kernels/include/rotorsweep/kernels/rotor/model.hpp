@@ -14,19 +14,19 @@ enum class contact_law : int { linear = 0, exp = 1, exp0 = 2 };
 /// Base (SI) parameters of one rotor. Derived names (xi, k1_over_k, delta) are resolved by
 /// the host before a value lands here.
 struct model_params {
-  double omega = 0.5;       // Omega = w / w_n (dimensionless)
-  double y0 = 0.0100001;    // initial eccentricity of the ring centre [m] (inferred)
-  double c = 2.0;           // external damping [N s/m] (inferred, xi = 0.1)
-  double k = 100.0;         // shaft stiffness [N/m]
-  double k1 = 15000.0;      // ring spring stiffness [N/m]
-  double mu = 0.1;          // Coulomb friction coefficient
-  double m = 1.0;           // rotor mass [kg]
-  double L = 0.1;           // blade length [m]
-  double R = 0.11;          // ring radius [m]
-  double exp_a = 32.53;     // exponential law a [N]
-  double exp_b = 10.36;     // exponential law b [1/m]
-  double exp_c = -26.25;    // exponential law c' [N]
-  double exp_d = -2012.0;   // exponential law d [1/m]
+  double omega = 0.5;      // Omega = w / w_n (dimensionless)
+  double y0 = 0.0100001;   // initial eccentricity of the ring centre [m] (inferred)
+  double c = 2.0;          // external damping [N s/m] (inferred, xi = 0.1)
+  double k = 100.0;        // shaft stiffness [N/m]
+  double k1 = 15000.0;     // ring spring stiffness [N/m]
+  double mu = 0.1;         // Coulomb friction coefficient
+  double m = 1.0;          // rotor mass [kg]
+  double L = 0.1;          // blade length [m]
+  double R = 0.11;         // ring radius [m]
+  double exp_a = 32.53;    // exponential law a [N]
+  double exp_b = 10.36;    // exponential law b [1/m]
+  double exp_c = -26.25;   // exponential law c' [N]
+  double exp_d = -2012.0;  // exponential law d [1/m]
   contact_law contact = contact_law::linear;
   int blades = 3;
 
@@ -37,28 +37,28 @@ struct model_params {
 // X-macro of every per-lane coefficient, so storage (SoA) and loading are written once.
 // Rates are pre-multiplied by g = h / (2 w) (h = 2 pi / N, the phase step), so an RK4 stage
 // derivative is already the half-step increment: fewer multiplies on the critical path.
-#define ROTORSWEEP_COEFF_FIELDS(X)                                                           \
-  X(hw)          /* g = h / (2 w): dx increment per unit velocity */                         \
-  X(c_h)         /* g c / m */                                                               \
-  X(k_h)         /* g k / m */                                                               \
-  X(k1_h)        /* g k1 / m (linear law) */                                                 \
-  X(a_h)         /* g a / m (exp laws) */                                                    \
-  X(cx_h)        /* g c' / m (exp laws) */                                                   \
-  X(b)           /* exp law b */                                                             \
-  X(d)           /* exp law d */                                                             \
-  X(mu)          /* friction coefficient */                                                  \
-  X(L)           /* blade length */                                                          \
-  X(two_L)       /* 2 L */                                                                   \
-  X(L_omega)     /* L w: blade tip speed */                                                  \
-  X(delta)       /* R - L */                                                                 \
-  X(two_delta)   /* 2 (R - L) */                                                             \
-  X(R)           /* ring radius */                                                           \
-  X(R2)          /* R^2 */                                                                   \
-  X(e)           /* y0 - delta, formed in double so float lanes keep it */                   \
-  X(inv_dl)      /* 1 / delta: scaled positions (Lyapunov twins) */                          \
-  X(inv_dv)      /* 1 / (delta w_n): scaled velocities */                                    \
-  X(inv_pos2)    /* 1 / (runaway radius)^2 */                                                \
-  X(inv_vel2)    /* 1 / (runaway speed)^2 */
+#define ROTORSWEEP_COEFF_FIELDS(X)                                       \
+  X(hw)        /* g = h / (2 w): dx increment per unit velocity */       \
+  X(c_h)       /* g c / m */                                             \
+  X(k_h)       /* g k / m */                                             \
+  X(k1_h)      /* g k1 / m (linear law) */                               \
+  X(a_h)       /* g a / m (exp laws) */                                  \
+  X(cx_h)      /* g c' / m (exp laws) */                                 \
+  X(b)         /* exp law b */                                           \
+  X(d)         /* exp law d */                                           \
+  X(mu)        /* friction coefficient */                                \
+  X(L)         /* blade length */                                        \
+  X(two_L)     /* 2 L */                                                 \
+  X(L_omega)   /* L w: blade tip speed */                                \
+  X(delta)     /* R - L */                                               \
+  X(two_delta) /* 2 (R - L) */                                           \
+  X(R)         /* ring radius */                                         \
+  X(R2)        /* R^2 */                                                 \
+  X(e)         /* y0 - delta, formed in double so float lanes keep it */ \
+  X(inv_dl)    /* 1 / delta: scaled positions (Lyapunov twins) */        \
+  X(inv_dv)    /* 1 / (delta w_n): scaled velocities */                  \
+  X(inv_pos2)  /* 1 / (runaway radius)^2 */                              \
+  X(inv_vel2)  /* 1 / (runaway speed)^2 */
 
 template <class T>
 struct lane_coeffs {

@@ -32,10 +32,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto lane_ok(const state4<T>& s, const lane_coef
 /// th, t1, f0) by the four stages of that step, for a schedule that takes the revolution
 /// itself (Sched::takes_revolutions: the CUDA backend's batched warps).
 template <int Blades, int Window, class Sched, class T, class S, class Matrix, class Step, class Stages>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(const Sched& sched, state4<T>& s, step_observers<T>& ob,
-                                                         const lane_coeffs<T>& p, const linear_rk4<T>& lin,
-                                                         const S* table, int blades, int N,
-                                                         Matrix&& matrix_step, Step&& step, Stages&& stages) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(const Sched& sched, state4<T>& s,
+                                                         step_observers<T>& ob, const lane_coeffs<T>& p,
+                                                         const linear_rk4<T>& lin, const S* table, int blades,
+                                                         int N, Matrix&& matrix_step, Step&& step,
+                                                         Stages&& stages) {
   static_assert(Window == 1 || Window == window_steps, "the table holds windows of window_steps");
   using Reads = typename Sched::reads;
   if constexpr (Sched::takes_revolutions) {
