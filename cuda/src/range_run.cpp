@@ -119,77 +119,81 @@ class range_runner {
     return d;
   }
 
-  // Uploads part i into stream k's buffer and launches its kernels, all on the stream.
-  void launch(int k, std::size_t i) {
+  // Part i of the call in stream k's buffer: its first lane c, its m lanes, its offset o in
+  // the buffer, and the kernels' view of them.
+  struct part_ref {
+    std::size_t c, m, o;
+    device_buffers<T>& b;
+    const lane_stream& sl;
+    device_lanes<T> d;
+  };
+  part_ref part(int k, std::size_t i) {
     const std::size_t c = begin_ + plan_.part_begin(i), m = plan_.part_size(i);
     auto& b = buffers(k);
     const std::size_t o = offset_of(c);
-    const lane_stream& sl = stream(k);
-    const cudaStream_t st = sl.stream;
-    device_lanes<T> d = view(b, o, m);
-    for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
-      if (!field_moves(use, index, req_.lyapunov) || (coeffs_there_ && use == field_use::coefficient)) return;
-      check(cudaMemcpyAsync(dev, host.data() + c, sizeof(T) * m, cudaMemcpyHostToDevice, st),
-            "cudaMemcpyAsync(up)");
+    return {c, m, o, b, stream(k), view(b, o, m)};
+  }
+
+  // The fields that move in this mode between the host and part p's buffer, on its stream:
+  // up, the coefficients too unless they are on the device already; down, never them.
+  void transfer(part_ref& p, bool up) {
+    const cudaStream_t st = p.sl.stream;
+    const auto kind = up ? cudaMemcpyHostToDevice : cudaMemcpyDeviceToHost;
+    auto copy = [&](auto* host, auto* dev, std::size_t bytes) {
+      check(up ? cudaMemcpyAsync(dev, host, bytes, kind, st) : cudaMemcpyAsync(host, dev, bytes, kind, st),
+            up ? "cudaMemcpyAsync(up)" : "cudaMemcpyAsync(down)");
+    };
+    for_each_value_field(e_, p.d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
+      if (!field_moves(use, index, req_.lyapunov)) return;
+      if (use == field_use::coefficient && (!up || coeffs_there_)) return;
+      copy(host.data() + p.c, dev, sizeof(T) * p.m);
     });
-    for_each_count_field(
-        e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
-          if (!field_moves(use, index, req_.lyapunov)) return;
-          check(cudaMemcpyAsync(dev, host.data() + c, sizeof(double) * m, cudaMemcpyHostToDevice, st),
-                "cudaMemcpyAsync(up)");
-        });
-    check(cudaMemcpyAsync(d.out.flag, e_.flag.data() + c, m, cudaMemcpyHostToDevice, st),
-          "cudaMemcpyAsync(up)");
-    if (plan_.pieced && c == begin_) check(cudaEventRecord(g_.first, st), "cudaEventRecord");
-    check(cudaEventRecord(sl.start, st), "cudaEventRecord");
-    kernel_launch<T> kl{st, b.table, e_.law, e_.blades, t_.steps_per_rev, 0, static_cast<T>(req_.eps), m};
+    for_each_count_field(e_, p.d.soa, p.d.out,
+                         [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
+                           if (field_moves(use, index, req_.lyapunov))
+                             copy(host.data() + p.c, dev, sizeof(double) * p.m);
+                         });
+    copy(e_.flag.data() + p.c, p.d.out.flag, p.m);
+  }
+
+  // Uploads part i into stream k's buffer and launches its kernels, all on the stream.
+  void launch(int k, std::size_t i) {
+    part_ref p = part(k, i);
+    const cudaStream_t st = p.sl.stream;
+    transfer(p, true);
+    if (plan_.pieced && p.c == begin_) check(cudaEventRecord(g_.first, st), "cudaEventRecord");
+    check(cudaEventRecord(p.sl.start, st), "cudaEventRecord");
+    kernel_launch<T> kl{st, p.b.table, e_.law, e_.blades, t_.steps_per_rev, 0, static_cast<T>(req_.eps), p.m};
     // At least one launch: a call of no revolutions still goes through its kernel.
     int r0 = 0;
     do {
       kl.revs = std::min(plan_.launch_revs, req_.revs - r0);
-      d.out.first_rev = req_.first_rev + r0;
-      launch_kernels(req_.lyapunov, d, kl);
+      p.d.out.first_rev = req_.first_rev + r0;
+      launch_kernels(req_.lyapunov, p.d, kl);
       check(cudaGetLastError(), "kernel launch");
       r0 += plan_.launch_revs;
     } while (r0 < req_.revs);
-    check(cudaEventRecord(sl.stop, st), "cudaEventRecord");
+    check(cudaEventRecord(p.sl.stop, st), "cudaEventRecord");
   }
 
   // Copies part i back from stream k and waits for it; returns its kernel seconds, for a
   // piece those from the first piece's kernel to the end of its own.
   double collect(int k, std::size_t i) {
-    const std::size_t c = begin_ + plan_.part_begin(i), m = plan_.part_size(i);
-    auto& b = buffers(k);
-    const std::size_t o = offset_of(c);
-    const lane_stream& sl = stream(k);
-    const cudaStream_t st = sl.stream;
-    device_lanes<T> d = view(b, o, m);
-    for_each_value_field(e_, d.soa, [&](int, std::vector<T>& host, T* dev, field_use use, int index) {
-      // Coefficients are read-only.
-      if (!field_moves(use, index, req_.lyapunov) || use == field_use::coefficient) return;
-      check(cudaMemcpyAsync(host.data() + c, dev, sizeof(T) * m, cudaMemcpyDeviceToHost, st),
-            "cudaMemcpyAsync(down)");
-    });
-    for_each_count_field(
-        e_, d.soa, d.out, [&](int, std::vector<double>& host, double* dev, field_use use, int index) {
-          if (!field_moves(use, index, req_.lyapunov)) return;
-          check(cudaMemcpyAsync(host.data() + c, dev, sizeof(double) * m, cudaMemcpyDeviceToHost, st),
-                "cudaMemcpyAsync(down)");
-        });
-    check(cudaMemcpyAsync(e_.flag.data() + c, d.out.flag, m, cudaMemcpyDeviceToHost, st),
-          "cudaMemcpyAsync(down)");
+    part_ref p = part(k, i);
+    const cudaStream_t st = p.sl.stream;
+    transfer(p, false);
     if (k1_ > k0_) {
       // Only the sections this call wrote; the pitch is a lane's whole section block.
       const int S = e_.sections;
       const std::size_t pitch = sizeof(T) * 4 * S;
-      check(cudaMemcpy2DAsync(e_.section_data.data() + (c * S + k0_) * 4, pitch,
-                              b.sections_data + (o * S + k0_) * 4, pitch, sizeof(T) * 4 * (k1_ - k0_), m,
-                              cudaMemcpyDeviceToHost, st),
+      check(cudaMemcpy2DAsync(e_.section_data.data() + (p.c * S + k0_) * 4, pitch,
+                              p.b.sections_data + (p.o * S + k0_) * 4, pitch, sizeof(T) * 4 * (k1_ - k0_),
+                              p.m, cudaMemcpyDeviceToHost, st),
             "cudaMemcpy2DAsync(sections)");
     }
     check(cudaStreamSynchronize(st), "cudaStreamSynchronize");
     float ms = 0;
-    check(cudaEventElapsedTime(&ms, plan_.pieced ? g_.first : sl.start, sl.stop), "cudaEventElapsedTime");
+    check(cudaEventElapsedTime(&ms, plan_.pieced ? g_.first : p.sl.start, p.sl.stop), "cudaEventElapsedTime");
     return ms * 1e-3;
   }
 

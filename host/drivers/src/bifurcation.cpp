@@ -45,6 +45,14 @@ double available_memory_bytes() {
   return pages > 0 && page > 0 ? double(pages) * double(page) : 1e18;
 }
 
+void check_memory(double bytes, const std::string& what, const std::string& advice) {
+  const double avail = available_memory_bytes();
+  if (bytes > 0.8 * avail)
+    throw input_error("the " + what + " needs about " + format_number(bytes / 1073741824.0) +
+                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
+                      " GiB available: " + advice);
+}
+
 namespace {
 
 std::uint64_t splitmix64(std::uint64_t z) {
@@ -211,11 +219,7 @@ void check_spec(const bifurcation_spec& spec) {
   const double bytes = lanes_out * (double(kept) * 4 * 8.0 + 9 * 8.0 + 4 * 8.0 + sizeof(model_params)) +
                        double(lanes_of(spec)) * ensemble_lane_bytes(spec.prec, kept) +
                        table_bytes(spec.prec, in.steps_per_rev, spec.params.base.blades);
-  const double avail = available_memory_bytes();
-  if (bytes > 0.8 * avail)
-    throw input_error("the sweep needs about " + format_number(bytes / 1073741824.0) +
-                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
-                      " GiB available: use fewer samples, starts or sections");
+  check_memory(bytes, "sweep", "use fewer samples, starts or sections");
   sample_params(spec.params, spec.axis);  // every sample valid
 }
 

@@ -116,40 +116,33 @@ std::size_t tile_value_bytes(observable o) {
   }
 }
 
-template <class V>
-void put_as(std::ofstream& o, const std::vector<double>& v) {
-  const std::vector<V> tmp(v.begin(), v.end());
-  put(o, tmp);
-}
-
-template <class V>
-bool get_as(std::ifstream& in, std::vector<double>& v) {
-  std::vector<V> tmp(v.size());
-  if (!get(in, tmp)) return false;
-  std::copy(tmp.begin(), tmp.end(), v.begin());
-  return true;
+// f(V{}) with V the type observable ob's values have in a tile file.
+template <class F>
+auto with_tile_type(observable ob, F&& f) {
+  switch (tile_value_bytes(ob)) {
+    case 4:
+      return f(std::int32_t{});
+    case 1:
+      return f(std::uint8_t{});
+    default:
+      return f(double{});
+  }
 }
 
 void put_column(std::ofstream& o, observable ob, const std::vector<double>& v) {
-  switch (tile_value_bytes(ob)) {
-    case 4:
-      return put_as<std::int32_t>(o, v);
-    case 1:
-      return put_as<std::uint8_t>(o, v);
-    default:
-      return put(o, v);
-  }
+  with_tile_type(ob, [&](auto type) {
+    const std::vector<decltype(type)> tmp(v.begin(), v.end());
+    put(o, tmp);
+  });
 }
 
 bool get_column(std::ifstream& in, observable ob, std::vector<double>& v) {
-  switch (tile_value_bytes(ob)) {
-    case 4:
-      return get_as<std::int32_t>(in, v);
-    case 1:
-      return get_as<std::uint8_t>(in, v);
-    default:
-      return get(in, v);
-  }
+  return with_tile_type(ob, [&](auto type) {
+    std::vector<decltype(type)> tmp(v.size());
+    if (!get(in, tmp)) return false;
+    std::copy(tmp.begin(), tmp.end(), v.begin());
+    return true;
+  });
 }
 
 }  // namespace

@@ -98,11 +98,7 @@ void check_map_spec(const map_spec& s) {
   const double bytes = out_bytes * 2 +
                        tile_lanes * (ensemble_lane_bytes(s.prec, s.keeps_sections() ? s.window() : 0) + 80) +
                        table_bytes(s.prec, in.steps_per_rev, s.params.base.blades);
-  const double avail = available_memory_bytes();
-  if (bytes > 0.8 * avail)
-    throw input_error("the map needs about " + format_number(bytes / 1073741824.0) +
-                      " GiB of memory, more than the " + format_number(avail / 1073741824.0) +
-                      " GiB available: use a smaller grid or fewer starts");
+  check_memory(bytes, "map", "use a smaller grid or fewer starts");
   // Every pixel valid: every row resolves with every x value (the first failure is named).
   for (std::int64_t r = 0; r < s.y.count; ++r) row_params(s, r);
 }

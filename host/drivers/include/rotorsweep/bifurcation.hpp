@@ -125,4 +125,8 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be,
 /// Bytes of memory available to this process (physical, from the OS).
 double available_memory_bytes();
 
+/// input_error when `bytes` exceed 80 % of the available memory: "the <what> needs about ...
+/// GiB of memory, more than the ... GiB available: <advice>".
+void check_memory(double bytes, const std::string& what, const std::string& advice);
+
 }  // namespace rotorsweep
