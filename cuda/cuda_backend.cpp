@@ -194,16 +194,14 @@ std::vector<gpu_info> cuda_devices() {
 }
 
 void register_cuda_backend() {
-  backend_kind k;
-  k.name = "cuda";
-  k.rank = 30;
-  k.cpu_threads = false;
-  k.usable = [] { return !cuda_devices().empty(); };
-  k.make = make_cuda_backend;
-  k.variants = cuda_variants;
-  k.describe = cuda_description;
-  k.comparison_rate = cuda_baseline_lane_steps_per_s;
-  register_backend(std::move(k));
+  register_backend({.name = "cuda",
+                    .rank = 30,
+                    .cpu_threads = false,
+                    .usable = [] { return !cuda_devices().empty(); },
+                    .make = make_cuda_backend,
+                    .variants = cuda_variants,
+                    .describe = cuda_description,
+                    .comparison_rate = cuda_baseline_lane_steps_per_s});
 }
 
 }  // namespace rotorsweep

@@ -55,18 +55,17 @@ class scalar_backend final : public backend {
 }  // namespace
 
 void register_scalar_backend() {
-  backend_kind k;
-  k.name = "scalar";
-  k.rank = 10;
-  k.usable = [] { return true; };
-  k.make = [](const backend_options& o) -> std::unique_ptr<backend> {
-    return std::make_unique<scalar_backend>(o.threads);
-  };
-  k.variants = [](int threads) {
-    return std::vector<backend_variant>{{"scalar", backend_named("scalar", threads)}};
-  };
-  k.describe = [] { return std::vector<std::string>{}; };
-  register_backend(std::move(k));
+  register_backend({.name = "scalar",
+                    .rank = 10,
+                    .usable = [] { return true; },
+                    .make = [](const backend_options& o) -> std::unique_ptr<backend> {
+                      return std::make_unique<scalar_backend>(o.threads);
+                    },
+                    .variants =
+                        [](int threads) {
+                          return std::vector<backend_variant>{{"scalar", backend_named("scalar", threads)}};
+                        },
+                    .describe = [] { return std::vector<std::string>{}; }});
 }
 
 }  // namespace rotorsweep

@@ -1,5 +1,6 @@
 // Runtime dispatch to the best instruction set the CPU supports (xsimd's cpuid), compiled for
 // the baseline so it runs everywhere.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -91,18 +92,17 @@ std::vector<std::string> simd_description() {
 }  // namespace
 
 void register_simd_backend() {
-  backend_kind k;
-  k.name = "simd";
-  k.rank = 20;
-  k.usable = [] {
-    for (const auto& c : compiled())
-      if (c.supported) return true;
-    return false;
-  };
-  k.make = [](const backend_options& o) { return make_simd_backend(o.threads, o.simd_arch); };
-  k.variants = simd_variants;
-  k.describe = simd_description;
-  register_backend(std::move(k));
+  register_backend(
+      {.name = "simd",
+       .rank = 20,
+       .usable =
+           [] {
+             const auto c = compiled();
+             return std::any_of(c.begin(), c.end(), [](const candidate& k) { return k.supported; });
+           },
+       .make = [](const backend_options& o) { return make_simd_backend(o.threads, o.simd_arch); },
+       .variants = simd_variants,
+       .describe = simd_description});
 }
 
 }  // namespace rotorsweep

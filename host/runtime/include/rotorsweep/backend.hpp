@@ -97,16 +97,16 @@ struct backend_variant {
 /// A kind of backend as it registers itself (backends point down to this; the drivers ask
 /// the registry and never name a backend's own headers).
 struct backend_kind {
-  std::string name;              // "scalar", "simd", "cuda"
-  int rank = 0;                  // `auto` takes the usable kind of the highest rank
-  bool cpu_threads = true;       // its thread count is the CPU's (a GPU backend's is its GPUs)
-  std::function<bool()> usable;  // compiled in and runnable on this machine
-  std::function<std::unique_ptr<backend>(const backend_options&)> make;
-  std::function<std::vector<backend_variant>(int threads)> variants;  // usable configurations
-  std::function<std::vector<std::string>()> describe;                 // lines for `info`
+  std::string name;                   // "scalar", "simd", "cuda"
+  int rank = 0;                       // `auto` takes the usable kind of the highest rank
+  bool cpu_threads = true;            // its thread count is the CPU's (a GPU backend's is its GPUs)
+  std::function<bool()> usable = {};  // compiled in and runnable on this machine
+  std::function<std::unique_ptr<backend>(const backend_options&)> make = {};
+  std::function<std::vector<backend_variant>(int threads)> variants = {};  // usable configurations
+  std::function<std::vector<std::string>()> describe = {};                 // lines for `info`
   // Kernel-only lane-steps/s of a straightforward comparison kernel of the reference case
   // (lanes, N, revolutions, single precision), where the kind has one.
-  std::function<double(std::size_t, int, int, bool)> comparison_rate;
+  std::function<double(std::size_t, int, int, bool)> comparison_rate = {};
 };
 
 /// Adds a kind (replacing one of the same name).
