@@ -19,6 +19,10 @@ option(ROTORSWEEP_ENABLE_CUDA "Build the CUDA backend" ${ROTORSWEEP_CUDA_DEFAULT
 # Float kernels on the GPU with nvcc's fast division and square root, within 2 ulp instead of
 # correctly rounded, subnormals flushed to zero; double is unaffected (docs/performance.md).
 option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division and square root" ON)
+# The SIMD instruction sets compiled: by default the best one this machine runs (the one the
+# dispatcher would pick), so a build from source spends no time on code its CPU never runs;
+# ON compiles every one, for binaries that move between machines and for CI's coverage.
+option(ROTORSWEEP_ENABLE_ALL_SIMD_ISAS "Compile every SIMD instruction set, not only those this CPU runs" OFF)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
@@ -48,6 +52,12 @@ target_compile_options(rotorsweep_warnings INTERFACE -Wall -Wextra -Wpedantic -W
 add_library(rotorsweep_math INTERFACE)
 target_compile_options(rotorsweep_math INTERFACE -fno-math-errno)
 add_library(rotorsweep::math ALIAS rotorsweep_math)
+# The integration (kernels/ in the backends) builds at -O3; the code around it (runtime,
+# drivers, CLI, tests: setup, analysis, files, messages) does no hot arithmetic and builds at
+# -O1, which halves its compile time. Its arithmetic is the same at either level.
+add_library(rotorsweep_light INTERFACE)
+target_compile_options(rotorsweep_light INTERFACE $<$<CONFIG:Release>:-O1>)
+add_library(rotorsweep::light ALIAS rotorsweep_light)
 add_library(rotorsweep::warnings ALIAS rotorsweep_warnings)
 
 configure_file(host/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rotorsweep/version.hpp @ONLY)
@@ -63,7 +73,7 @@ add_library(rotorsweep_runtime STATIC host/runtime/src/ensemble.cpp host/runtime
                                       host/runtime/src/registry.cpp)
 target_include_directories(rotorsweep_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/runtime/include)
 target_link_libraries(rotorsweep_runtime PUBLIC rotorsweep::kernels Threads::Threads
-                      PRIVATE rotorsweep::warnings rotorsweep::math)
+                      PRIVATE rotorsweep::warnings rotorsweep::math rotorsweep::light)
 add_library(rotorsweep::runtime ALIAS rotorsweep_runtime)
 
 # cpu: the scalar reference and the SIMD backend on xsimd batches; one object library per
@@ -85,11 +95,29 @@ function(rotorsweep_simd_arch arch cpuid)
   set(ROTORSWEEP_SIMD_ISA_LIST "${ROTORSWEEP_SIMD_ISA_LIST}${sep}candidate{&simd::table_${arch}, ${cpuid}}" PARENT_SCOPE)
 endfunction()
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
-  # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd, _mm512_max_pd: their
-  # _mm512_undefined operand); not our code.
-  rotorsweep_simd_arch(avx512f "a.avx512f != 0" -mavx512f -Wno-maybe-uninitialized -Wno-uninitialized)
-  rotorsweep_simd_arch(avx2 "a.fma3_avx2 != 0" -mavx2 -mfma)
-  rotorsweep_simd_arch(sse4_2 "a.sse4_2 != 0" -msse4.2)
+  include(CheckCXXSourceRuns)
+  function(rotorsweep_cpu_runs feature result)
+    if(ROTORSWEEP_ENABLE_ALL_SIMD_ISAS OR CMAKE_CROSSCOMPILING)
+      set(${result} ON PARENT_SCOPE)
+      return()
+    endif()
+    check_cxx_source_runs("int main() { return ${feature} ? 0 : 1; }" ROTORSWEEP_CPU_${result})
+    set(${result} ${ROTORSWEEP_CPU_${result}} PARENT_SCOPE)
+  endfunction()
+  rotorsweep_cpu_runs("__builtin_cpu_supports(\"avx512f\")" avx512f)
+  rotorsweep_cpu_runs("__builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\")" avx2)
+  set(all ${ROTORSWEEP_ENABLE_ALL_SIMD_ISAS})
+  if(avx512f)
+    # GCC 12 warns inside its own avx512fintrin.h (_mm512_sqrt_pd, _mm512_max_pd: their
+    # _mm512_undefined operand); not our code.
+    rotorsweep_simd_arch(avx512f "a.avx512f != 0" -mavx512f -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
+  if(avx2 AND (all OR NOT avx512f))
+    rotorsweep_simd_arch(avx2 "a.fma3_avx2 != 0" -mavx2 -mfma)
+  endif()
+  if(all OR NOT avx2)
+    rotorsweep_simd_arch(sse4_2 "a.sse4_2 != 0" -msse4.2)
+  endif()
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "aarch64|arm64")
   rotorsweep_simd_arch(neon64 "a.neon64 != 0")
 endif()
@@ -101,10 +129,22 @@ configure_file(simd/simd_isas.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/simd/
 # for its tests.
 add_library(rotorsweep_cuda_plan STATIC cuda/src/launch_plan.cpp)
 target_include_directories(rotorsweep_cuda_plan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cuda)
-target_link_libraries(rotorsweep_cuda_plan PUBLIC rotorsweep::runtime PRIVATE rotorsweep::warnings)
+target_link_libraries(rotorsweep_cuda_plan PUBLIC rotorsweep::runtime PRIVATE rotorsweep::warnings rotorsweep::light)
 if(ROTORSWEEP_ENABLE_CUDA)
   if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
-    set(CMAKE_CUDA_ARCHITECTURES 80 90)  # A100, H100/H200
+    # The GPUs of this machine, or the H100/H200 where it has none.
+    execute_process(COMMAND nvidia-smi --query-gpu=compute_cap --format=csv,noheader
+                    OUTPUT_VARIABLE ROTORSWEEP_GPU_CAPS RESULT_VARIABLE ROTORSWEEP_SMI_RC ERROR_QUIET)
+    string(REPLACE "." "" ROTORSWEEP_GPU_CAPS "${ROTORSWEEP_GPU_CAPS}")
+    string(REGEX MATCHALL "[0-9]+" ROTORSWEEP_GPU_CAPS "${ROTORSWEEP_GPU_CAPS}")
+    list(REMOVE_DUPLICATES ROTORSWEEP_GPU_CAPS)
+    if(ROTORSWEEP_SMI_RC EQUAL 0 AND ROTORSWEEP_GPU_CAPS)
+      set(CMAKE_CUDA_ARCHITECTURES ${ROTORSWEEP_GPU_CAPS})
+    else()
+      set(CMAKE_CUDA_ARCHITECTURES 90)
+    endif()
+    message(STATUS "rotorsweep: CUDA kernels for sm_${CMAKE_CUDA_ARCHITECTURES} "
+                   "(-DCMAKE_CUDA_ARCHITECTURES=\"80;90\" adds the A100)")
   endif()
   enable_language(CUDA)
   # CMake 3.25 does not know nvcc 13's C++20 flag; tell it (the host headers use C++20).
@@ -146,21 +186,26 @@ add_library(rotorsweep_drivers STATIC ${ROTORSWEEP_DRIVER_SOURCES})
 target_include_directories(rotorsweep_drivers
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# One parse of the JSON library for all of the drivers' units.
+target_precompile_headers(rotorsweep_drivers PRIVATE <nlohmann/json.hpp>)
 target_link_libraries(rotorsweep_drivers
   PUBLIC rotorsweep::runtime
-  PRIVATE rotorsweep::warnings rotorsweep::math PNG::PNG nlohmann_json::nlohmann_json)
+  PRIVATE rotorsweep::warnings rotorsweep::math rotorsweep::light PNG::PNG nlohmann_json::nlohmann_json)
 add_library(rotorsweep::drivers ALIAS rotorsweep_drivers)
 
 # backends: the composition root that registers every backend of this build.
 add_library(rotorsweep_backends STATIC tools/builtin_backends.cpp)
 target_include_directories(rotorsweep_backends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/include)
 target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::drivers rotorsweep::cpu rotorsweep::cuda
-                      PRIVATE rotorsweep::warnings)
+                      PRIVATE rotorsweep::warnings rotorsweep::light)
 add_library(rotorsweep::backends ALIAS rotorsweep_backends)
 
 file(GLOB ROTORSWEEP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/*.cpp)
 add_executable(rotorsweep ${ROTORSWEEP_CLI_SOURCES})
-target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings rotorsweep::light CLI11::CLI11
+                                         tomlplusplus::tomlplusplus)
+# CLI11 is header-only and large: parsed once for every subcommand's unit.
+target_precompile_headers(rotorsweep PRIVATE <CLI/CLI.hpp>)
 
 if(ROTORSWEEP_ENABLE_TESTS)
   enable_testing()

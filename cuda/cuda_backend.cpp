@@ -17,6 +17,7 @@
 #include "src/cuda_check.hpp"
 #include "src/launch_plan.hpp"
 #include "src/range_run.hpp"
+#include "src/tuning.hpp"
 
 namespace rotorsweep {
 
@@ -170,6 +171,14 @@ std::vector<std::string> cuda_description() {
   out.push_back(std::string("GPU float kernels: ") +
                 (fast_float ? "fast division and square root (within 2 ulp, subnormals flushed)"
                             : "correctly rounded division and square root"));
+  const auto& b = cuda::tuning.batch;
+  out.push_back("GPU warps: batched, threads take the four RK4 stages " + std::to_string(b.batch) +
+                " together (or after " + std::to_string(b.wait) + " turns of waiting)");
+  const gpu_launch_options l;
+  out.push_back("GPU launches: a call in up to " + std::to_string(l.max_pieces) +
+                " pipelined pieces of at least " + std::to_string(l.piece_wave).substr(0, 3) +
+                " of a wave, each on its own stream, " + std::to_string(l.launch_revolutions) +
+                " revolutions a launch in the plain mode");
   return out;
 }
 

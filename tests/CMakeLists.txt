@@ -5,12 +5,14 @@ file(GLOB ROTORSWEEP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
      ${CMAKE_CURRENT_SOURCE_DIR}/host/runtime/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host/drivers/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cuda/*.cpp)
 add_executable(rotorsweep_tests test_main.cpp ${ROTORSWEEP_TEST_SOURCES})
 target_include_directories(rotorsweep_tests PRIVATE ${CMAKE_SOURCE_DIR}/cuda/src)
-target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep_cuda_plan rotorsweep::warnings GTest::gtest)
+target_precompile_headers(rotorsweep_tests PRIVATE <gtest/gtest.h>)
+target_link_libraries(rotorsweep_tests PRIVATE rotorsweep::backends rotorsweep_cuda_plan rotorsweep::warnings rotorsweep::light
+                      GTest::gtest)
 gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
 
 # End to end through the CLI binary.
 add_executable(rotorsweep_cli_tests tools/test_cli.cpp)
-target_link_libraries(rotorsweep_cli_tests PRIVATE rotorsweep::warnings GTest::gtest GTest::gtest_main)
+target_link_libraries(rotorsweep_cli_tests PRIVATE rotorsweep::warnings rotorsweep::light GTest::gtest GTest::gtest_main)
 target_compile_definitions(rotorsweep_cli_tests PRIVATE
   ROTORSWEEP_BIN="$<TARGET_FILE:rotorsweep>"
   ROTORSWEEP_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/cli_work")

@@ -13,5 +13,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
 if ! python3 -c 'import numpy' 2>/dev/null; then
   python3 -m pip install -q numpy || echo "setup: numpy unavailable for $(command -v python3); the NPY check will skip"
 fi
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# ROTORSWEEP_CMAKE_ARGS: further configure options (CI compiles every SIMD instruction set).
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release ${ROTORSWEEP_CMAKE_ARGS:-} >/dev/null
 cmake --build build -j"$(nproc)"

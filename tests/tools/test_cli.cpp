@@ -278,11 +278,13 @@ TEST(cli, help_and_info) {
   EXPECT_EQ(i.code, 0);
   EXPECT_NE(i.out.find("scalar"), std::string::npos);
   EXPECT_NE(i.out.find("instruction set"), std::string::npos);
-  // A CUDA build says how its float kernels divide (ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT).
+  // A CUDA build says how its float kernels divide (ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT), how
+  // its warps take the stages and how it launches a call, and names no build switch.
   const bool cuda = i.out.find("built without CUDA") == std::string::npos;
   EXPECT_EQ(i.out.find("GPU float kernels: ") != std::string::npos, cuda) << i.out;
   EXPECT_EQ(i.out.find("GPU warps: ") != std::string::npos, cuda) << i.out;
   EXPECT_EQ(i.out.find("GPU launches: ") != std::string::npos, cuda) << i.out;
+  EXPECT_EQ(i.out.find("-D"), std::string::npos) << i.out;
   const auto none = run("");
   EXPECT_EQ(none.code, 2);
 }

@@ -339,7 +339,11 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   if (!opts.resume || !has_manifest) {
     std::error_code ec;
     fs::remove_all(dir / "tiles", ec);
-    if (opts.resume && opts.log) opts.log(field("resume") + ": no map in " + dir_text + " yet; starting it");
+    if (opts.resume && opts.log) {
+      std::string note = field("resume");
+      note += ": no map in " + dir_text + " yet; starting it";
+      opts.log(note);
+    }
   }
   fs::create_directories(dir / "tiles");
   write_manifest(dir, job, false);

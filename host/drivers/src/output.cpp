@@ -51,7 +51,9 @@ std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape) 
                       : dtype == npy_dtype::f4 ? "<f4"
                       : dtype == npy_dtype::u1 ? "|u1"
                                                : "<i4";
-  std::string dict = std::string("{'descr': '") + descr + "', 'fortran_order': False, 'shape': (";
+  std::string dict = "{'descr': '";
+  dict += descr;
+  dict += "', 'fortran_order': False, 'shape': (";
   for (std::size_t i = 0; i < shape.size(); ++i) {
     dict += std::to_string(shape[i]);
     if (shape.size() == 1 || i + 1 < shape.size()) dict += ",";

@@ -100,8 +100,10 @@ TEST(sweep, samples_resolve_derived_names_and_validate_each) {
 }
 
 TEST(input_error, the_library_names_fields_and_the_cli_spells_them_as_flags) {
-  const rs::input_error e(rs::field("steps_per_rev") + " must be in 4..16777216; see " +
-                          rs::field("period_tol"));
+  std::string message = rs::field("steps_per_rev");
+  message += " must be in 4..16777216; see ";
+  message += rs::field("period_tol");
+  const rs::input_error e(message);
   EXPECT_STREQ(e.what(), "steps_per_rev must be in 4..16777216; see period_tol");
   EXPECT_EQ(e.with_flags(), "--steps-per-rev must be in 4..16777216; see --period-tol");
   // A message without fields reads the same either way, underscores and all.
