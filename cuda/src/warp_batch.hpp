@@ -186,6 +186,7 @@ struct warp_schedule {
   static constexpr bool takes_revolutions = true;
   using reads = device_reads;
   unsigned warp;  // the threads that call together
+  ROTORSWEEP_HD ROTORSWEEP_INLINE bool active() const { return warp != 0; }
   template <int Blades, int Window, class T, class S, class Matrix, class Stages>
   __device__ __forceinline__ void revolution(state4<T>& s, step_observers<T>& ob, const lane_coeffs<T>& p,
                                              const linear_rk4<T>& lin, const S* table, int blades, int N,

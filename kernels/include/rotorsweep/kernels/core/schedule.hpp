@@ -20,10 +20,12 @@ struct direct_reads {
 };
 
 /// Every step of a revolution in order, by the lane group alone (a scalar, a SIMD batch).
-/// A schedule with takes_revolutions = true supplies revolution() and revolutions() itself.
+/// A schedule with takes_revolutions = true supplies revolution() and revolutions() itself,
+/// and takes them wherever active() holds; elsewhere the lane group walks them alone.
 struct lane_schedule {
   static constexpr bool takes_revolutions = false;
   using reads = direct_reads;
+  ROTORSWEEP_HD ROTORSWEEP_INLINE constexpr bool active() const { return false; }
 };
 
 }  // namespace rotorsweep::kernels

@@ -40,48 +40,51 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void screened_revolution(const Sched& sched, sta
   static_assert(Window == 1 || Window == window_steps, "the table holds windows of window_steps");
   using Reads = typename Sched::reads;
   if constexpr (Sched::takes_revolutions) {
-    sched.template revolution<Blades, Window>(s, ob, p, lin, table, blades, N, matrix_step, stages);
+    if (sched.active()) {
+      sched.template revolution<Blades, Window>(s, ob, p, lin, table, blades, N, matrix_step, stages);
+      return;
+    }
   } else {
     (void)sched;
     (void)stages;
-    const int stride = trig_per_blade * blades;
-    const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
-    ob.contact = T(0);
-    const S* t = table;
-    const S* sc = table + screen_offset(0, N, blades);
-    int n = 0;
-    if constexpr (Window > 1) {
-      const int windows = N / Window;
-      const S* ws = table + window_offset(0, N, blades);
-      for (int w = 0; w < windows; ++w, ws += sstride) {
-        const auto clear = clear_of_ring_for_window<Blades, Reads>(s, p, lin, ws, blades);
-        if (all(clear)) {
-          // No stage touches: the force observer and the contact count stay as they are.
-          for (int k = 0; k < Window; ++k) {
-            ob.max_r2 = max(radius2(s), ob.max_r2);
-            matrix_step();
-          }
-        } else {
-          for (int k = 0; k < Window; ++k) {
-            const T r2 = radius2(s);
-            T f0;
-            step(t + 2 * stride * k, t + 2 * stride * k + stride, t + 2 * stride * (k + 1), sc + sstride * k,
-                 f0, clear);
-            observe(ob, f0, r2);
-          }
+  }
+  const int stride = trig_per_blade * blades;
+  const int sstride = static_cast<int>(screen_stride(Blades > 0 ? Blades : blades));
+  ob.contact = T(0);
+  const S* t = table;
+  const S* sc = table + screen_offset(0, N, blades);
+  int n = 0;
+  if constexpr (Window > 1) {
+    const int windows = N / Window;
+    const S* ws = table + window_offset(0, N, blades);
+    for (int w = 0; w < windows; ++w, ws += sstride) {
+      const auto clear = clear_of_ring_for_window<Blades, Reads>(s, p, lin, ws, blades);
+      if (all(clear)) {
+        // No stage touches: the force observer and the contact count stay as they are.
+        for (int k = 0; k < Window; ++k) {
+          ob.max_r2 = max(radius2(s), ob.max_r2);
+          matrix_step();
         }
-        t += 2 * stride * Window;
-        sc += sstride * Window;
+      } else {
+        for (int k = 0; k < Window; ++k) {
+          const T r2 = radius2(s);
+          T f0;
+          step(t + 2 * stride * k, t + 2 * stride * k + stride, t + 2 * stride * (k + 1), sc + sstride * k,
+               f0, clear);
+          observe(ob, f0, r2);
+        }
       }
-      n = windows * Window;
+      t += 2 * stride * Window;
+      sc += sstride * Window;
     }
-    const auto none = T(0) != T(0);
-    for (; n < N; ++n, t += 2 * stride, sc += sstride) {
-      const T r2 = radius2(s);
-      T f0;
-      step(t, t + stride, t + 2 * stride, sc, f0, none);
-      observe(ob, f0, r2);
-    }
+    n = windows * Window;
+  }
+  const auto none = T(0) != T(0);
+  for (; n < N; ++n, t += 2 * stride, sc += sstride) {
+    const T r2 = radius2(s);
+    T f0;
+    step(t, t + stride, t + 2 * stride, sc, f0, none);
+    observe(ob, f0, r2);
   }
 }
 
@@ -135,22 +138,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
                                                            const Sched& sched = {}) {
   const auto lin = make_linear_rk4(p);
   if constexpr (Sched::takes_revolutions) {
-    using Reads = typename Sched::reads;
-    sched.template revolutions<Blades, Window>(
-        s, ob, p, lin, table, blades, N, revs, [&] { linear_update(s, lin); },
-        [&](const S* t0, const S* th, const S* t1, T& f0) {
-          rk4_stages<Law, Blades, Reads>(s, p, t0, th, t1, blades, f0);
-        },
-        [&](int r) {
-          const auto ok = close_revolution(s, p);
-          sink(r, s, ob, ok);
-        });
-  } else {
-    for (int r = 0; r < revs; ++r) {
-      base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N, sched);
-      const auto ok = close_revolution(s, p);
-      sink(r, s, ob, ok);
+    if (sched.active()) {
+      using Reads = typename Sched::reads;
+      sched.template revolutions<Blades, Window>(
+          s, ob, p, lin, table, blades, N, revs, [&] { linear_update(s, lin); },
+          [&](const S* t0, const S* th, const S* t1, T& f0) {
+            rk4_stages<Law, Blades, Reads>(s, p, t0, th, t1, blades, f0);
+          },
+          [&](int r) {
+            const auto ok = close_revolution(s, p);
+            sink(r, s, ob, ok);
+          });
+      return;
     }
+  }
+  for (int r = 0; r < revs; ++r) {
+    base_revolution<Law, Blades, Window>(s, ob, p, lin, table, blades, N, sched);
+    const auto ok = close_revolution(s, p);
+    sink(r, s, ob, ok);
   }
 }
 
