@@ -98,7 +98,6 @@ class map_command final : public command {
                   "continue the map in --out, skipping its saved tiles (settings must match)");
     map->add_flag("--log", log_, "log colour scale for amplitude, max_force and contact_fraction images");
     add_common(map, common_, true);
-
     return map;
   }
 
