@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
 #include <exception>
 #include <memory>
 #include <string>
@@ -175,10 +176,11 @@ std::vector<std::string> cuda_description() {
   out.push_back("GPU warps: batched, threads take the four RK4 stages " + std::to_string(b.batch) +
                 " together (or after " + std::to_string(b.wait) + " turns of waiting)");
   const gpu_launch_options l;
+  char wave[32];
+  std::snprintf(wave, sizeof wave, "%g", l.piece_wave);
   out.push_back("GPU launches: a call in up to " + std::to_string(l.max_pieces) +
-                " pipelined pieces of at least " + std::to_string(l.piece_wave).substr(0, 3) +
-                " of a wave, each on its own stream, " + std::to_string(l.launch_revolutions) +
-                " revolutions a launch in the plain mode");
+                " pipelined pieces of at least " + wave + " of a wave, each on its own stream, " +
+                std::to_string(l.launch_revolutions) + " revolutions a launch in the plain mode");
   return out;
 }
 

@@ -1,8 +1,5 @@
 #include "range_run.hpp"
 
-#include <stdexcept>
-#include <string>
-
 namespace rotorsweep::cuda {
 
 namespace {

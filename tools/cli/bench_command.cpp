@@ -55,10 +55,10 @@ class bench_command final : public command {
         throw input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
     if (!json_.empty()) ensure_writable_dir(std::filesystem::absolute(json_).parent_path());
     const auto present = available_backends();
+    const auto kinds = registered_backends();
     std::string known;
-    for (const auto& k : registered_backends()) known = k.name + (known.empty() ? "" : ", ") + known;
+    for (const auto& k : kinds) known = k.name + (known.empty() ? "" : ", ") + known;
     for (const auto& b : backends_) {
-      const auto kinds = registered_backends();
       if (std::none_of(kinds.begin(), kinds.end(), [&](const backend_kind& k) { return k.name == b; }))
         throw input_error("--backends: unknown backend '" + b + "' (known: " + known + ")");
       // Asked for by name, a backend this machine lacks is an error, not an empty table.
