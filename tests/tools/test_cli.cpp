@@ -384,7 +384,10 @@ TEST(cli, map_writes_every_output) {
   EXPECT_NE(slurp(dir / "map_job.json").find("\"complete\": true"), std::string::npos);
   EXPECT_NE(r.err.find("calibration:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("map done"), std::string::npos) << r.err;
-  // Resuming a finished map does nothing and says so.
+  // Resuming a finished map does nothing and says so; tiles that a kill between marking the
+  // job complete and removing them left behind are removed then.
+  fs::create_directories(dir / "tiles");
+  std::ofstream(dir / "tiles" / "tile_000000.bin") << "left behind";
   const auto again =
       run("map --x omega=0.3:0.9:6 --y k1_over_k=100:200:4 --steps-per-rev 256 --transient 5 "
           "--sections 20 --observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2 "
@@ -392,6 +395,7 @@ TEST(cli, map_writes_every_output) {
           dir.string());
   EXPECT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.err.find("nothing to do"), std::string::npos) << again.err;
+  EXPECT_FALSE(fs::exists(dir / "tiles"));
 }
 
 TEST(cli, map_bad_input_gets_one_line_and_exit_2) {

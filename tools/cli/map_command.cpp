@@ -119,6 +119,7 @@ class map_command final : public command {
     check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);
     ensure_writable_dir(common_.out);
     auto nothing_to_do = [&] {
+      remove_finished_tiles(common_.out);
       std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
                    common_.out.c_str());
       return 0;

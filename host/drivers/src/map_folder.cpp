@@ -272,8 +272,12 @@ void finish_map_dir(const std::string& dir) {
   std::ifstream in(d / "map_job.json");
   auto m = nlohmann::ordered_json::parse(in);
   detail::write_manifest(d, m["job"].dump(), true);
+  remove_finished_tiles(dir);
+}
+
+void remove_finished_tiles(const std::string& dir) {
   std::error_code ec;
-  fs::remove_all(d / "tiles", ec);
+  fs::remove_all(fs::path(dir) / "tiles", ec);
 }
 
 map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text,

@@ -140,6 +140,10 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir, c
 /// After the outputs are written: marks the job complete and removes the tiles.
 void finish_map_dir(const std::string& dir);
 
+/// Removes the tiles of a map whose job is marked complete: a kill between marking it and
+/// removing them leaves them behind, and the next --resume finishes the cleanup.
+void remove_finished_tiles(const std::string& dir);
+
 /// Counts distinct attractors among K starts from their kept sections ([K][M][4]), periods
 /// and flags: flagged starts are not counted; periodic starts are the same attractor when
 /// they share the period and one's last section lies within tol (scaled) of one of the
