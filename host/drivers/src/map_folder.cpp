@@ -104,29 +104,22 @@ bool get(std::ifstream& in, V& v) {
   return static_cast<bool>(in);
 }
 
-// An observable's values in a tile file: reals as float64, whole numbers in their own type.
-std::size_t tile_value_bytes(observable o) {
-  switch (info_of(o).type) {
-    case observable_type::int32:
-      return 4;
-    case observable_type::uint8:
-      return 1;
-    default:
-      return 8;
-  }
-}
-
-// f(V{}) with V the type observable ob's values have in a tile file.
+// f(V{}) with V the type observable ob's values have in a tile file: reals as float64, whole
+// numbers in their own type.
 template <class F>
 auto with_tile_type(observable ob, F&& f) {
-  switch (tile_value_bytes(ob)) {
-    case 4:
+  switch (info_of(ob).type) {
+    case observable_type::int32:
       return f(std::int32_t{});
-    case 1:
+    case observable_type::uint8:
       return f(std::uint8_t{});
     default:
       return f(double{});
   }
+}
+
+std::size_t tile_value_bytes(observable ob) {
+  return with_tile_type(ob, [](auto type) { return sizeof(type); });
 }
 
 void put_column(std::ofstream& o, observable ob, const std::vector<double>& v) {
