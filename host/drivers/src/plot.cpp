@@ -39,8 +39,7 @@ std::string to_string(plot_coord c) {
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
-  std::vector<double> t;
-  if (!(hi > lo)) return {lo};
+  if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo)) return {lo};
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double step = mag;
@@ -49,8 +48,17 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
       step = m * mag;
       break;
     }
-  for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step)
+  // Ticks by index, never by repeated addition: across a range of a few ulps `v += step`
+  // does not move v. A range too narrow for its magnitude (ticks that would round onto each
+  // other) gets its two ends.
+  const double first = std::ceil(lo / step), last = std::floor(hi / step + 1e-9);
+  if (!(last - first < 1000) || (first + 1) * step == first * step)
+    return {lo, hi};
+  std::vector<double> t;
+  for (double i = first; i <= last; i += 1) {
+    const double v = i * step;
     t.push_back(std::fabs(v) < step * 1e-9 ? 0.0 : v);
+  }
   return t;
 }
 

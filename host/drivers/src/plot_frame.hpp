@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -121,13 +122,17 @@ struct extent {
 
 // The plotted range: the extent (or -1..1 with nothing finite), widened if it is a point,
 // padded by 4 %.
+// A range narrower than its labels can show (a converged orbit, a sweep a few ulps wide)
+// is drawn as a small band around its middle.
+inline std::pair<double, double> widened(double lo, double hi, double pad) {
+  if (hi - lo > 1e-9 * std::max(std::fabs(lo), std::fabs(hi))) return {lo, hi};
+  const double mid = lo + (hi - lo) / 2;
+  return {mid - pad, mid + pad};
+}
+
 inline std::pair<double, double> display_range(const extent& e) {
   double lo = e.finite ? e.lo : -1, hi = e.finite ? e.hi : 1;
-  if (!(hi > lo)) {
-    const double pad = std::max(std::fabs(lo) * 1e-6, 1e-12);
-    lo -= pad;
-    hi += pad;
-  }
+  std::tie(lo, hi) = widened(lo, hi, std::max(std::fabs(lo) * 1e-6, 1e-12));
   const double p = 0.04 * (hi - lo);
   return {lo - p, hi + p};
 }
@@ -136,8 +141,7 @@ inline std::pair<double, double> display_range(const extent& e) {
 inline std::pair<double, double> axis_range(const std::vector<double>& x) {
   double lo = x.front(), hi = x.back();
   if (lo > hi) std::swap(lo, hi);
-  if (!(hi > lo)) lo -= 0.5, hi += 0.5;
-  return {lo, hi};
+  return widened(lo, hi, hi == lo ? 0.5 : std::fabs(lo) * 1e-6);
 }
 
 }  // namespace rotorsweep::detail

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/image.hpp"
@@ -88,6 +91,17 @@ TEST(plot, nice_ticks_cover_the_range) {
   EXPECT_GE(t.front(), 0.1);
   EXPECT_LE(t.back(), 1.0 + 1e-12);
   EXPECT_NEAR(t[1] - t[0], 0.1, 1e-12);
+}
+
+TEST(plot, nice_ticks_of_a_range_a_few_ulps_wide_end) {
+  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{
+           {2.0, std::nextafter(std::nextafter(2.0, 3.0), 3.0)}, {0.62, std::nextafter(0.62, 1.0)},
+           {-1e300, 1e300}, {1e-300, 2e-300}, {5.0, 5.0}}) {
+    const auto t = rs::nice_ticks(lo, hi, 8);
+    ASSERT_FALSE(t.empty()) << lo;
+    EXPECT_LE(t.size(), 1000u) << lo;
+    for (double v : t) EXPECT_TRUE(v >= lo && v <= hi * (1 + 1e-9) + 1e-300) << lo << " " << v;
+  }
 }
 
 TEST(output_dir, unwritable_directories_are_input_errors) {
