@@ -15,6 +15,7 @@ add_executable(rotorsweep_cli_tests tools/test_cli.cpp tools/test_cli_folders.cp
 target_link_libraries(rotorsweep_cli_tests PRIVATE rotorsweep::warnings rotorsweep::light GTest::gtest GTest::gtest_main)
 target_compile_definitions(rotorsweep_cli_tests PRIVATE
   ROTORSWEEP_BIN="$<TARGET_FILE:rotorsweep>"
+  ROTORSWEEP_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs"
   ROTORSWEEP_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/cli_work")
 add_dependencies(rotorsweep_cli_tests rotorsweep)
 gtest_discover_tests(rotorsweep_cli_tests DISCOVERY_TIMEOUT 60)

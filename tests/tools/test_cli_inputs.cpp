@@ -39,3 +39,39 @@ TEST(cli_inputs, plots_of_ranges_a_few_ulps_wide_finish) {
     EXPECT_EQ(code, 0) << jobs[i];
   }
 }
+
+// The job file of docs/cli.md, as printed there, with its booleans; the command line still
+// overrides it (a smaller sweep here).
+TEST(cli_inputs, the_documented_job_file_runs_and_booleans_work) {
+  const auto doc = slurp(fs::path(ROTORSWEEP_DOCS_DIR) / "cli.md");
+  const auto a = doc.find("```toml\n"), b = doc.find("```", a + 8);
+  ASSERT_NE(a, std::string::npos);
+  const auto job = work() / "documented.toml";
+  std::ofstream(job) << doc.substr(a + 8, b - a - 8);
+  const auto dir = work() / "documented";
+  fs::remove_all(dir);
+  const std::string shrink = " --sweep omega=0.6:0.8:3 --steps-per-rev 256 --transient 2 --sections 3";
+  auto r = run("bifurcation --config " + job.string() + shrink + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "meta.json").find("\"mode\": \"continuation\""), std::string::npos);
+  EXPECT_NE(slurp(dir / "meta.json").find("\"y0\": 0.01000002"), std::string::npos);
+
+  std::ofstream(job) << "continuation = false\n";
+  fs::remove_all(dir);
+  r = run("bifurcation --config " + job.string() + shrink + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "meta.json").find("\"mode\": \"independent\""), std::string::npos);
+
+  std::ofstream(job) << "continuation = true\n";
+  fs::remove_all(dir);
+  r = run("bifurcation --config " + job.string() + shrink + " --continuation=false --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "meta.json").find("\"mode\": \"independent\""), std::string::npos);
+
+  std::ofstream(job) << "continuation = 3\n";
+  expect_refused({{"a number for a flag", "bifurcation --config " + job.string() + shrink}}, "job-bool-");
+  std::ofstream(job) << "[map]\nresume = \"yes\"\n";
+  expect_refused({{"a string for a flag", "map --config " + job.string() +
+                                              " --x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3"}},
+                 "job-bool-map-");
+}

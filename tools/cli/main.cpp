@@ -38,7 +38,7 @@ std::vector<std::string> with_job_file(CLI::App& app, std::vector<std::string> a
       cfg, sub, [&](const std::string& o) { return sc->get_option_no_throw("--" + o) != nullptr; },
       [&](const std::string& o) {
         auto* op = sc->get_option_no_throw("--" + o);
-        return op && op->get_type_size() == 0;
+        return op && op->get_expected_max() == 0;
       });
   auto pos = std::find(args.begin(), args.end(), sub);
   args.insert(pos + 1, tokens.begin(), tokens.end());
