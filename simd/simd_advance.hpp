@@ -50,7 +50,8 @@ void advance_twin_pairs(ensemble<T>& e, const trig_table<T>& t, const advance_re
                          pairs(e.vx.data(), e.tvx.data()), pairs(e.vy.data(), e.tvy.data())};
     kernels::step_observers<P> ob{pairs(e.max_force_h.data(), e.max_force_h.data()),
                                   pairs(e.max_r2.data(), e.max_r2.data()), P(T(0))};
-    T logs[H] = {};
+    double logs[H];
+    for (std::size_t j = 0; j < H; ++j) logs[j] = e.log_sum[i + j];
     const auto lin = kernels::make_linear_rk4(p);
     auto store = [&] {
       s.x.store_aligned(sx);
@@ -95,10 +96,23 @@ void advance_twin_pairs(ensemble<T>& e, const trig_table<T>& t, const advance_re
       e.tvy[i + j] = svy[w];
       e.max_force_h[i + j] = mf[a];
       e.max_r2[i + j] = mr[a];
-      e.log_sum[i + j] += static_cast<double>(logs[j]);
+      e.log_sum[i + j] = logs[j];
     }
   }
 }
+
+// A lane group's running Lyapunov sums, kept per lane in double: each section's logarithms
+// are added lane by lane, as the scalar lanes and the GPU add them.
+template <class P>
+struct lane_log_sum {
+  double* sum;
+  lane_log_sum& operator+=(const P& v) {
+    alignas(64) typename P::value_type lanes[P::size];
+    v.store_aligned(lanes);
+    for (std::size_t j = 0; j < P::size; ++j) sum[j] += static_cast<double>(lanes[j]);
+    return *this;
+  }
+};
 
 template <class Arch, kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
 void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, std::size_t begin,
@@ -138,8 +152,8 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
                 P::load_unaligned(e.tangent[4 * v + 1].data() + i),
                 P::load_unaligned(e.tangent[4 * v + 2].data() + i),
                 P::load_unaligned(e.tangent[4 * v + 3].data() + i)};
-      P lr[V];
-      for (int v = 0; v < V; ++v) lr[v] = P(T(0));
+      lane_log_sum<P> lr[V];
+      for (int v = 0; v < V; ++v) lr[v].sum = e.log_r[v].data() + i;
       kernels::integrate_variational_revolutions<Law, Blades, V>(s, y, lr, ob, p, t.data.data(), e.blades,
                                                                  t.steps_per_rev, req.revs, sink);
       for (int v = 0; v < V; ++v) {
@@ -147,8 +161,6 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
         y[v].y.store_unaligned(e.tangent[4 * v + 1].data() + i);
         y[v].vx.store_unaligned(e.tangent[4 * v + 2].data() + i);
         y[v].vy.store_unaligned(e.tangent[4 * v + 3].data() + i);
-        lr[v].store_aligned(sc);
-        for (std::size_t j = 0; j < W; ++j) e.log_r[v][i + j] += static_cast<double>(sc[j]);
       }
     } else {
       kernels::integrate_revolutions<Law, Blades>(s, ob, p, t.data.data(), e.blades, t.steps_per_rev,

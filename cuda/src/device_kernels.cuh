@@ -51,7 +51,7 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, kernels::lyap
                               : kernels::state4<T>{s0.x[i], s0.y[i], s0.vx[i], s0.vy[i]};
   kernels::step_observers<T> ob{s0.max_force_h[i], s0.max_r2[i], T(0)};
   const auto lin = kernels::make_linear_rk4(p);
-  T logs(0);
+  double logs = twin ? s0.log_sum[i] : 0.0;
   for (int r = 0; r < revs; ++r) {
     kernels::base_revolution<Law, Blades, tuning.window>(s, ob, p, lin, table, blades, N, warp);
     // close_revolution for the base only: a twin is judged by its distance.
@@ -69,7 +69,7 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, kernels::lyap
     s0.ty[i] = s.y;
     s0.tvx[i] = s.vx;
     s0.tvy[i] = s.vy;
-    s0.log_sum[i] += static_cast<double>(logs);
+    s0.log_sum[i] = logs;
   } else {
     kernels::store_lane(s0, i, s, ob);
   }

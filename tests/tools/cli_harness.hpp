@@ -114,20 +114,20 @@ inline int saved_tiles(const fs::path& dir) {
   return n;
 }
 
-// Every file of `a` except meta.json (its times and command line differ) is in `b`, byte for
-// byte, and `b` holds nothing else.
-inline void expect_same_outputs(const fs::path& a, const fs::path& b) {
+// Every file of `a` except meta.json and the job manifest (times, command line and tile
+// layout differ) is in `b`, byte for byte, and `b` holds nothing else.
+inline void expect_same_outputs(const fs::path& a, const fs::path& b, int at_least = 10) {
   int compared = 0;
   for (const auto& e : fs::directory_iterator(a)) {
     const auto name = e.path().filename().string();
-    if (name == "meta.json") continue;
+    if (name == "meta.json" || name == "map_job.json") continue;
     ASSERT_TRUE(fs::exists(b / name)) << name;
     EXPECT_TRUE(slurp(e.path()) == slurp(b / name)) << name << " differs";
     ++compared;
   }
   for (const auto& e : fs::directory_iterator(b))
     EXPECT_TRUE(fs::exists(a / e.path().filename())) << "extra " << e.path();
-  EXPECT_GE(compared, 10);
+  EXPECT_GE(compared, at_least);
 }
 
 }  // namespace cli_harness

@@ -12,9 +12,11 @@ namespace rotorsweep::kernels {
 
 /// The twin's step at a section: ln(d / eps) into log_sum and w back to distance eps from s
 /// (scaled state x/delta, v/(delta w_n)); a twin that collapsed onto s (d = 0, or NaN) is
-/// re-seeded along u = (1, 1, 1, 1)/2 and adds nothing.
-template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4<T>& w, T& log_sum,
+/// re-seeded along u = (1, 1, 1, 1)/2 and adds nothing. log_sum is the lane's running sum in
+/// double, one addition per section, so that it does not depend on how the revolutions were
+/// split into calls (threads, batch sizes, GPU launches).
+template <class T, class Acc>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4<T>& w, Acc& log_sum,
                                                       const T& inv_dl, const T& inv_dv, const T& eps) {
   using std::log;
   using std::sqrt;
@@ -33,9 +35,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void renormalise_twin(const state4<T>& s, state4
 
 /// Modified Gram-Schmidt (QR) of V tangent vectors in the scaled state; log_r[j] accumulates
 /// ln |R_jj|, the spectrum once divided by the time. The first vector's sum does not depend
-/// on the others, so V = 1 gives the largest exponent alone.
-template <int V, class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void orthonormalise(state4<T>* y, T* log_r, const T& inv_dl,
+/// on the others, so V = 1 gives the largest exponent alone. log_r: running sums in double,
+/// as renormalise_twin's.
+template <int V, class T, class Acc>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void orthonormalise(state4<T>* y, Acc* log_r, const T& inv_dl,
                                                     const T& inv_dv) {
   using std::log;
   using std::sqrt;

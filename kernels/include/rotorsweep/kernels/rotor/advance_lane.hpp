@@ -71,21 +71,21 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
   };
   if constexpr (Mode == lyapunov_mode::twin) {
     state4<T> w{d.tx[i], d.ty[i], d.tvx[i], d.tvy[i]};
-    T logs(0);
+    double logs = d.log_sum[i];
     integrate_twin_revolutions<Law, Blades, Window>(s, w, logs, ob, p, table, blades, N, revs, eps, sink);
     d.tx[i] = w.x;
     d.ty[i] = w.y;
     d.tvx[i] = w.vx;
     d.tvy[i] = w.vy;
-    d.log_sum[i] += static_cast<double>(logs);
+    d.log_sum[i] = logs;
   } else if constexpr (tangents_of(Mode) > 0) {
     (void)eps;
     constexpr int V = tangents_of(Mode);
     state4<T> y[V];
     for (int v = 0; v < V; ++v)
       y[v] = {d.tangent[4 * v][i], d.tangent[4 * v + 1][i], d.tangent[4 * v + 2][i], d.tangent[4 * v + 3][i]};
-    T lr[V];
-    for (int v = 0; v < V; ++v) lr[v] = T(0);
+    double lr[V];
+    for (int v = 0; v < V; ++v) lr[v] = d.log_r[v][i];
     integrate_variational_revolutions<Law, Blades, V, Window>(s, y, lr, ob, p, table, blades, N, revs, sink,
                                                               sched);
     for (int v = 0; v < V; ++v) {
@@ -93,7 +93,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void advance_lane(const soa_lanes<T>& d, long lo
       d.tangent[4 * v + 1][i] = y[v].y;
       d.tangent[4 * v + 2][i] = y[v].vx;
       d.tangent[4 * v + 3][i] = y[v].vy;
-      d.log_r[v][i] += static_cast<double>(lr[v]);
+      d.log_r[v][i] = lr[v];
     }
   } else {
     (void)eps;

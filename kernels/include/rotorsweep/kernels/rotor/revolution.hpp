@@ -161,10 +161,10 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_revolutions(state4<T>& s, step_ob
 
 /// The twin method of the paper: a second state w = s + eps u integrated beside s in the same
 /// lane and renormalised to distance eps (scaled state x/delta, v/(delta w_n)) at every
-/// section; log_sum accumulates ln(d / eps). A twin that collapses onto its base (d = 0) is
-/// re-seeded along u = (1, 1, 1, 1)/2.
-template <contact_law Law, int Blades, int Window = window_steps, class T, class S, class Sink>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, state4<T>& w, T& log_sum,
+/// section; log_sum (the lane's running sum, in double) accumulates ln(d / eps). A twin that
+/// collapses onto its base (d = 0) is re-seeded along u = (1, 1, 1, 1)/2.
+template <contact_law Law, int Blades, int Window = window_steps, class T, class Acc, class S, class Sink>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, state4<T>& w, Acc& log_sum,
                                                                 step_observers<T>& ob,
                                                                 const lane_coeffs<T>& p, const S* table,
                                                                 int blades, int N, int revs, const T& eps,
@@ -184,11 +184,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_twin_revolutions(state4<T>& s, st
 
 /// The variational method: V tangent vectors integrated with the Jacobian beside the state
 /// and re-orthonormalised every revolution (orthonormalise); V = 4 gives the full spectrum,
-/// V = 1 only the largest exponent.
+/// V = 1 only the largest exponent. log_r: the running sums, in double.
 template <contact_law Law, int Blades, int V, int Window = window_steps, class Sched = lane_schedule, class T,
-          class S, class Sink>
+          class Acc, class S, class Sink>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void integrate_variational_revolutions(
-    state4<T>& s, state4<T>* y, T* log_r, step_observers<T>& ob, const lane_coeffs<T>& p, const S* table,
+    state4<T>& s, state4<T>* y, Acc* log_r, step_observers<T>& ob, const lane_coeffs<T>& p, const S* table,
     int blades, int N, int revs, Sink&& sink, const Sched& sched = {}) {
   using Reads = typename Sched::reads;
   const auto lin = make_linear_rk4(p);
