@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <string_view>
 
 #include "map_parts.hpp"
 #include "rotorsweep/error.hpp"
@@ -27,7 +29,7 @@ nlohmann::ordered_json axis_json(const axis_spec& a) {
   return {{"name", a.name}, {"from", number_text(a.from)}, {"to", number_text(a.to)}, {"count", a.count}};
 }
 
-std::uint64_t fnv1a(const std::string& s) {
+std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : s) {
     h ^= c;
@@ -87,19 +89,20 @@ namespace detail {
 
 std::uint64_t job_hash(const std::string& job) { return fnv1a(job); }
 
-namespace {
 fs::path tile_path(const fs::path& dir, int t) {
   char name[32];
   std::snprintf(name, sizeof name, "tile_%06d.bin", t);
   return dir / "tiles" / name;
 }
 
+namespace {
+
 template <class V>
-void put(std::ofstream& o, const V& v) {
+void put(std::ostream& o, const V& v) {
   o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0])));
 }
 template <class V>
-bool get(std::ifstream& in, V& v) {
+bool get(std::istream& in, V& v) {
   in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(v[0])));
   return static_cast<bool>(in);
 }
@@ -122,14 +125,14 @@ std::size_t tile_value_bytes(observable ob) {
   return with_tile_type(ob, [](auto type) { return sizeof(type); });
 }
 
-void put_column(std::ofstream& o, observable ob, const std::vector<double>& v) {
+void put_column(std::ostream& o, observable ob, const std::vector<double>& v) {
   with_tile_type(ob, [&](auto type) {
     const std::vector<decltype(type)> tmp(v.begin(), v.end());
     put(o, tmp);
   });
 }
 
-bool get_column(std::ifstream& in, observable ob, std::vector<double>& v) {
+bool get_column(std::istream& in, observable ob, std::vector<double>& v) {
   return with_tile_type(ob, [&](auto type) {
     std::vector<decltype(type)> tmp(v.size());
     if (!get(in, tmp)) return false;
@@ -162,12 +165,13 @@ std::size_t layout::file_bytes(int t) const {
   for (const auto& o : observable_table())
     if (computes(o.id)) per_lane += tile_value_bytes(o.id);
   return sizeof(tile_header) + n * per_lane + n * 8 * ((spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
-         (attractors ? pixels(t) * 4 : 0);
+         (attractors ? pixels(t) * 4 : 0) + sizeof(std::uint64_t);
 }
 
+// A tile file: the header, the columns, then the FNV-1a hash of everything before it, so
+// that a changed byte anywhere is found before the tile is reused.
 void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const tile_data& d) {
-  atomic_file f(tile_path(dir, d.tile));
-  auto& o = f.stream();
+  std::ostringstream o;
   tile_header h{};
   std::memcpy(h.magic, tile_magic, 8);
   h.job = job;
@@ -188,19 +192,38 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
     put(o, d.attractors);
     put(o, d.initial);
   }
+  const std::string body = o.str();
+  const std::uint64_t sum = fnv1a(body);
+  atomic_file f(tile_path(dir, d.tile));
+  f.stream().write(body.data(), static_cast<std::streamsize>(body.size()));
+  f.stream().write(reinterpret_cast<const char*>(&sum), sizeof sum);
   f.commit();
 }
 
-bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t) {
+tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, int t, std::string* why) {
   std::error_code ec;
   const auto p = tile_path(dir, t);
+  if (!fs::exists(p, ec)) return tile_state::missing;
+  auto damaged = [&](const char* reason) {
+    if (why) *why = reason;
+    return tile_state::damaged;
+  };
   const auto size = fs::file_size(p, ec);
-  if (ec || size != L.file_bytes(t)) return false;
+  if (ec || size != L.file_bytes(t)) return damaged("its size is not this job's");
   std::ifstream in(p, std::ios::binary);
+  std::string bytes(size, '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (!in) return damaged("it cannot be read");
   tile_header h{};
-  in.read(reinterpret_cast<char*>(&h), sizeof h);
-  return in && std::memcmp(h.magic, tile_magic, 8) == 0 && h.job == job && h.tile == t &&
-         h.row0 == L.row0(t) && h.rows == L.rows(t) && h.nx == L.s.x.count && h.starts == L.s.start.starts;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  if (std::memcmp(h.magic, tile_magic, 8) != 0) return damaged("it is not a tile of this rotorsweep");
+  if (h.job != job || h.tile != t || h.row0 != L.row0(t) || h.rows != L.rows(t) || h.nx != L.s.x.count ||
+      h.starts != L.s.start.starts)
+    return damaged("it belongs to another job");
+  std::uint64_t sum = 0;
+  std::memcpy(&sum, bytes.data() + size - sizeof sum, sizeof sum);
+  if (sum != fnv1a(std::string_view(bytes).substr(0, size - sizeof sum))) return damaged("it fails its checksum");
+  return tile_state::valid;
 }
 
 tile_data read_tile(const fs::path& dir, const layout& L, int t) {

@@ -23,7 +23,7 @@ double recorded_lanes(const map_spec& s);
 std::vector<model_params> row_params(const map_spec& s, std::int64_t r);
 
 // 02: the observables' columns in the table's order.
-inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '2'};
+inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '3'};
 
 struct tile_header {
   char magic[8];
@@ -70,7 +70,16 @@ struct layout {
 std::uint64_t job_hash(const std::string& job_json);
 void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const tile_data& d);
 /// A tile file that belongs to this job and has every byte; anything else is not a tile.
-bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t);
+/// What a tile file holds: nothing, this job's tile, or something else (another job's,
+/// another build's format, or bytes that fail the tile's checksum: say which in `why`).
+enum class tile_state { missing, valid, damaged };
+tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, int t, std::string* why = nullptr);
+inline bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t) {
+  return check_tile(dir, L, job, t) == tile_state::valid;
+}
+/// The tile's file, for messages.
+fs::path tile_path(const fs::path& dir, int t);
+/// Reads a tile that check_tile found valid.
 tile_data read_tile(const fs::path& dir, const layout& L, int t);
 /// The manifest dir/map_job.json: the job and whether its outputs are complete.
 void write_manifest(const fs::path& dir, const std::string& job, bool complete);

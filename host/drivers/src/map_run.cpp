@@ -353,12 +353,20 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   run.box = spec.start.box.value_or(default_start_box(row_params(spec, 0).front()));
   run.total = map_lane_steps(spec);
   auto tile_steps = [&](int t) { return run.total * double(L.rows(t)) / double(spec.y.count); };
-  for (int t = 0; t < L.tiles; ++t)
-    if (opts.resume && tile_valid(dir, L, hash, t)) {
+  for (int t = 0; t < (opts.resume ? L.tiles : 0); ++t) {
+    std::string why;
+    const auto saved = check_tile(dir, L, hash, t, &why);
+    if (saved == tile_state::valid) {
       finished[t] = 1;
       ++outcome.tiles_resumed;
       run.done += tile_steps(t);
+    } else if (saved == tile_state::damaged) {
+      ++outcome.tiles_damaged;
+      if (opts.log)
+        opts.log(tile_path(dir, t).string() + " is not reused (" + why + "); recomputing tile " +
+                 std::to_string(t));
     }
+  }
   run.tiles_done = outcome.tiles_resumed;
   if (opts.resume && opts.log && has_manifest)
     opts.log("resuming: " + std::to_string(outcome.tiles_resumed) + " of " + std::to_string(L.tiles) +

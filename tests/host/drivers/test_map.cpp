@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "../runtime/backend_fixture.hpp"
 #include "rotorsweep/analysis.hpp"
@@ -199,6 +200,45 @@ TEST_P(map_backend_test, stop_and_resume_give_the_uninterrupted_result) {
   EXPECT_EQ(second.tiles_resumed, 2);
   EXPECT_NEAR(second.lane_steps_run, rs::map_lane_steps(spec) * 4 / 6, 1.0);
   expect_same_map(whole.result, second.result);
+}
+
+// A saved tile whose bytes changed (one double of its mle column, or its last byte) is not
+// reused: the resume recomputes it, says so, and gives the uninterrupted map.
+TEST(map, damaged_tiles_are_recomputed_and_named) {
+  auto be = rs::make_backend(rs::backend_named("scalar", 1));
+  auto spec = small_map("omega=0.3:0.9:8", "y0=0.0100000048:0.0100002:3", 128, 5, 20);
+  spec.tile_rows = 1;
+  const auto whole = rs::run_map(spec, *be, scratch("damaged_whole").string(), quiet());
+  for (const long offset : {80L, -1L}) {
+    const auto dir = scratch("damaged" + std::to_string(offset)).string();
+    std::atomic<bool> stop{false};
+    auto opts = quiet();
+    opts.batch_lanes = 8;
+    opts.stop = &stop;
+    opts.progress = [&](const rs::map_progress& p) {
+      if (p.batch_finished && p.tiles_done == 2) stop = true;
+    };
+    ASSERT_EQ(rs::run_map(spec, *be, dir, opts).status, rs::map_status::interrupted);
+    const auto tile = fs::path(dir) / "tiles" / "tile_000000.bin";
+    {
+      std::fstream f(tile, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekp(offset < 0 ? long(fs::file_size(tile)) + offset : offset);
+      f.put('\x5a');
+    }
+    std::vector<std::string> said;
+    opts.stop = nullptr;
+    opts.progress = {};
+    opts.resume = true;
+    opts.log = [&](const std::string& m) { said.push_back(m); };
+    const auto again = rs::run_map(spec, *be, dir, opts);
+    ASSERT_EQ(again.status, rs::map_status::complete);
+    EXPECT_EQ(again.tiles_damaged, 1);
+    EXPECT_EQ(again.tiles_resumed, 1);
+    bool named = false;
+    for (const auto& m : said) named |= m.find("tile_000000.bin") != std::string::npos;
+    EXPECT_TRUE(named);
+    expect_same_map(whole.result, again.result);
+  }
 }
 
 // The lanes of a batch are laid out in patches of rows (map_patch_order): batches of six rows

@@ -113,6 +113,7 @@ struct map_outcome {
   map_status status = map_status::complete;
   map_result result;  // filled when complete
   int tiles_done = 0, tiles_total = 0, tiles_resumed = 0;
+  int tiles_damaged = 0;  // saved tiles found damaged on resume and recomputed
   double wall_seconds = 0;    // this process's integration
   double lane_steps_run = 0;  // integrated by this process
   double estimate_seconds = -1, calibration_rate = 0;
