@@ -120,7 +120,7 @@ inline void expect_same_outputs(const fs::path& a, const fs::path& b, int at_lea
   int compared = 0;
   for (const auto& e : fs::directory_iterator(a)) {
     const auto name = e.path().filename().string();
-    if (name == "meta.json" || name == "map_job.json") continue;
+    if (name == "meta.json" || name == "job.json") continue;
     ASSERT_TRUE(fs::exists(b / name)) << name;
     EXPECT_TRUE(slurp(e.path()) == slurp(b / name)) << name << " differs";
     ++compared;

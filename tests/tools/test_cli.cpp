@@ -265,7 +265,7 @@ TEST(cli, map_writes_every_output) {
   for (const char* f :
        {"x.npy", "y.npy", "mle.npy", "period.npy", "amplitude.npy", "max_force.npy", "contact_fraction.npy",
         "flag.npy", "attractors.npy", "starts.npy", "mle.png", "period.png", "amplitude.png", "max_force.png",
-        "contact_fraction.png", "flag.png", "attractors.png", "meta.json", "map_job.json"})
+        "contact_fraction.png", "flag.png", "attractors.png", "meta.json", "job.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "tiles")) << "tiles are removed once the map is assembled";
   EXPECT_NE(slurp(dir / "mle.npy").find("'shape': (4, 6, 2)"), std::string::npos);
@@ -277,7 +277,7 @@ TEST(cli, map_writes_every_output) {
   for (const char* key : {"\"command\": \"map\"", "\"k1_over_k\"", "\"lane_steps_per_second\"", "\"tiles\"",
                           "\"window_sections\": 20", "\"colour_scale\": \"log (magnitudes)\""})
     EXPECT_NE(meta.find(key), std::string::npos) << key;
-  EXPECT_NE(slurp(dir / "map_job.json").find("\"complete\": true"), std::string::npos);
+  EXPECT_NE(slurp(dir / "job.json").find("\"complete\": true"), std::string::npos);
   EXPECT_NE(r.err.find("calibration:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("map done"), std::string::npos) << r.err;
   // Resuming a finished map does nothing and says so; tiles that a kill between marking the
@@ -349,12 +349,12 @@ TEST(cli, map_killed_at_any_moment_and_resumed_gives_the_same_bytes) {
       ++kills;
       const int tiles = saved_tiles(dir);
       partial += tiles > 0 && tiles < 16;
-      // Nothing that looks finished: no output file, only map_job.json and tiles (and no
+      // Nothing that looks finished: no output file, only job.json and tiles (and no
       // folder at all when the kill came before the job had checked its input).
       if (fs::exists(dir))
         for (const auto& e : fs::directory_iterator(dir)) {
           const auto name = e.path().filename().string();
-          EXPECT_TRUE(name == "map_job.json" || name == "tiles" || e.path().extension() == ".part" ||
+          EXPECT_TRUE(name == "job.json" || name == "tiles" || e.path().extension() == ".part" ||
                       fs::exists(ref / name))
               << name;
         }

@@ -55,8 +55,10 @@ TEST(cli_bytes, sweeps_do_not_depend_on_threads) {
   const std::string sweep = "--sweep omega=0.3:0.9:24 --steps-per-rev 128 --transient 10 --starts 2";
   for (const char* method : {"twin", "variational", "tangent"})
     expect_same_bytes(std::string("lyapunov-") + method,
-                      "lyapunov " + sweep + " --periods 40 --method " + method, {"--threads 1", "--threads 2"}, 6);
-  expect_same_bytes("bifurcation", "bifurcation " + sweep + " --sections 20", {"--threads 1", "--threads 2"}, 6);
+                      "lyapunov " + sweep + " --periods 40 --method " + method,
+                      {"--threads 1", "--threads 2"}, 6);
+  expect_same_bytes("bifurcation", "bifurcation " + sweep + " --sections 20", {"--threads 1", "--threads 2"},
+                    6);
 }
 
 // A map interrupted and resumed with other threads and batch sizes gives the bytes of one
@@ -69,8 +71,8 @@ TEST(cli_bytes, a_map_resumed_with_other_batches_gives_the_same_bytes) {
   ASSERT_EQ(run(job + " --out " + ref.string()).code, 0);
   // Ctrl-C once the first tiles are saved, then resume with other settings.
   const auto [code, sent] = run_and_signal_when(
-      job + " --threads 1 --batch-lanes 24 --out " + dir.string(), [&](double) { return saved_tiles(dir) > 0; },
-      SIGINT);
+      job + " --threads 1 --batch-lanes 24 --out " + dir.string(),
+      [&](double) { return saved_tiles(dir) > 0; }, SIGINT);
   if (sent) {
     EXPECT_TRUE(code == 130 || code == 0) << code;
   }

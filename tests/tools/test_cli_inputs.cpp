@@ -71,7 +71,7 @@ TEST(cli_inputs, the_documented_job_file_runs_and_booleans_work) {
   std::ofstream(job) << "continuation = 3\n";
   expect_refused({{"a number for a flag", "bifurcation --config " + job.string() + shrink}}, "job-bool-");
   std::ofstream(job) << "[map]\nresume = \"yes\"\n";
-  expect_refused({{"a string for a flag", "map --config " + job.string() +
-                                              " --x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3"}},
+  expect_refused({{"a string for a flag",
+                   "map --config " + job.string() + " --x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3"}},
                  "job-bool-map-");
 }

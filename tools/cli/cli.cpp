@@ -70,7 +70,14 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
   sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sc->add_option("--config", c.config, "TOML job file; command-line options override it");
-  if (needs_out) sc->add_option("--out", c.out, "output directory (created if needed)")->required();
+  if (needs_out) {
+    sc->add_option(
+          "--out", c.out,
+          "output directory: new, empty, or rotorsweep's own outputs of this job (created if needed)")
+        ->required();
+    sc->add_flag("--overwrite", c.overwrite,
+                 "replace rotorsweep's own outputs in --out (of any job); files it did not write stay");
+  }
 }
 
 void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,

@@ -63,6 +63,7 @@ struct common_opts {
   std::vector<std::string> sets;
   std::string config;
   std::string out;
+  bool overwrite = false;
 };
 void add_common(CLI::App* sc, common_opts& c, bool needs_out);
 

@@ -11,6 +11,7 @@
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
+#include "rotorsweep/output_folder.hpp"
 
 namespace rotorsweep::cli {
 
@@ -118,6 +119,8 @@ class map_command final : public command {
     auto be = backend_from(common_);
     check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);
     ensure_writable_dir(common_.out);
+    // Held until the outputs are written: one run at a time writes a folder.
+    const folder_lock lock(common_.out);
     auto nothing_to_do = [&] {
       remove_finished_tiles(common_.out);
       std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
@@ -125,12 +128,14 @@ class map_command final : public command {
       return 0;
     };
     // The folder is checked here too, so that its errors come before the header line.
-    if (check_map_dir(spec_, *be, common_.out, resume_) == map_dir_state::complete && resume_)
+    if (check_folder(common_.out, "map", map_job_json(spec_, *be), {resume_, common_.overwrite, true}) ==
+        folder_state::complete)
       return nothing_to_do();
 
     map_progress_printer printer;
     map_run_options ro;
     ro.resume = resume_;
+    ro.overwrite = common_.overwrite;
     ro.batch_lanes = static_cast<std::size_t>(batch_);
     ro.stop = &stop_requested;
     ro.progress = std::ref(printer);

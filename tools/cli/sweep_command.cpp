@@ -7,6 +7,7 @@
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
+#include "rotorsweep/output_folder.hpp"
 #include "rotorsweep/plot.hpp"
 
 namespace rotorsweep::cli {
@@ -103,6 +104,11 @@ class sweep_command final : public command {
     auto be = backend_from(common_);
     check_table_fits(*be, (check_convergence_ ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
     ensure_writable_dir(common_.out);
+    // Held until the outputs are written: one run at a time writes a folder.
+    const folder_lock lock(common_.out);
+    const std::string job = sweep_job_json(spec, *be);
+    check_folder(common_.out, name, job, {false, common_.overwrite, false});
+    begin_folder(common_.out, name, job, common_.overwrite);
 
     warn_float_twin(spec.prec, spec.lyapunov.twin());
     progress_line progress;
@@ -120,6 +126,7 @@ class sweep_command final : public command {
       write_lyapunov_outputs(common_.out, spec, result, *be, ctx);
     else
       write_bifurcation_outputs(common_.out, spec, result, *be, ctx, coord);
+    finish_folder(common_.out);
     std::size_t flagged = 0;
     for (double f : result.values[observable::flag]) flagged += f != 0;
     std::fprintf(stderr,

@@ -8,26 +8,18 @@
 #include <string>
 #include <string_view>
 
+#include "job_identity.hpp"
 #include "map_parts.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/output.hpp"
+#include "rotorsweep/output_folder.hpp"
 
 namespace rotorsweep {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number_text(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-nlohmann::ordered_json axis_json(const axis_spec& a) {
-  return {{"name", a.name}, {"from", number_text(a.from)}, {"to", number_text(a.to)}, {"count", a.count}};
-}
 
 std::uint64_t fnv1a(std::string_view s) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -41,34 +33,16 @@ std::uint64_t fnv1a(std::string_view s) {
 }  // namespace
 
 std::string map_job_json(const map_spec& s, const backend& be) {
+  using detail::axis_json;
+  using detail::number_text;
   nlohmann::ordered_json j;
-  // The base parameters as given (pinned derived names too), exact to the last bit.
-  nlohmann::ordered_json p;
-  for (const auto& info : param_table())
-    if (!info.derived) p[info.name] = number_text(get_param(s.params.base, info.name));
-  p["contact"] = to_string(s.params.base.contact);
-  p["blades"] = s.params.base.blades;
-  if (s.params.xi) p["pinned_xi"] = number_text(*s.params.xi);
-  if (s.params.k1_over_k) p["pinned_k1_over_k"] = number_text(*s.params.k1_over_k);
-  if (s.params.delta) p["pinned_delta"] = number_text(*s.params.delta);
-  j["parameters"] = p;
+  j["parameters"] = detail::params_identity(s.params);
   j["x"] = axis_json(s.x);
   j["y"] = axis_json(s.y);
   j["steps_per_rev"] = s.integ.steps_per_rev;
   j["transient"] = s.integ.transient;
   j["sections"] = s.integ.sections;
-  nlohmann::ordered_json st;
-  st["count"] = s.start.starts;
-  st["initial"] = nlohmann::ordered_json::array();
-  for (double v : s.start.initial) st["initial"].push_back(number_text(v));
-  if (s.start.box) {
-    st["box"] = nlohmann::ordered_json::array();
-    for (double v : *s.start.box) st["box"].push_back(number_text(v));
-  } else {
-    st["box"] = "default";
-  }
-  st["seed"] = s.start.seed;
-  j["starts"] = st;
+  j["starts"] = detail::starts_identity(s.start);
   j["continuation"] = s.continuation_x ? "x" : "none";
   j["precision"] = to_string(s.prec);
   nlohmann::ordered_json obs = nlohmann::ordered_json::array();
@@ -222,7 +196,8 @@ tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, i
     return damaged("it belongs to another job");
   std::uint64_t sum = 0;
   std::memcpy(&sum, bytes.data() + size - sizeof sum, sizeof sum);
-  if (sum != fnv1a(std::string_view(bytes).substr(0, size - sizeof sum))) return damaged("it fails its checksum");
+  if (sum != fnv1a(std::string_view(bytes).substr(0, size - sizeof sum)))
+    return damaged("it fails its checksum");
   return tile_state::valid;
 }
 
@@ -241,85 +216,18 @@ tile_data read_tile(const fs::path& dir, const layout& L, int t) {
   return d;
 }
 
-void write_manifest(const fs::path& dir, const std::string& job, bool complete) {
-  nlohmann::ordered_json m;
-  m["rotorsweep_map_job"] = 1;
-  m["complete"] = complete;
-  m["job"] = nlohmann::ordered_json::parse(job);
-  write_file_atomic(dir / "map_job.json", m.dump(2) + "\n");
-}
-
 }  // namespace detail
-
-namespace {
-
-std::string first_difference(const nlohmann::ordered_json& was, const nlohmann::ordered_json& now,
-                             const std::string& at = "") {
-  if (was.is_object() && now.is_object()) {
-    for (auto it = now.begin(); it != now.end(); ++it) {
-      const std::string key = at.empty() ? it.key() : at + "." + it.key();
-      if (!was.contains(it.key()))
-        return key + ": not set when the map was started, now " + it.value().dump();
-      auto d = first_difference(was[it.key()], it.value(), key);
-      if (!d.empty()) return d;
-    }
-    for (auto it = was.begin(); it != was.end(); ++it)
-      if (!now.contains(it.key()))
-        return (at.empty() ? it.key() : at + "." + it.key()) + ": was " + it.value().dump() + ", now not set";
-    return "";
-  }
-  if (was != now) return (at.empty() ? "job" : at) + ": was " + was.dump() + ", now " + now.dump();
-  return "";
-}
-
-int count_tile_files(const fs::path& dir) {
-  std::error_code ec;
-  int n = 0;
-  if (!fs::is_directory(dir / "tiles", ec)) return 0;
-  for (const auto& e : fs::directory_iterator(dir / "tiles", ec))
-    if (e.path().extension() == ".bin") ++n;
-  return n;
-}
-
-}  // namespace
 
 void finish_map_dir(const std::string& dir) {
   const fs::path d(dir);
-  std::ifstream in(d / "map_job.json");
-  auto m = nlohmann::ordered_json::parse(in);
-  detail::write_manifest(d, m["job"].dump(), true);
+  std::ifstream in(d / "job.json");
+  finish_folder(dir);
   remove_finished_tiles(dir);
 }
 
 void remove_finished_tiles(const std::string& dir) {
   std::error_code ec;
   fs::remove_all(fs::path(dir) / "tiles", ec);
-}
-
-map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir_text,
-                            bool resume) {
-  const fs::path dir(dir_text);
-  const std::string job = map_job_json(spec, be);
-  if (!fs::exists(dir / "map_job.json")) return map_dir_state::empty;
-  nlohmann::ordered_json m;
-  try {
-    std::ifstream in(dir / "map_job.json");
-    m = nlohmann::ordered_json::parse(in);
-  } catch (const std::exception&) {
-    throw input_error(dir_text + "/map_job.json is not a rotorsweep map job (unreadable JSON)");
-  }
-  const bool complete = m.value("complete", false);
-  if (resume) {
-    const auto diff = first_difference(m["job"], nlohmann::ordered_json::parse(job));
-    if (!diff.empty())
-      throw input_error(field("resume") + ": the map in " + dir_text + " was started with other settings (" +
-                        diff + "); repeat the original options or choose another " + field("out"));
-  } else if (!complete && count_tile_files(dir) > 0) {
-    throw input_error(dir_text + " holds an unfinished map (" + std::to_string(count_tile_files(dir)) +
-                      " of its tiles saved): add " + field("resume") + " to continue it, or choose another " +
-                      field("out"));
-  }
-  return complete ? map_dir_state::complete : map_dir_state::unfinished;
 }
 
 }  // namespace rotorsweep

@@ -73,7 +73,8 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
 /// What a tile file holds: nothing, this job's tile, or something else (another job's,
 /// another build's format, or bytes that fail the tile's checksum: say which in `why`).
 enum class tile_state { missing, valid, damaged };
-tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, int t, std::string* why = nullptr);
+tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, int t,
+                      std::string* why = nullptr);
 inline bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, int t) {
   return check_tile(dir, L, job, t) == tile_state::valid;
 }
@@ -81,7 +82,5 @@ inline bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, 
 fs::path tile_path(const fs::path& dir, int t);
 /// Reads a tile that check_tile found valid.
 tile_data read_tile(const fs::path& dir, const layout& L, int t);
-/// The manifest dir/map_job.json: the job and whether its outputs are complete.
-void write_manifest(const fs::path& dir, const std::string& job, bool complete);
 
 }  // namespace rotorsweep::detail

@@ -13,6 +13,7 @@
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/output.hpp"
+#include "rotorsweep/output_folder.hpp"
 
 namespace rotorsweep {
 
@@ -329,24 +330,19 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   map_outcome outcome;
   outcome.tiles_total = L.tiles;
 
-  const auto state = check_map_dir(spec, be, dir_text, opts.resume);
-  const bool has_manifest = state != map_dir_state::empty;
-  const bool previous_complete = state == map_dir_state::complete;
-  if (opts.resume && has_manifest && previous_complete) {
+  const auto state = check_folder(dir_text, "map", job, {opts.resume, opts.overwrite, true});
+  const bool has_manifest = state != folder_state::empty;
+  if (state == folder_state::complete) {
     outcome.status = map_status::already_complete;
     return outcome;
   }
-  if (!opts.resume || !has_manifest) {
-    std::error_code ec;
-    fs::remove_all(dir / "tiles", ec);
-    if (opts.resume && opts.log) {
-      std::string note = field("resume");
-      note += ": no map in " + dir_text + " yet; starting it";
-      opts.log(note);
-    }
+  if (opts.resume && !has_manifest && opts.log) {
+    std::string note = field("resume");
+    note += ": no map in " + dir_text + " yet; starting it";
+    opts.log(note);
   }
+  begin_folder(dir_text, "map", job, opts.overwrite);
   fs::create_directories(dir / "tiles");
-  write_manifest(dir, job, false);
 
   std::vector<char> finished(L.tiles, 0);
   runner run{spec, L, be, opts};

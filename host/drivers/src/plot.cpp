@@ -52,8 +52,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   // does not move v. A range too narrow for its magnitude (ticks that would round onto each
   // other) gets its two ends.
   const double first = std::ceil(lo / step), last = std::floor(hi / step + 1e-9);
-  if (!(last - first < 1000) || (first + 1) * step == first * step)
-    return {lo, hi};
+  if (!(last - first < 1000) || (first + 1) * step == first * step) return {lo, hi};
   std::vector<double> t;
   for (double i = first; i <= last; i += 1) {
     const double v = i * step;

@@ -28,10 +28,12 @@ class cut_backend : public rs::backend {
   std::string name() const override { return inner_->name(); }
   std::string instruction_set() const override { return inner_->instruction_set(); }
   int threads() const override { return inner_->threads(); }
-  void advance(rs::ensemble<double>& e, const rs::trig_table<double>& t, const rs::advance_request& r) override {
+  void advance(rs::ensemble<double>& e, const rs::trig_table<double>& t,
+               const rs::advance_request& r) override {
     inner_->advance(e, t, r);
   }
-  void advance(rs::ensemble<float>& e, const rs::trig_table<float>& t, const rs::advance_request& r) override {
+  void advance(rs::ensemble<float>& e, const rs::trig_table<float>& t,
+               const rs::advance_request& r) override {
     inner_->advance(e, t, r);
   }
   std::size_t preferred_lanes() const override { return lanes_; }

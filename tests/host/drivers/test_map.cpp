@@ -16,6 +16,7 @@
 #include "rotorsweep/colormap.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
+#include "rotorsweep/output_folder.hpp"
 #include "rotorsweep/plot.hpp"
 
 namespace rs = rotorsweep;
@@ -270,30 +271,37 @@ TEST(map, resume_checks_the_job_and_the_folder) {
   auto be = rs::make_backend(rs::backend_named("scalar", 1));
   auto spec = small_map("omega=0.3:0.9:4", "y0=0.0100000048:0.0100002:2", 32, 2, 4);
   const auto dir = scratch("job").string();
-  ASSERT_EQ(rs::check_map_dir(spec, *be, dir, false), rs::map_dir_state::empty);
+  auto check = [&](const rs::map_spec& s, const rs::backend& b, bool resume, bool overwrite = false) {
+    return rs::check_folder(dir, "map", rs::map_job_json(s, b), {resume, overwrite, true});
+  };
+  ASSERT_EQ(check(spec, *be, false), rs::folder_state::empty);
   ASSERT_EQ(rs::run_map(spec, *be, dir, quiet()).status, rs::map_status::complete);
   rs::finish_map_dir(dir);
-  EXPECT_EQ(rs::check_map_dir(spec, *be, dir, true), rs::map_dir_state::complete);
+  EXPECT_EQ(check(spec, *be, true), rs::folder_state::complete);
   auto opts = quiet();
   opts.resume = true;
   EXPECT_EQ(rs::run_map(spec, *be, dir, opts).status, rs::map_status::already_complete);
   auto other = spec;
   other.integ.sections = 5;
   try {
-    rs::check_map_dir(other, *be, dir, true);
+    check(other, *be, true);
     FAIL() << "a different job must not resume";
   } catch (const rs::input_error& e) {
     EXPECT_NE(std::string(e.what()).find("sections: was 4, now 5"), std::string::npos) << e.what();
   }
   other = spec;
   other.x.count = 5;
-  EXPECT_THROW(rs::check_map_dir(other, *be, dir, true), rs::input_error);
+  EXPECT_THROW(check(other, *be, true), rs::input_error);
   auto simd = rs::make_backend(rs::backend_named("simd", 1));
   if (simd->name() == "simd") {
-    EXPECT_THROW(rs::check_map_dir(spec, *simd, dir, true), rs::input_error);
+    EXPECT_THROW(check(spec, *simd, true), rs::input_error);
   }
-  // A finished map may be overwritten by a fresh run.
-  EXPECT_EQ(rs::run_map(other, *be, dir, quiet()).status, rs::map_status::complete);
+  // A finished map is neither recomputed nor replaced by another job's without overwrite.
+  EXPECT_THROW(check(spec, *be, false), rs::input_error);
+  EXPECT_THROW(rs::run_map(other, *be, dir, quiet()), rs::input_error);
+  auto replace = quiet();
+  replace.overwrite = true;
+  EXPECT_EQ(rs::run_map(other, *be, dir, replace).status, rs::map_status::complete);
 }
 
 TEST(map, spec_errors_are_input_errors) {

@@ -94,9 +94,12 @@ TEST(plot, nice_ticks_cover_the_range) {
 }
 
 TEST(plot, nice_ticks_of_a_range_a_few_ulps_wide_end) {
-  for (const auto& [lo, hi] : std::vector<std::pair<double, double>>{
-           {2.0, std::nextafter(std::nextafter(2.0, 3.0), 3.0)}, {0.62, std::nextafter(0.62, 1.0)},
-           {-1e300, 1e300}, {1e-300, 2e-300}, {5.0, 5.0}}) {
+  for (const auto& [lo, hi] :
+       std::vector<std::pair<double, double>>{{2.0, std::nextafter(std::nextafter(2.0, 3.0), 3.0)},
+                                              {0.62, std::nextafter(0.62, 1.0)},
+                                              {-1e300, 1e300},
+                                              {1e-300, 2e-300},
+                                              {5.0, 5.0}}) {
     const auto t = rs::nice_ticks(lo, hi, 8);
     ASSERT_FALSE(t.empty()) << lo;
     EXPECT_LE(t.size(), 1000u) << lo;

@@ -119,6 +119,10 @@ double planned_lane_steps(const bifurcation_spec& spec);
 /// The start states of a sweep: [count][starts][4] (continuation: only sample 0's are used).
 std::vector<double> start_states(const bifurcation_spec& spec, const std::vector<model_params>& samples);
 
+/// The sweep's identity as canonical JSON, as map_job_json is a map's: what its folder's
+/// manifest keeps.
+std::string sweep_job_json(const bifurcation_spec& spec, const backend& be);
+
 bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be,
                                    const progress_fn& progress = {});
 

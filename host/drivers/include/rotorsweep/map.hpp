@@ -100,6 +100,7 @@ inline std::size_t map_patch_order(std::size_t row, std::size_t column, std::siz
 /// How run_map treats the output folder and reports.
 struct map_run_options {
   bool resume = false;
+  bool overwrite = false;                   // replace rotorsweep's own outputs of another (or this) job
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): stop after saving tiles
   std::function<void(const map_progress&)> progress;
   std::function<void(const std::string&)> log;  // one-line notes (resume, calibration)
@@ -113,27 +114,20 @@ struct map_outcome {
   map_status status = map_status::complete;
   map_result result;  // filled when complete
   int tiles_done = 0, tiles_total = 0, tiles_resumed = 0;
-  int tiles_damaged = 0;  // saved tiles found damaged on resume and recomputed
+  int tiles_damaged = 0;      // saved tiles found damaged on resume and recomputed
   double wall_seconds = 0;    // this process's integration
   double lane_steps_run = 0;  // integrated by this process
   double estimate_seconds = -1, calibration_rate = 0;
 };
 
 /// The job's identity as canonical JSON: every setting that changes a result byte, plus
-/// the backend's result_identity(). Resume compares it with the folder's map_job.json.
+/// the backend's result_identity(). Resume compares it with the folder's manifest.
 std::string map_job_json(const map_spec& spec, const backend& be);
 
-/// What an output folder holds.
-enum class map_dir_state { empty, unfinished, complete };
-
-/// Checks the folder against the job: with resume, a map started with other settings is an
-/// input_error naming the first difference; without it, an unfinished map (saved tiles) is
-/// an input_error too, so that a forgotten --resume never throws work away.
-map_dir_state check_map_dir(const map_spec& spec, const backend& be, const std::string& dir, bool resume);
-
 /// Runs (or, with resume, continues) the map whose tiles live in dir/tiles and whose
-/// identity is dir/map_job.json. Input problems (a mismatching job, an unfinished map in
-/// dir without resume) throw input_error before any work. Finished tiles are written
+/// identity is in dir's manifest (output_folder.hpp; the caller holds the folder's lock).
+/// Input problems (check_folder's: another job, an unfinished map without resume, a folder
+/// that is not rotorsweep's) throw input_error before any work. Finished tiles are written
 /// atomically as they complete; with every tile present the result is assembled from the
 /// tile files, so a resumed run gives the same bytes as an uninterrupted one.
 map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir, const map_run_options& opts);
