@@ -75,3 +75,17 @@ TEST(cli_inputs, the_documented_job_file_runs_and_booleans_work) {
                    "map --config " + job.string() + " --x omega=0.3:0.9:4 --y y0=0.01:0.0100002:3"}},
                  "job-bool-map-");
 }
+
+// Everything but the integration is linear in the map's size: 131072 rows of almost no work
+// set up, run and write in seconds (rows once cost time in their square: minutes here).
+TEST(cli_inputs, a_map_of_many_rows_sets_up_in_linear_time) {
+  const auto dir = work() / "many-rows";
+  fs::remove_all(dir);
+  const auto [code, killed] = run_within(
+      "map --x omega=0.3:0.9:2 --y y0=0.0100000048:0.0100002:131072 --steps-per-rev 16 --transient 1 "
+      "--sections 2 --observables amplitude --out " +
+          dir.string(),
+      90);
+  EXPECT_FALSE(killed) << "131072 rows took more than 90 s";
+  EXPECT_EQ(code, 0);
+}

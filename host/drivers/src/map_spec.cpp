@@ -60,12 +60,12 @@ double map_lane_steps(const map_spec& s) {
 namespace detail {
 std::vector<model_params> row_params(const map_spec& s, std::int64_t r) {
   param_set ps = s.params;
-  const auto yv = s.y.values();
-  set_param(ps, s.y.name, yv[static_cast<std::size_t>(r)]);
+  const double y = s.y.value(r);
+  set_param(ps, s.y.name, y);
   try {
     return sample_params(ps, s.x);
   } catch (const input_error& e) {
-    throw input_error(e.message() + ", " + s.y.name + " = " + format_number(yv[static_cast<std::size_t>(r)]));
+    throw input_error(e.message() + ", " + s.y.name + " = " + format_number(y));
   }
 }
 

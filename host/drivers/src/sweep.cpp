@@ -6,16 +6,15 @@
 
 namespace rotorsweep {
 
+double axis_spec::value(std::int64_t i) const {
+  if (count == 1) return from;
+  if (i == count - 1) return to;
+  return from + (to - from) * static_cast<double>(i) / static_cast<double>(count - 1);
+}
+
 std::vector<double> axis_spec::values() const {
   std::vector<double> v(static_cast<std::size_t>(count));
-  if (count == 1) {
-    v[0] = from;
-    return v;
-  }
-  const double span = to - from;
-  for (std::int64_t i = 0; i < count; ++i)
-    v[static_cast<std::size_t>(i)] =
-        i == count - 1 ? to : from + span * static_cast<double>(i) / static_cast<double>(count - 1);
+  for (std::int64_t i = 0; i < count; ++i) v[static_cast<std::size_t>(i)] = value(i);
   return v;
 }
 

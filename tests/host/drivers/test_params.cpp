@@ -110,3 +110,12 @@ TEST(input_error, the_library_names_fields_and_the_cli_spells_them_as_flags) {
   const rs::input_error plain("file my_map.json: bad");
   EXPECT_EQ(plain.with_flags(), std::string(plain.what()));
 }
+
+TEST(axis, one_value_is_bit_for_bit_the_same_as_all_values) {
+  for (const char* text : {"omega=0.1:1:1000", "y0=0.0100000048:0.0100002:7", "c=2:2.0000000000000004:2",
+                           "omega=0.62:0.62:1", "k1_over_k=200:10:33"}) {
+    const auto a = rs::parse_axis(text);
+    const auto all = a.values();
+    for (std::int64_t i = 0; i < a.count; ++i) EXPECT_EQ(a.value(i), all[std::size_t(i)]) << text << " " << i;
+  }
+}

@@ -20,6 +20,8 @@ struct axis_spec {
 
   /// The swept values; COUNT = 1 gives FROM alone.
   std::vector<double> values() const;
+  /// The i-th of values(), computed alone (bit for bit the same).
+  double value(std::int64_t i) const;
 };
 
 /// Parses `NAME=FROM:TO:COUNT`; throws input_error on an unknown name, a non-finite end or
