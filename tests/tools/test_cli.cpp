@@ -44,7 +44,7 @@ TEST(cli, bifurcation_writes_every_output) {
        {"\"steps_per_rev\": 256", "\"omega\"", "\"y0\"", "\"backend\"", "\"lane_steps_per_second\"",
         "\"precision\": \"double\"", "\"mode\": \"independent\""})
     EXPECT_NE(meta.find(key), std::string::npos) << key;
-  EXPECT_EQ(lines(r.err), 1) << r.err;  // the summary line when stderr is not a terminal
+  EXPECT_EQ(lines(r.err), 2) << r.err;  // what it runs and the summary, when stderr is not a terminal
   EXPECT_NE(r.err.find("lane-steps/s"), std::string::npos);
 }
 

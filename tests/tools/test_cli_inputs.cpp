@@ -89,3 +89,19 @@ TEST(cli_inputs, a_map_of_many_rows_sets_up_in_linear_time) {
   EXPECT_FALSE(killed) << "131072 rows took more than 90 s";
   EXPECT_EQ(code, 0);
 }
+
+// Into a log (stderr not a terminal) a sweep says what it runs, then a progress line every
+// --log-every seconds (10 by default), then its summary.
+TEST(cli_inputs, sweeps_report_progress_into_a_log) {
+  const auto dir = work() / "logged";
+  fs::remove_all(dir);
+  const auto r = run("bifurcation --sweep omega=0.3:0.6:64 --transient 400 --sections 300 --steps-per-rev 512 "
+                     "--log-every 0.001 --out " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("bifurcation omega: 64 samples x 1 start, "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("% "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no carriage returns in a log";
+  EXPECT_GE(lines(r.err), 3) << r.err;
+  expect_refused({{"no interval", "bifurcation --sweep omega=0.3:0.6:4 --log-every 0"}}, "log-every-");
+}

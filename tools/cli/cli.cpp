@@ -37,20 +37,31 @@ std::string clock_text(double s) {
   return buf;
 }
 
-progress_line::progress_line() : tty_(::isatty(STDERR_FILENO) != 0), t0_(std::chrono::steady_clock::now()) {}
+double progress_pace::log_interval_s = 10;
+
+progress_pace::progress_pace() : tty(::isatty(STDERR_FILENO) != 0), last(std::chrono::steady_clock::now()) {}
+
+bool progress_pace::due(bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  const auto wait = tty ? std::chrono::steady_clock::duration(std::chrono::milliseconds(200))
+                        : std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                              std::chrono::duration<double>(log_interval_s));
+  if (!(force && tty) && now - last < wait) return false;
+  last = now;
+  return true;
+}
+
+progress_line::progress_line() : t0_(std::chrono::steady_clock::now()) {}
 
 void progress_line::operator()(double done, double total) {
-  if (!tty_) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
-  last_ = now;
-  const double el = std::chrono::duration<double>(now - t0_).count();
+  // The summary line follows the last call; a log needs no 100 % line before it.
+  if (done >= total ? !pace_.tty : !pace_.due()) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
   const double rate = el > 0 ? done / el : 0;
   const double eta = rate > 0 ? (total - done) / rate : NAN;
-  std::fprintf(stderr, "\r%s: %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s   ", prog,
-               total > 0 ? 100.0 * done / total : 100.0, human(done).c_str(), human(total).c_str(),
-               human(rate).c_str(), clock_text(eta).c_str());
-  if (done >= total) std::fputc('\n', stderr);
+  std::fprintf(stderr, "%s%s: %5.1f%%  %s/%s lane-steps  %s lane-steps/s  ETA %s%s", pace_.tty ? "\r" : "",
+               prog, total > 0 ? 100.0 * done / total : 100.0, human(done).c_str(), human(total).c_str(),
+               human(rate).c_str(), clock_text(eta).c_str(), pace_.tty && done < total ? "   " : "\n");
   std::fflush(stderr);
 }
 
@@ -70,6 +81,10 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
   sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sc->add_option("--config", c.config, "TOML job file; command-line options override it");
+  sc->add_option("--log-every", progress_pace::log_interval_s,
+                 "seconds between progress lines when stderr is not a terminal (a log, a batch job)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   if (needs_out) {
     sc->add_option(
           "--out", c.out,

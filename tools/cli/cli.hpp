@@ -41,15 +41,26 @@ std::unique_ptr<command> make_info_command();
 std::string human(double v);       // %.3g
 std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown
 
-/// Percent, ETA and lane-steps/s on a terminal; nothing (the summary line follows) otherwise.
+/// How often progress is shown: a refreshing line on a terminal; otherwise (a log file, a
+/// batch system) a whole line at least every log_interval, so that a long run is seen alive.
+struct progress_pace {
+  static double log_interval_s;  // --log-every
+  bool tty;
+  std::chrono::steady_clock::time_point last{};
+  progress_pace();
+  // Whether to show now; `force` for a line that must show (a finished batch on a terminal).
+  bool due(bool force = false);
+};
+
+/// Percent, ETA and lane-steps/s: refreshed on a terminal, a line every 10 s otherwise.
 class progress_line {
  public:
   progress_line();
   void operator()(double done, double total);
 
  private:
-  bool tty_;
-  std::chrono::steady_clock::time_point t0_, last_{};
+  progress_pace pace_;
+  std::chrono::steady_clock::time_point t0_;
 };
 
 /// Options every running subcommand takes.

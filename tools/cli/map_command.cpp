@@ -27,18 +27,15 @@ std::string map_progress_text(const map_progress& p) {
   return buf;
 }
 
-// On a terminal a refreshing line; otherwise one line per saved batch of tiles.
+// On a terminal a refreshing line; otherwise a line every 10 s and one per saved batch.
 class map_progress_printer {
  public:
-  map_progress_printer() : tty_(::isatty(STDERR_FILENO) != 0) {}
   void operator()(const map_progress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!tty_) {
-      if (p.batch_finished) std::fprintf(stderr, "%s: %s\n", prog, map_progress_text(p).c_str());
+    if (!pace_.due(p.batch_finished) && !(p.batch_finished && !pace_.tty)) return;
+    if (!pace_.tty) {
+      std::fprintf(stderr, "%s: %s\n", prog, map_progress_text(p).c_str());
       return;
     }
-    if (!p.batch_finished && now - last_ < std::chrono::milliseconds(200)) return;
-    last_ = now;
     std::fprintf(stderr, "\r%s   ", map_progress_text(p).c_str());
     open_ = true;
     std::fflush(stderr);
@@ -49,9 +46,8 @@ class map_progress_printer {
   }
 
  private:
-  bool tty_;
+  progress_pace pace_;
   bool open_ = false;
-  std::chrono::steady_clock::time_point last_{};
 };
 
 class map_command final : public command {

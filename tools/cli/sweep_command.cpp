@@ -111,6 +111,11 @@ class sweep_command final : public command {
     begin_folder(common_.out, name, job, common_.overwrite);
 
     warn_float_twin(spec.prec, spec.lyapunov.twin());
+    std::fprintf(stderr, "%s: %s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", prog,
+                 name.c_str(), spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
+                 spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), be->name().c_str(),
+                 be->instruction_set().c_str(), be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads",
+                 to_string(spec.prec).c_str());
     progress_line progress;
     auto result = run_bifurcation(spec, *be, std::ref(progress));
     run_context ctx{name, inv.text(), common_.preset, to_string(coord)};

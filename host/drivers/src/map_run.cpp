@@ -387,9 +387,16 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   run.t0 = clock_type::now();
   run.report(false);
 
-  // Batches of consecutive unfinished tiles, about preferred_lanes() lanes each.
-  const std::size_t want =
-      std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
+  // Batches of consecutive unfinished tiles, about preferred_lanes() lanes each, and small
+  // enough that a long map saves tiles at least every half minute or so (by the calibration).
+  std::size_t want = std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
+  if (!opts.batch_lanes && outcome.estimate_seconds > 30) {
+    std::size_t left = 0;
+    for (int u = 0; u < L.tiles; ++u)
+      if (!finished[u]) left += spec.continuation_x ? std::size_t(L.rows(u)) * spec.start.starts : L.lanes(u);
+    const double batches = std::ceil(outcome.estimate_seconds / 30);
+    want = std::min(want, std::max<std::size_t>(1, std::size_t(std::ceil(double(left) / batches))));
+  }
   int t = 0;
   while (t < L.tiles) {
     if (finished[t]) {

@@ -24,10 +24,11 @@ bool map_spec::keeps_sections() const { return observes(observable::period) || s
 
 int map_spec::rows_per_tile() const {
   if (tile_rows > 0) return static_cast<int>(std::min<std::int64_t>(tile_rows, y.count));
-  // About 4096 pixel-starts per tile: small enough to lose little to a kill, large enough
-  // that the tile files stay few.
+  // About 4096 pixel-starts per tile, and at least 16 tiles where there are rows enough:
+  // small enough to lose little to a kill, large enough that the tile files stay few.
   const double per_row = double(x.count) * start.starts;
-  return static_cast<int>(std::clamp<double>(std::ceil(4096.0 / per_row), 1.0, double(y.count)));
+  const double rows = std::min(std::ceil(4096.0 / per_row), std::ceil(double(y.count) / 16.0));
+  return static_cast<int>(std::clamp<double>(rows, 1.0, double(y.count)));
 }
 
 int map_spec::tile_count() const {

@@ -336,7 +336,13 @@ TEST(map, lane_steps_count_twins_and_tiles_cover_the_grid) {
   s.tile_rows = 3;
   EXPECT_EQ(s.tile_count(), 3);
   s.tile_rows = 0;
-  EXPECT_EQ(s.rows_per_tile(), 7);  // 70 pixels: one tile
+  EXPECT_EQ(s.rows_per_tile(), 1);  // fewer than 16 rows: a tile each
+  s.y = rs::parse_axis("y0=0.0100000048:0.0100002:64");
+  s.x = rs::parse_axis("omega=0.3:0.9:64");
+  EXPECT_EQ(s.tile_count(), 16);  // a small map still saves tiles as it goes
+  s.x = rs::parse_axis("omega=0.3:0.9:1024");
+  s.y = rs::parse_axis("y0=0.0100000048:0.0100002:1024");
+  EXPECT_EQ(s.rows_per_tile(), 4);  // about 4096 pixel-starts a tile
   EXPECT_EQ(s.window(), 20);
   s.integ.sections = 1000;
   EXPECT_EQ(s.window(), 128);
