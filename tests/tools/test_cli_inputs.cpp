@@ -105,3 +105,39 @@ TEST(cli_inputs, sweeps_report_progress_into_a_log) {
   EXPECT_GE(lines(r.err), 3) << r.err;
   expect_refused({{"no interval", "bifurcation --sweep omega=0.3:0.6:4 --log-every 0"}}, "log-every-");
 }
+
+// Inputs once taken silently, or refused in a library's words: one line naming the option,
+// exit 2, nothing written.
+TEST(cli_inputs, contradictions_and_typos_get_a_clear_line) {
+  const std::string s = "--sweep omega=0.3:0.6:4 --transient 1 --sections 2 --steps-per-rev 64";
+  const std::string grid = "--x omega=0.3:0.9:4 --y c=1:2:3 --steps-per-rev 64 --transient 1 --sections 2";
+  expect_refused({{"set on the swept parameter", "bifurcation " + s + " --set omega=0.5"},
+                  {"pinned xi against a sweep of c", "map " + grid + " --set xi=0.1"},
+                  {"a repeated --sweep", "bifurcation " + s + " --sweep omega=0.1:0.2:3"},
+                  {"a repeated --x", "map " + grid + " --x k=1:2:3"},
+                  {"a mistyped subcommand", "bifurcaton " + s},
+                  {"a mistyped option", "bifurcation " + s + " --steps-per-revs 128"},
+                  {"threads past any machine", "bifurcation " + s + " --threads 100000"},
+                  {"a job file that is not there", "bifurcation " + s + " --config /no/such/job.toml"}},
+                 "contradiction-");
+  const auto r = run("bifurcaton " + s + " --out " + (work() / "typo").string());
+  EXPECT_NE(r.err.find("did you mean 'bifurcation'"), std::string::npos) << r.err;
+  const auto o = run("bifurcation " + s + " --steps-per-revs 128 --out " + (work() / "typo").string());
+  EXPECT_NE(o.err.find("did you mean --steps-per-rev"), std::string::npos) << o.err;
+  const auto empty = run("bifurcation " + s + " --out ''");
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(empty.err.find("--out: an empty path"), std::string::npos) << empty.err;
+  const auto b = run("bench --lanes -5");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.err.find("--lanes must be in 1..2^40, got -5"), std::string::npos) << b.err;
+  // A job file's value is still overridden by the command line's, once.
+  const auto job = work() / "override.toml";
+  std::ofstream(job) << "sweep = \"omega=0.3:0.6:9\"\n";
+  const auto dir = work() / "override";
+  fs::remove_all(dir);
+  EXPECT_EQ(run("bifurcation --config " + job.string() + " " + s + " --out " + dir.string()).code, 0);
+  // lyapunov takes --sections for --periods, as map does.
+  const auto ly = work() / "ly-sections";
+  fs::remove_all(ly);
+  EXPECT_EQ(run("lyapunov " + s + " --out " + ly.string()).code, 0);
+}

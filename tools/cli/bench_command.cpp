@@ -51,7 +51,9 @@ class bench_command final : public command {
     if (steps_ < 4 || steps_ > (1 << 24)) throw input_error("--steps-per-rev must be in 4..16777216");
     if (revs_ < 1) throw input_error("--revs must be >= 1");
     for (auto l : lanes_)
-      if (l < 1 || double(l) * (6 + 4 * 8) * 8 > 0.5 * available_memory_bytes())
+      if (l < 1 || l > (std::size_t(1) << 40)) throw input_error("--lanes must be in 1..2^40, got " + std::to_string(static_cast<long long>(l)));
+    for (auto l : lanes_)
+      if (double(l) * (6 + 4 * 8) * 8 > 0.5 * available_memory_bytes())
         throw input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
     if (!json_.empty()) ensure_writable_dir(std::filesystem::absolute(json_).parent_path());
     const auto present = available_backends();

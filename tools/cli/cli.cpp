@@ -89,7 +89,9 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
     sc->add_option(
           "--out", c.out,
           "output directory: new, empty, or rotorsweep's own outputs of this job (created if needed)")
-        ->required();
+        ->required()
+        ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("an empty path") : std::string(); },
+                               "DIR"));
     sc->add_flag("--overwrite", c.overwrite,
                  "replace rotorsweep's own outputs in --out (of any job); files it did not write stay");
   }
@@ -139,6 +141,20 @@ param_set model_from(const common_opts& c) {
   param_set ps = preset(c.preset);
   for (const auto& s : c.sets) apply_assignment(ps, s);
   return ps;
+}
+
+void check_sets_not_swept(const common_opts& c, const std::vector<std::string>& swept) {
+  auto clash = [](const std::string& set, const std::string& axis) {
+    return set == axis || (set == "xi" && axis == "c") || (set == "k1_over_k" && axis == "k1");
+  };
+  for (const auto& s : c.sets) {
+    const std::string name = s.substr(0, s.find('='));
+    for (const auto& axis : swept)
+      if (clash(name, axis))
+        throw input_error(field("set") + " " + s + ": " + (name == axis ? "'" + name + "' is swept" :
+                          "'" + name + "' pins what the sweep of '" + axis + "' varies") +
+                          "; set it or sweep it, not both");
+  }
 }
 
 std::unique_ptr<backend> backend_from(const common_opts& c) {

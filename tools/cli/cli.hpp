@@ -89,6 +89,9 @@ void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& s
 void apply_run_options(const run_opts& r, start_settings& st);
 
 param_set model_from(const common_opts& c);
+/// input_error when a --set names a swept parameter (or pins the derived name of one: xi
+/// against c, k1_over_k against k1), which the sweep would silently override or contradict.
+void check_sets_not_swept(const common_opts& c, const std::vector<std::string>& swept);
 /// The backend the common options name (input_error when it is unknown or unavailable).
 std::unique_ptr<backend> backend_from(const common_opts& c);
 

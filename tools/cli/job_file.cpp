@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cstdio>
+#include <fstream>
 
 #include "rotorsweep/error.hpp"
 
@@ -41,6 +42,7 @@ std::string dashed(std::string k) {
 std::vector<std::string> config_tokens(const std::string& path, const std::string& subcommand,
                                        const std::function<bool(const std::string&)>& is_option,
                                        const std::function<bool(const std::string&)>& is_flag) {
+  if (!std::ifstream(path)) throw input_error(field("config") + " " + path + ": cannot open the file");
   toml::table tbl;
   try {
     tbl = toml::parse_file(path);

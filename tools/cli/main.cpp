@@ -19,6 +19,64 @@ using rs::cli::prog;
 
 namespace {
 
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// A first word that is no subcommand: the nearest one suggested, or the list.
+void check_subcommand(CLI::App& app, const std::string& sub) {
+  std::string best, known;
+  std::size_t best_d = 99;
+  for (const auto* sc : app.get_subcommands({})) {
+    known += (known.empty() ? "" : ", ") + sc->get_name();
+    if (sc->get_name() == sub) return;
+    const auto d = edit_distance(sub, sc->get_name());
+    if (d < best_d) best_d = d, best = sc->get_name();
+  }
+  throw rs::input_error("unknown subcommand '" + sub + "' (" +
+                        (best_d <= 3 ? "did you mean '" + best + "'?" : "known: " + known) + ")");
+}
+
+// An option given twice on the command line (a job file's value may be overridden once): the
+// last would win silently. Repeatable options (--set) and flags may repeat.
+void check_repeats(CLI::App* sc, const std::vector<std::string>& args) {
+  std::vector<std::string> seen;
+  for (const auto& a : args) {
+    if (a.rfind("--", 0) != 0) continue;
+    const std::string name = a.substr(0, a.find('='));
+    const auto* op = sc->get_option_no_throw(name);
+    if (!op || op->get_expected_max() == 0 || op->get_multi_option_policy() == CLI::MultiOptionPolicy::TakeAll)
+      continue;
+    if (std::find(seen.begin(), seen.end(), name) != seen.end())
+      throw rs::input_error(name + " is given twice; give it once");
+    seen.push_back(name);
+  }
+}
+
+// The options of `sc` nearest to an unknown one, for the error line.
+std::string nearest_option(const CLI::App* sc, const std::string& given) {
+  std::string best;
+  std::size_t best_d = 4;
+  for (const auto* op : sc->get_options()) {
+    for (const auto& n : op->get_lnames()) {
+      const auto d = edit_distance(given, "--" + n);
+      if (d < best_d) best_d = d, best = "--" + n;
+    }
+  }
+  return best;
+}
+
 // The job file's options go first so that the command line overrides them.
 std::vector<std::string> with_job_file(CLI::App& app, std::vector<std::string> args) {
   std::string sub, cfg;
@@ -27,13 +85,11 @@ std::vector<std::string> with_job_file(CLI::App& app, std::vector<std::string> a
     if (args[i] == "--config" && i + 1 < args.size()) cfg = args[i + 1];
     if (args[i].rfind("--config=", 0) == 0) cfg = args[i].substr(9);
   }
-  if (cfg.empty() || sub.empty()) return args;
-  CLI::App* sc = nullptr;
-  try {
-    sc = app.get_subcommand(sub);
-  } catch (const CLI::OptionNotFound&) {
-  }
-  if (!sc) return args;
+  if (sub.empty()) return args;
+  check_subcommand(app, sub);
+  CLI::App* sc = app.get_subcommand(sub);
+  check_repeats(sc, args);
+  if (cfg.empty()) return args;
   auto tokens = rs::config_tokens(
       cfg, sub, [&](const std::string& o) { return sc->get_option_no_throw("--" + o) != nullptr; },
       [&](const std::string& o) {
@@ -91,7 +147,18 @@ int main(int argc, char** argv) {
     std::string msg = e.what();
     for (auto& c : msg)
       if (c == '\n') c = ' ';
-    std::fprintf(stderr, "%s: error: %s (see '%s --help')\n", prog, msg.c_str(), prog);
+    const CLI::App* sc = app.get_subcommands().empty() ? nullptr : app.get_subcommands().front();
+    const std::string help = sc ? std::string(prog) + " " + sc->get_name() + " --help" : std::string(prog) + " --help";
+    if (sc && dynamic_cast<const CLI::ExtrasError*>(&e)) {
+      // The first unknown word, with the nearest option of the subcommand.
+      for (const auto& a : sc->remaining()) {
+        if (a.rfind("--", 0) != 0) continue;
+        const auto near = nearest_option(sc, a.substr(0, a.find('=')));
+        msg = "unknown option " + a + " for " + sc->get_name() + (near.empty() ? "" : " (did you mean " + near + "?)");
+        break;
+      }
+    }
+    std::fprintf(stderr, "%s: error: %s (see '%s')\n", prog, msg.c_str(), help.c_str());
     return 2;
   } catch (const rs::input_error& e) {
     std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());

@@ -103,6 +103,7 @@ class map_command final : public command {
     spec_.params = model_from(common_);
     spec_.x = parse_axis(x_);
     spec_.y = parse_axis(y_);
+    check_sets_not_swept(common_, {spec_.x.name, spec_.y.name});
     spec_.observables = parse_observables(observables_);
     if (!continuation_.empty() && continuation_ != "x")
       throw input_error("--continuation: only x is supported (each row is a chain along x), got '" +

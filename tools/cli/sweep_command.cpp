@@ -47,7 +47,7 @@ class sweep_command final : public command {
     add_run_options(sc, spec_.integ, spec_.start, run_, "sample");
     add_common(sc, common_, true);
     if (lyapunov_) {
-      sc->add_option("--periods", periods_, "revolutions averaged after the transient")
+      sc->add_option("--periods,--sections", periods_, "revolutions averaged after the transient")
           ->capture_default_str();
       sc->add_option("--eps", eps_, "twin distance in the scaled state (x/delta, v/(delta w_n))")
           ->capture_default_str();
@@ -85,6 +85,7 @@ class sweep_command final : public command {
     }
     spec.params = model_from(common_);
     spec.axis = parse_axis(sweep_);
+    check_sets_not_swept(common_, {spec.axis.name});
     spec.prec = parse_precision(common_.precision);
     apply_run_options(run_, spec.start);
     const auto coord = parse_plot_coord(plot_);

@@ -65,6 +65,7 @@ std::vector<backend_variant> backend_variants(int threads) {
 
 std::unique_ptr<backend> make_backend(const backend_options& opts) {
   if (opts.threads < 0) throw input_error(field("threads") + " must be >= 0 (0 = all cores)");
+  if (opts.threads > 4096) throw input_error(field("threads") + " must be at most 4096, got " + std::to_string(opts.threads));
   if (!opts.gpus.empty() && opts.name != "cuda" && opts.name != "auto")
     throw input_error(field("gpus") + " applies to the cuda backend, not '" + opts.name + "'");
   if (!opts.simd_arch.empty() && opts.name != "simd" && opts.name != "auto")
