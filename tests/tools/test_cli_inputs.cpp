@@ -95,9 +95,10 @@ TEST(cli_inputs, a_map_of_many_rows_sets_up_in_linear_time) {
 TEST(cli_inputs, sweeps_report_progress_into_a_log) {
   const auto dir = work() / "logged";
   fs::remove_all(dir);
-  const auto r = run("bifurcation --sweep omega=0.3:0.6:64 --transient 400 --sections 300 --steps-per-rev 512 "
-                     "--log-every 0.001 --out " +
-                     dir.string());
+  const auto r =
+      run("bifurcation --sweep omega=0.3:0.6:64 --transient 400 --sections 300 --steps-per-rev 512 "
+          "--log-every 0.001 --out " +
+          dir.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("bifurcation omega: 64 samples x 1 start, "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("% "), std::string::npos) << r.err;
@@ -140,4 +141,24 @@ TEST(cli_inputs, contradictions_and_typos_get_a_clear_line) {
   const auto ly = work() / "ly-sections";
   fs::remove_all(ly);
   EXPECT_EQ(run("lyapunov " + s + " --out " + ly.string()).code, 0);
+}
+
+// Every parameter of the table, with its unit and the preset's value; every subcommand's
+// help with examples of its own.
+TEST(cli_inputs, params_lists_the_model_and_each_help_has_its_own_examples) {
+  const auto p = run("params");
+  ASSERT_EQ(p.code, 0) << p.err;
+  for (const char* row :
+       {"omega      -", "y0         m      0.0100001", "c          N s/m  2", "k1_over_k  -      150",
+        "delta      m      0.00999999", "contact    -      linear", "blades     -      3"})
+    EXPECT_NE(p.out.find(row), std::string::npos) << row << "\n" << p.out;
+  EXPECT_NE(run("params --preset paper-exp").out.find("contact    -      exp"), std::string::npos);
+  EXPECT_EQ(run("params --preset nope").code, 2);
+  for (const std::string sub : {"bifurcation", "lyapunov", "map", "bench", "info", "params"}) {
+    const auto h = run(sub + " --help");
+    EXPECT_EQ(h.code, 0) << sub;
+    const auto ex = h.out.find("Example");
+    ASSERT_NE(ex, std::string::npos) << sub << "\n" << h.out;
+    EXPECT_NE(h.out.find("rotorsweep " + sub, ex), std::string::npos) << sub << "\n" << h.out;
+  }
 }

@@ -21,6 +21,11 @@ class bench_command final : public command {
     auto* bench =
         app.add_subcommand("bench", "lane-steps/s of every backend and precision, speed-up over scalar");
     bench->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    bench->footer(
+        "Examples:\n"
+        "  rotorsweep bench\n"
+        "  rotorsweep bench --lanes 4096,65536 --precision float --backends simd,cuda\n"
+        "  rotorsweep bench --modes plain,twin,variational --json bench.json");
     bench->add_option("--lanes", lanes_, "lane counts (comma-separated)")
         ->delimiter(',')
         ->capture_default_str()
@@ -51,7 +56,8 @@ class bench_command final : public command {
     if (steps_ < 4 || steps_ > (1 << 24)) throw input_error("--steps-per-rev must be in 4..16777216");
     if (revs_ < 1) throw input_error("--revs must be >= 1");
     for (auto l : lanes_)
-      if (l < 1 || l > (std::size_t(1) << 40)) throw input_error("--lanes must be in 1..2^40, got " + std::to_string(static_cast<long long>(l)));
+      if (l < 1 || l > (std::size_t(1) << 40))
+        throw input_error("--lanes must be in 1..2^40, got " + std::to_string(static_cast<long long>(l)));
     for (auto l : lanes_)
       if (double(l) * (6 + 4 * 8) * 8 > 0.5 * available_memory_bytes())
         throw input_error("--lanes " + std::to_string(l) + " is out of range for this machine's memory");
@@ -93,6 +99,7 @@ class info_command final : public command {
   CLI::App* add(CLI::App& app) override {
     auto* info = app.add_subcommand("info", "version, backends, instruction set, GPUs");
     info->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    info->footer("Example:\n  rotorsweep info");
     return info;
   }
   int run(const invocation&) override {

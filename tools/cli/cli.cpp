@@ -90,8 +90,8 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
           "--out", c.out,
           "output directory: new, empty, or rotorsweep's own outputs of this job (created if needed)")
         ->required()
-        ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("an empty path") : std::string(); },
-                               "DIR"));
+        ->check(CLI::Validator(
+            [](std::string& v) { return v.empty() ? std::string("an empty path") : std::string(); }, "DIR"));
     sc->add_flag("--overwrite", c.overwrite,
                  "replace rotorsweep's own outputs in --out (of any job); files it did not write stay");
   }
@@ -151,8 +151,9 @@ void check_sets_not_swept(const common_opts& c, const std::vector<std::string>& 
     const std::string name = s.substr(0, s.find('='));
     for (const auto& axis : swept)
       if (clash(name, axis))
-        throw input_error(field("set") + " " + s + ": " + (name == axis ? "'" + name + "' is swept" :
-                          "'" + name + "' pins what the sweep of '" + axis + "' varies") +
+        throw input_error(field("set") + " " + s + ": " +
+                          (name == axis ? "'" + name + "' is swept"
+                                        : "'" + name + "' pins what the sweep of '" + axis + "' varies") +
                           "; set it or sweep it, not both");
   }
 }

@@ -37,6 +37,7 @@ std::unique_ptr<command> make_sweep_command(bool lyapunov);
 std::unique_ptr<command> make_map_command();
 std::unique_ptr<command> make_bench_command();
 std::unique_ptr<command> make_info_command();
+std::unique_ptr<command> make_params_command();
 
 std::string human(double v);       // %.3g
 std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown

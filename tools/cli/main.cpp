@@ -56,7 +56,8 @@ void check_repeats(CLI::App* sc, const std::vector<std::string>& args) {
     if (a.rfind("--", 0) != 0) continue;
     const std::string name = a.substr(0, a.find('='));
     const auto* op = sc->get_option_no_throw(name);
-    if (!op || op->get_expected_max() == 0 || op->get_multi_option_policy() == CLI::MultiOptionPolicy::TakeAll)
+    if (!op || op->get_expected_max() == 0 ||
+        op->get_multi_option_policy() == CLI::MultiOptionPolicy::TakeAll)
       continue;
     if (std::find(seen.begin(), seen.end(), name) != seen.end())
       throw rs::input_error(name + " is given twice; give it once");
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
   commands.push_back(rs::cli::make_map_command());
   commands.push_back(rs::cli::make_bench_command());
   commands.push_back(rs::cli::make_info_command());
+  commands.push_back(rs::cli::make_params_command());
   std::vector<CLI::App*> subcommands;
   for (auto& c : commands) subcommands.push_back(c->add(app));
 
@@ -148,13 +150,15 @@ int main(int argc, char** argv) {
     for (auto& c : msg)
       if (c == '\n') c = ' ';
     const CLI::App* sc = app.get_subcommands().empty() ? nullptr : app.get_subcommands().front();
-    const std::string help = sc ? std::string(prog) + " " + sc->get_name() + " --help" : std::string(prog) + " --help";
+    const std::string help =
+        sc ? std::string(prog) + " " + sc->get_name() + " --help" : std::string(prog) + " --help";
     if (sc && dynamic_cast<const CLI::ExtrasError*>(&e)) {
       // The first unknown word, with the nearest option of the subcommand.
       for (const auto& a : sc->remaining()) {
         if (a.rfind("--", 0) != 0) continue;
         const auto near = nearest_option(sc, a.substr(0, a.find('=')));
-        msg = "unknown option " + a + " for " + sc->get_name() + (near.empty() ? "" : " (did you mean " + near + "?)");
+        msg = "unknown option " + a + " for " + sc->get_name() +
+              (near.empty() ? "" : " (did you mean " + near + "?)");
         break;
       }
     }

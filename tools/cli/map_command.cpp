@@ -56,6 +56,14 @@ class map_command final : public command {
 
   CLI::App* add(CLI::App& app) override {
     auto* map = app.add_subcommand("map", "2-D parameter map of per-pixel observables (resumable)");
+    map->footer(
+        "Examples:\n"
+        "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --steps-per-rev 1024 "
+        "--out omy0\n"
+        "  rotorsweep map --x omega=0.3:0.9:256 --y k1_over_k=10:60:128 --observables mle,period,amplitude "
+        "--starts 4 --out omk1\n"
+        "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --resume --out omy0\n"
+        "Model parameters: rotorsweep params. A killed map continues with --resume.");
     map->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     map->add_option("--x", x_, "NAME=FROM:TO:NX across, e.g. omega=0.1:1.0:256")->required();
     map->add_option("--y", y_, "NAME=FROM:TO:NY up, e.g. y0=0.0100000048:0.0100002:256")->required();

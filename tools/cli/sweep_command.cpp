@@ -38,6 +38,20 @@ class sweep_command final : public command {
                    ? app.add_subcommand("lyapunov", "largest Lyapunov exponent along one swept parameter")
                    : app.add_subcommand("bifurcation", "Poincare sections along one swept parameter");
     sc->option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    sc->footer(
+        lyapunov_
+            ? "Examples:\n"
+              "  rotorsweep lyapunov --sweep omega=0.1:1.0:500 --periods 2000 --out fig2d\n"
+              "  rotorsweep lyapunov --sweep omega=0.6:0.8:200 --method variational --out spectrum\n"
+              "  rotorsweep lyapunov --sweep k1_over_k=10:60:100 --set omega=0.74 --method tangent "
+              "--precision float --out k1\n"
+              "Model parameters: rotorsweep params. Options also come from a TOML job file (--config)."
+            : "Examples:\n"
+              "  rotorsweep bifurcation --sweep omega=0.1:1.0:1000 --out fig2c\n"
+              "  rotorsweep bifurcation --sweep omega=0.7:0.8:400 --continuation --set y0=0.01000002 "
+              "--out zoom\n"
+              "  rotorsweep bifurcation --sweep omega=0.3:0.9:300 --starts 8 --plot r --out starts\n"
+              "Model parameters: rotorsweep params. Options also come from a TOML job file (--config).");
     sc->add_option("--sweep", sweep_,
                    std::string("NAME=FROM:TO:COUNT, inclusive ends, e.g. omega=0.1:1.0:") +
                        (lyapunov_ ? "1000" : "5000"))
@@ -113,10 +127,10 @@ class sweep_command final : public command {
 
     warn_float_twin(spec.prec, spec.lyapunov.twin());
     std::fprintf(stderr, "%s: %s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", prog,
-                 name.c_str(), spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
-                 spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), be->name().c_str(),
-                 be->instruction_set().c_str(), be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads",
-                 to_string(spec.prec).c_str());
+                 name.c_str(), spec.axis.name.c_str(), static_cast<long long>(spec.axis.count),
+                 spec.start.starts, spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(),
+                 be->name().c_str(), be->instruction_set().c_str(), be->threads(),
+                 be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
     progress_line progress;
     auto result = run_bifurcation(spec, *be, std::ref(progress));
     run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
