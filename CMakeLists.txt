@@ -24,6 +24,16 @@ option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division 
 # ON compiles every one, for binaries that move between machines and for CI's coverage.
 option(ROTORSWEEP_ENABLE_ALL_SIMD_ISAS "Compile every SIMD instruction set, not only those this CPU runs" OFF)
 option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything built (CI runs the suite so);
+# nvcc does not take them, so CUDA must be off.
+option(ROTORSWEEP_ENABLE_SANITIZERS "Build with AddressSanitizer and UBSan (CUDA off)" OFF)
+if(ROTORSWEEP_ENABLE_SANITIZERS)
+  if(ROTORSWEEP_ENABLE_CUDA)
+    message(FATAL_ERROR "ROTORSWEEP_ENABLE_SANITIZERS needs -DROTORSWEEP_ENABLE_CUDA=OFF")
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
 
 set(CMAKE_CXX_STANDARD 20)

@@ -97,7 +97,49 @@ TEST(cli_folders, a_killed_rerun_leaves_nothing_of_the_old_job) {
   EXPECT_EQ(code, 128 + SIGKILL);
   EXPECT_FALSE(fs::exists(dir / "meta.json"));
   EXPECT_FALSE(fs::exists(dir / "poincare.npy"));
-  expect_one_error_line(run(longer + " --out " + dir.string()), "stopped before its outputs were written");
+  expect_one_error_line(run(longer + " --out " + dir.string()), "--resume to continue it");
+}
+
+// A sweep killed at any moment and resumed writes the bytes of an uninterrupted one, for
+// independent samples, a continuation chain and a Lyapunov sweep; Ctrl-C (or SIGTERM) keeps
+// the finished parts and exits 130.
+TEST(cli_folders, sweeps_killed_and_resumed_give_the_same_bytes) {
+  const std::vector<std::string> jobs = {
+      "bifurcation --sweep omega=0.3:0.9:96 --transient 300 --sections 20 --steps-per-rev 256 --starts 2",
+      "bifurcation --sweep omega=0.3:0.9:48 --transient 60 --sections 20 --steps-per-rev 256 --continuation",
+      "lyapunov --sweep omega=0.3:0.9:64 --transient 100 --periods 200 --steps-per-rev 256 --method "
+      "variational"};
+  for (std::size_t j = 0; j < jobs.size(); ++j) {
+    SCOPED_TRACE(jobs[j]);
+    const auto ref = fresh("sweep-ref-" + std::to_string(j)),
+               dir = fresh("sweep-killed-" + std::to_string(j));
+    ASSERT_EQ(run(jobs[j] + " --threads 1 --out " + ref.string()).code, 0);
+    auto parts = [&] {
+      int n = 0;
+      std::error_code ec;
+      for (const auto& e : fs::directory_iterator(dir / "parts", ec)) n += e.path().extension() == ".bin";
+      return n;
+    };
+    // SIGKILL once a part is saved, then SIGTERM once another is, then resume.
+    const auto [code, sent] = run_and_signal_when(
+        jobs[j] + " --threads 1 --out " + dir.string(), [&](double) { return parts() > 0; }, SIGKILL);
+    ASSERT_TRUE(sent) << "the sweep ended before a part was saved";
+    EXPECT_EQ(code, 128 + SIGKILL);
+    EXPECT_FALSE(fs::exists(dir / "meta.json"));
+    const int saved = parts();
+    std::string err;
+    const auto [code2, sent2] = run_and_signal_when(
+        jobs[j] + " --threads 1 --resume --out " + dir.string(), [&](double) { return parts() > saved; },
+        SIGTERM, &err);
+    if (sent2 && code2 != 0) {
+      EXPECT_EQ(code2, 130) << err;
+      EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+    }
+    const auto r = run(jobs[j] + " --threads 2 --resume --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "parts"));
+    expect_same_outputs(ref, dir, 5);
+  }
 }
 
 TEST(cli_folders, a_second_run_on_a_folder_in_use_is_refused) {

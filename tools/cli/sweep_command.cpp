@@ -60,6 +60,8 @@ class sweep_command final : public command {
                  "seed each sample with the final state of the previous one (the paper's method)");
     add_run_options(sc, spec_.integ, spec_.start, run_, "sample");
     add_common(sc, common_, true);
+    sc->add_flag("--resume", resume_,
+                 "continue the sweep in --out, reusing its saved parts (settings must match)");
     if (lyapunov_) {
       sc->add_option("--periods,--sections", periods_, "revolutions averaged after the transient")
           ->capture_default_str();
@@ -122,7 +124,16 @@ class sweep_command final : public command {
     // Held until the outputs are written: one run at a time writes a folder.
     const folder_lock lock(common_.out);
     const std::string job = sweep_job_json(spec, *be);
-    check_folder(common_.out, name, job, {false, common_.overwrite, false});
+    const auto state = check_folder(common_.out, name, job, {resume_, common_.overwrite, true});
+    if (state == folder_state::complete) {
+      std::fprintf(stderr, "%s: %s already holds this finished %s; nothing to do\n", prog,
+                   common_.out.c_str(), name.c_str());
+      remove_sweep_parts(common_.out);
+      return 0;
+    }
+    if (resume_ && state == folder_state::empty)
+      std::fprintf(stderr, "%s: --resume: no %s in %s yet; starting it\n", prog, name.c_str(),
+                   common_.out.c_str());
     begin_folder(common_.out, name, job, common_.overwrite);
 
     warn_float_twin(spec.prec, spec.lyapunov.twin());
@@ -132,7 +143,25 @@ class sweep_command final : public command {
                  be->name().c_str(), be->instruction_set().c_str(), be->threads(),
                  be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
     progress_line progress;
-    auto result = run_bifurcation(spec, *be, std::ref(progress));
+    sweep_run_options ro;
+    ro.dir = common_.out;
+    ro.resume = resume_;
+    ro.stop = &stop_requested;
+    ro.log = [&](const std::string& m) { std::fprintf(stderr, "%s: %s\n", prog, m.c_str()); };
+    // Until the outputs are written, as for maps: a stop keeps the finished parts.
+    const stop_signals guard;
+    sweep_outcome outcome;
+    auto result = run_bifurcation(spec, *be, std::ref(progress), ro, &outcome);
+    if (resume_ && outcome.parts_resumed > 0)
+      std::fprintf(stderr, "%s: resumed %d of %d parts saved in %s\n", prog, outcome.parts_resumed,
+                   outcome.parts, common_.out.c_str());
+    if (!outcome.complete) {
+      std::fprintf(
+          stderr,
+          "%s: interrupted: finished parts saved in %s; run the same command with --resume to continue\n",
+          prog, common_.out.c_str());
+      return 130;
+    }
     run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
     if (check_convergence_) {
       std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
@@ -147,15 +176,16 @@ class sweep_command final : public command {
     else
       write_bifurcation_outputs(common_.out, spec, result, *be, ctx, coord);
     finish_folder(common_.out);
+    remove_sweep_parts(common_.out);
     std::size_t flagged = 0;
     for (double f : result.values[observable::flag]) flagged += f != 0;
     std::fprintf(stderr,
                  "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
                  "%d threads)%s -> %s\n",
                  prog, name.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count),
-                 result.starts, human(result.lane_steps).c_str(), result.wall_seconds,
-                 human(result.lane_steps / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
-                 to_string(spec.prec).c_str(), be->threads(),
+                 result.starts, human(outcome.lane_steps_run).c_str(), result.wall_seconds,
+                 human(outcome.lane_steps_run / std::max(result.wall_seconds, 1e-9)).c_str(),
+                 be->name().c_str(), to_string(spec.prec).c_str(), be->threads(),
                  flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "",
                  common_.out.c_str());
     return 0;
@@ -167,7 +197,7 @@ class sweep_command final : public command {
   run_opts run_;
   bifurcation_spec spec_;
   std::string sweep_, plot_ = "y";
-  bool check_convergence_ = false;
+  bool check_convergence_ = false, resume_ = false;
   double period_tol_ = 1e-6;
   int period_max_ = 32;
   int periods_ = 10000;

@@ -94,79 +94,6 @@ std::size_t lanes_of(const bifurcation_spec& s) {
                         : static_cast<std::size_t>(s.axis.count) * s.start.starts;
 }
 
-template <class T>
-void gather(const ensemble<T>& e, std::size_t lane, std::size_t out, const bifurcation_spec& spec,
-            bifurcation_result& r) {
-  const int S = e.sections;
-  const T* src = e.section_data.data() + lane * S * 4;
-  std::copy(src, src + S * 4, r.sections_data.begin() + out * S * 4);
-  std::array<double, 4> spectrum{};
-  const auto v = detail::observables_of(e, lane, spec.lyapunov, spec.integ.sections,
-                                        r.samples[out / r.starts], &spectrum);
-  for (const auto& o : observable_table())
-    if (o.id != observable::period && r.values.has(o.id)) r.values[o.id][out] = v[int(o.id)];
-  if (spec.lyapunov.spectrum()) std::copy(spectrum.begin(), spectrum.end(), r.spectrum.begin() + out * 4);
-}
-
-template <class T>
-void run_typed(const bifurcation_spec& spec, backend& be, const progress_fn& progress,
-               bifurcation_result& r) {
-  const int K = spec.start.starts;
-  const auto count = static_cast<std::size_t>(spec.axis.count);
-  const auto& in = spec.integ;
-  const auto table = trig_table<T>::make(in.steps_per_rev, r.samples[0].blades);
-  const double total = planned_lane_steps(spec);
-  double done = 0;
-
-  ensemble<T> e;
-  e.blades = r.samples[0].blades;
-  e.law = r.samples[0].contact;
-  e.resize(lanes_of(spec), spec.keep_sections ? in.sections : 0, in.steps_per_rev);
-  auto pass = [&] {
-    detail::run_pass(
-        e, table, be, in, spec.lyapunov, in.transient, [] { return false; },
-        [&](double steps) {
-          done += steps;
-          if (progress) progress(done, total);
-        });
-  };
-  auto start_of = [&](std::size_t sample, int k) {
-    const double* s = r.initial_states.data() + (sample * K + k) * 4;
-    return std::array<double, 4>{s[0], s[1], s[2], s[3]};
-  };
-
-  if (!spec.continuation) {
-    for (std::size_t i = 0; i < count; ++i)
-      for (int k = 0; k < K; ++k) {
-        e.set_params(i * K + k, r.samples[i]);
-        e.set_state(i * K + k, start_of(i, k));
-      }
-    e.fill_padding();
-    pass();
-    for (std::size_t l = 0; l < e.lanes; ++l) gather(e, l, l, spec, r);
-    return;
-  }
-  // Continuation: one chain per start; a chain that ran away restarts from its start state.
-  for (std::size_t i = 0; i < count; ++i) {
-    for (int k = 0; k < K; ++k) {
-      e.set_params(k, r.samples[i]);
-      if (i == 0 || e.flag[k]) e.set_state(k, start_of(0, k));
-      e.flag[k] = 0;
-    }
-    e.fill_padding();
-    pass();
-    for (int k = 0; k < K; ++k) {
-      gather(e, k, i * K + k, spec, r);
-      // Later samples of the chain start where this one ended (also in initial_states).
-      if (i + 1 < count) {
-        double* next = r.initial_states.data() + ((i + 1) * K + k) * 4;
-        const auto s = e.state(k);
-        std::copy(s.begin(), s.end(), next);
-      }
-    }
-  }
-}
-
 }  // namespace
 
 double planned_lane_steps(const bifurcation_spec& s) {
@@ -234,35 +161,6 @@ std::vector<double> start_states(const bifurcation_spec& spec, const std::vector
       std::copy(st.begin(), st.end(), out.begin() + (i * K + k) * 4);
     }
   return out;
-}
-
-bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, const progress_fn& progress) {
-  check_spec(spec);
-  bifurcation_result r;
-  r.samples = sample_params(spec.params, spec.axis);
-  r.axis_values = spec.axis.values();
-  r.count = spec.axis.count;
-  r.starts = spec.start.starts;
-  r.sections = spec.integ.sections;
-  const std::size_t out = static_cast<std::size_t>(r.count) * r.starts;
-  if (!spec.keep_sections) r.sections = 0;
-  r.sections_data.assign(out * r.sections * 4, 0.0);
-  for (const auto& o : observable_table())
-    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections)) r.values.allocate(o.id, out);
-  if (spec.lyapunov.spectrum()) r.spectrum.assign(out * 4, 0.0);
-  r.initial_states = start_states(spec, r.samples);
-  const auto t0 = std::chrono::steady_clock::now();
-  if (spec.prec == precision::float64)
-    run_typed<double>(spec, be, progress, r);
-  else
-    run_typed<float>(spec, be, progress, r);
-  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.lane_steps = planned_lane_steps(spec);
-  if (r.values.has(observable::period)) {
-    const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, spec.period);
-    std::copy(periods.begin(), periods.end(), r.values[observable::period].begin());
-  }
-  return r;
 }
 
 }  // namespace rotorsweep

@@ -2,8 +2,10 @@
 // every setting that changes a result byte, numbers exact to the last bit. Internal to host/.
 #pragma once
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/params.hpp"
@@ -12,6 +14,8 @@
 namespace rotorsweep::detail {
 
 std::string number_text(double v);
+// FNV-1a, 64 bits: job identities and the checksums of tile and part files.
+std::uint64_t fnv1a(std::string_view bytes);
 nlohmann::ordered_json axis_json(const axis_spec& a);
 // The base parameters as given (pinned derived names too).
 nlohmann::ordered_json params_identity(const param_set& s);

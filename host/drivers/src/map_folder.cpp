@@ -19,18 +19,7 @@ namespace rotorsweep {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::uint64_t fnv1a(std::string_view s) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
-}  // namespace
+using detail::fnv1a;
 
 std::string map_job_json(const map_spec& s, const backend& be) {
   using detail::axis_json;

@@ -170,7 +170,7 @@ void begin_folder(const std::string& dir_text, const std::string& command, const
       const auto wrote = names_in(old, "files");
       for (const auto& name : entries(dir)) {
         if (name == manifest_name || kept.count(name)) continue;
-        if (!complete || wrote.count(name) || name == "tiles")
+        if (!complete || wrote.count(name) || name == "tiles" || name == "parts")
           fs::remove_all(dir / name);
         else
           kept.insert(name);
@@ -196,7 +196,8 @@ void finish_folder(const std::string& dir_text) {
   const auto kept = names_in(m, "kept");
   std::vector<std::string> files;
   for (const auto& name : entries(dir))
-    if (!kept.count(name) && name != manifest_name && name != "tiles") files.push_back(name);
+    if (!kept.count(name) && name != manifest_name && name != "tiles" && name != "parts")
+      files.push_back(name);
   m["complete"] = true;
   m["files"] = files;
   write_manifest(dir, m);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -123,8 +124,29 @@ std::vector<double> start_states(const bifurcation_spec& spec, const std::vector
 /// manifest keeps.
 std::string sweep_job_json(const bifurcation_spec& spec, const backend& be);
 
+/// How a sweep runs: samples go in parts (about 4096 sample-starts, at least 16 where the
+/// samples allow), kept in dir/parts as they finish when dir is given, and reused by resume
+/// (a damaged or foreign part is named through log and recomputed). A stop (e.g. SIGINT)
+/// ends the run after the current backend call. The caller holds dir's lock.
+struct sweep_run_options {
+  std::string dir;  // empty: no parts kept
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(const std::string&)> log;
+};
+
+struct sweep_outcome {
+  bool complete = true;  // false: stopped; the result is partial and the parts are kept
+  int parts = 0, parts_resumed = 0, parts_damaged = 0;
+  double lane_steps_run = 0;  // integrated by this process (resumed parts excluded)
+};
+
 bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be,
-                                   const progress_fn& progress = {});
+                                   const progress_fn& progress = {}, const sweep_run_options& opts = {},
+                                   sweep_outcome* outcome = nullptr);
+
+/// After the outputs are written: the sweep's parts are removed.
+void remove_sweep_parts(const std::string& dir);
 
 /// Bytes of memory available to this process (physical, from the OS).
 double available_memory_bytes();
