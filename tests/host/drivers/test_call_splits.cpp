@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "../runtime/backend_fixture.hpp"
+#include "cut_backend.hpp"
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/map.hpp"
@@ -18,33 +19,6 @@ namespace rs = rotorsweep;
 namespace fs = std::filesystem;
 
 namespace {
-
-// Another backend whose calls carry at most `lane_steps` lane-steps and `lanes` lanes: the
-// drivers then cut passes into calls of a few revolutions and maps into small batches.
-class cut_backend : public rs::backend {
- public:
-  cut_backend(std::unique_ptr<rs::backend> inner, double lane_steps, std::size_t lanes)
-      : inner_(std::move(inner)), lane_steps_(lane_steps), lanes_(lanes) {}
-  std::string name() const override { return inner_->name(); }
-  std::string instruction_set() const override { return inner_->instruction_set(); }
-  int threads() const override { return inner_->threads(); }
-  void advance(rs::ensemble<double>& e, const rs::trig_table<double>& t,
-               const rs::advance_request& r) override {
-    inner_->advance(e, t, r);
-  }
-  void advance(rs::ensemble<float>& e, const rs::trig_table<float>& t,
-               const rs::advance_request& r) override {
-    inner_->advance(e, t, r);
-  }
-  std::size_t preferred_lanes() const override { return lanes_; }
-  double lane_steps_per_call() const override { return lane_steps_; }
-  std::int64_t max_table_values() const override { return inner_->max_table_values(); }
-
- private:
-  std::unique_ptr<rs::backend> inner_;
-  double lane_steps_;
-  std::size_t lanes_;
-};
 
 fs::path scratch(const std::string& name) {
   const auto d = fs::temp_directory_path() / ("rotorsweep_cut_test_" + std::to_string(::getpid())) / name;
@@ -85,7 +59,7 @@ TEST_P(call_split_test, maps_do_not_depend_on_call_length_or_batch) {
       s.start.starts = 2;
       s.prec = prec;
       const std::string tag = GetParam().label + rs::to_string(prec) + rs::to_string(method);
-      cut_backend whole(make(), 1e12, 1 << 20), cut(make(1), 128.0 * 16 * 3, 6);
+      rotorsweep::testing::cut_backend whole(make(), 1e12, 1 << 20), cut(make(1), 128.0 * 16 * 3, 6);
       const auto a = rs::run_map(s, whole, scratch(tag + "_whole").string(), quiet());
       s.tile_rows = 1;
       const auto b = rs::run_map(s, cut, scratch(tag + "_cut").string(), quiet());
@@ -113,7 +87,7 @@ TEST_P(call_split_test, sweeps_do_not_depend_on_call_length) {
       s.lyapunov = {true, method, 1e-9};
       s.start.starts = 2;
       s.prec = prec;
-      cut_backend whole(make(), 1e12, 1 << 20), cut(make(1), 128.0 * 8, 6);
+      rotorsweep::testing::cut_backend whole(make(), 1e12, 1 << 20), cut(make(1), 128.0 * 8, 6);
       const auto a = rs::run_bifurcation(s, whole), b = rs::run_bifurcation(s, cut);
       SCOPED_TRACE(rs::to_string(prec) + rs::to_string(method));
       for (const auto& ob : rs::observable_table())
