@@ -31,7 +31,9 @@ if(ROTORSWEEP_ENABLE_SANITIZERS)
   if(ROTORSWEEP_ENABLE_CUDA)
     message(FATAL_ERROR "ROTORSWEEP_ENABLE_SANITIZERS needs -DROTORSWEEP_ENABLE_CUDA=OFF")
   endif()
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # -O1 throughout (after the build type's -O3): the instrumented kernels compile in a
+  # fraction of the time and the suite still runs in minutes.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)

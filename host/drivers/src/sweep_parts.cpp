@@ -27,9 +27,12 @@ struct part_header {
   std::int32_t starts, sections;
 };
 
-// The part's slices of r, in file order: f(pointer, doubles) for each.
+// The part's slices of r, in file order: f(pointer, doubles) for each that is not empty.
 template <class R, class F>
-void for_each_slice(R& r, const bifurcation_spec& spec, const part_plan& plan, std::int64_t p, F&& f) {
+void for_each_slice(R& r, const bifurcation_spec& spec, const part_plan& plan, std::int64_t p, F&& visit) {
+  auto f = [&](auto* d, std::size_t n) {
+    if (n > 0) visit(d, n);
+  };
   const std::size_t K = static_cast<std::size_t>(r.starts);
   const std::size_t lane0 = static_cast<std::size_t>(plan.first(p)) * K;
   const std::size_t lanes = static_cast<std::size_t>(plan.count(p)) * K;

@@ -46,7 +46,7 @@ rs::map_spec small_map(const std::string& x, const std::string& y, int N, int tr
 
 // Bitwise equality, NaN included.
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 // Every array of two maps, to the bit (NaN included), starts and attractors too.
