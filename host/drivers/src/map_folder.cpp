@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "checked_file.hpp"
 #include "job_identity.hpp"
 #include "map_parts.hpp"
 #include "rotorsweep/error.hpp"
@@ -155,12 +156,7 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
     put(o, d.attractors);
     put(o, d.initial);
   }
-  const std::string body = o.str();
-  const std::uint64_t sum = fnv1a(body);
-  atomic_file f(tile_path(dir, d.tile));
-  f.stream().write(body.data(), static_cast<std::streamsize>(body.size()));
-  f.stream().write(reinterpret_cast<const char*>(&sum), sizeof sum);
-  f.commit();
+  write_checked(tile_path(dir, d.tile), o.str());
 }
 
 tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, int t, std::string* why) {
@@ -171,22 +167,14 @@ tile_state check_tile(const fs::path& dir, const layout& L, std::uint64_t job, i
     if (why) *why = reason;
     return tile_state::damaged;
   };
-  const auto size = fs::file_size(p, ec);
-  if (ec || size != L.file_bytes(t)) return damaged("its size is not this job's");
-  std::ifstream in(p, std::ios::binary);
-  std::string bytes(size, '\0');
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (!in) return damaged("it cannot be read");
+  std::string bytes;
+  if (const char* bad = read_checked(p, L.file_bytes(t), bytes)) return damaged(bad);
   tile_header h{};
   std::memcpy(&h, bytes.data(), sizeof h);
   if (std::memcmp(h.magic, tile_magic, 8) != 0) return damaged("it is not a tile of this rotorsweep");
   if (h.job != job || h.tile != t || h.row0 != L.row0(t) || h.rows != L.rows(t) || h.nx != L.s.x.count ||
       h.starts != L.s.start.starts)
     return damaged("it belongs to another job");
-  std::uint64_t sum = 0;
-  std::memcpy(&sum, bytes.data() + size - sizeof sum, sizeof sum);
-  if (sum != fnv1a(std::string_view(bytes).substr(0, size - sizeof sum)))
-    return damaged("it fails its checksum");
   return tile_state::valid;
 }
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "job_identity.hpp"
+#include "checked_file.hpp"
 #include "rotorsweep/observables.hpp"
 #include "rotorsweep/output.hpp"
 
@@ -75,13 +75,8 @@ void write_part(const fs::path& dir, std::uint64_t job, const part_plan& plan, s
   for_each_slice(r, spec, plan, p, [&](const double* d, std::size_t n) {
     o.write(reinterpret_cast<const char*>(d), static_cast<std::streamsize>(n * sizeof(double)));
   });
-  const std::string body = o.str();
-  const std::uint64_t sum = fnv1a(body);
   fs::create_directories(dir / "parts");
-  atomic_file f(part_path(dir, p));
-  f.stream().write(body.data(), static_cast<std::streamsize>(body.size()));
-  f.stream().write(reinterpret_cast<const char*>(&sum), sizeof sum);
-  f.commit();
+  write_checked(part_path(dir, p), o.str());
 }
 
 part_state read_part(const fs::path& dir, std::uint64_t job, const part_plan& plan, std::int64_t p,
@@ -95,22 +90,14 @@ part_state read_part(const fs::path& dir, std::uint64_t job, const part_plan& pl
   };
   std::size_t expect = sizeof(part_header) + sizeof(std::uint64_t);
   for_each_slice(r, spec, plan, p, [&](const double*, std::size_t n) { expect += n * sizeof(double); });
-  const auto size = fs::file_size(path, ec);
-  if (ec || size != expect) return damaged("its size is not this job's");
-  std::string bytes(size, '\0');
-  std::ifstream in(path, std::ios::binary);
-  in.read(bytes.data(), static_cast<std::streamsize>(size));
-  if (!in) return damaged("it cannot be read");
+  std::string bytes;
+  if (const char* bad = read_checked(path, expect, bytes)) return damaged(bad);
   part_header h{};
   std::memcpy(&h, bytes.data(), sizeof h);
   if (std::memcmp(h.magic, part_magic, 8) != 0) return damaged("it is not a part of this rotorsweep");
   if (h.job != job || h.part != p || h.first != plan.first(p) || h.count != plan.count(p) ||
       h.starts != r.starts || h.sections != r.sections)
     return damaged("it belongs to another job");
-  std::uint64_t sum = 0;
-  std::memcpy(&sum, bytes.data() + size - sizeof sum, sizeof sum);
-  if (sum != fnv1a(std::string_view(bytes).substr(0, size - sizeof sum)))
-    return damaged("it fails its checksum");
   std::size_t at = sizeof h;
   for_each_slice(r, spec, plan, p, [&](double* d, std::size_t n) {
     std::memcpy(d, bytes.data() + at, n * sizeof(double));
