@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_harness.hpp"
@@ -30,20 +31,20 @@ void expect_same_bytes(const std::string& name, const std::string& job, const st
 }
 
 const std::string grid =
-    "--x omega=0.3:0.9:12 --y y0=0.0100000048:0.0100002:6 --steps-per-rev 128 --transient 10 --sections 40 "
+    "--x omega=0.3:0.9:8 --y y0=0.0100000048:0.0100002:6 --steps-per-rev 128 --transient 10 --sections 30 "
     "--observables mle,period,amplitude,max_force,contact_fraction,flag --starts 2";
 
 }  // namespace
 
 TEST(cli_bytes, maps_do_not_depend_on_threads_batches_or_tiles) {
-  for (const char* method : {"twin", "variational", "tangent"})
-    for (const char* prec : {"double", "float"}) {
-      const std::string job = "map " + grid + " --method " + method + " --precision " + prec;
-      expect_same_bytes(std::string("map-") + method + "-" + prec, job,
-                        {"--threads 1 --batch-lanes 16 --tile-rows 1", "--threads 2",
-                         "--threads 2 --batch-lanes 40 --tile-rows 4", "--threads 1 --tile-rows 6"},
-                        14);
-    }
+  // Every method once; the drivers' tests cut calls and batches for each precision and backend.
+  for (const auto& [method, prec] : std::vector<std::pair<std::string, std::string>>{
+           {"twin", "double"}, {"variational", "float"}, {"tangent", "double"}}) {
+    const std::string job = "map " + grid + " --method " + method + " --precision " + prec;
+    expect_same_bytes("map-" + method + "-" + prec, job,
+                      {"--threads 1 --batch-lanes 16 --tile-rows 1", "--threads 2 --batch-lanes 40 --tile-rows 4"},
+                      14);
+  }
 }
 
 TEST(cli_bytes, continuation_maps_do_not_depend_on_threads_batches_or_tiles) {

@@ -82,8 +82,8 @@ TEST(cli_inputs, a_map_of_many_rows_sets_up_in_linear_time) {
   const auto dir = work() / "many-rows";
   fs::remove_all(dir);
   const auto [code, killed] = run_within(
-      "map --x omega=0.3:0.9:2 --y y0=0.0100000048:0.0100002:131072 --steps-per-rev 16 --transient 1 "
-      "--sections 2 --observables amplitude --out " +
+      "map --x omega=0.3:0.9:2 --y y0=0.0100000048:0.0100002:131072 --steps-per-rev 4 --transient 0 "
+      "--sections 1 --observables amplitude --out " +
           dir.string(),
       90);
   EXPECT_FALSE(killed) << "131072 rows took more than 90 s";

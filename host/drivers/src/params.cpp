@@ -137,18 +137,20 @@ void validate(const model_params& p) {
   for (const auto& f : base_fields)
     if (!std::isfinite(p.*(f.member)))
       throw input_error(std::string("parameter ") + f.name + " must be finite");
-  auto need = [](bool ok, const std::string& msg) {
-    if (!ok) throw input_error(msg);
+  // Messages are built only for a failing check: validate runs once per pixel of a map.
+  auto need = [](bool ok, auto&& msg) {
+    if (!ok) throw input_error(msg());
   };
-  need(p.m > 0, "m must be > 0 (got " + format_number(p.m) + ")");
-  need(p.k > 0, "k must be > 0: it sets w_n = sqrt(k/m) (got " + format_number(p.k) + ")");
-  need(p.omega > 0, "omega must be > 0 (got " + format_number(p.omega) + ")");
-  need(p.L > 0, "L must be > 0 (got " + format_number(p.L) + ")");
-  need(p.R > p.L,
-       "R must be greater than L (R = " + format_number(p.R) + ", L = " + format_number(p.L) + ")");
-  need(p.k1 >= 0, "k1 must be >= 0 (got " + format_number(p.k1) + ")");
-  need(p.mu >= 0, "mu must be >= 0 (got " + format_number(p.mu) + ")");
-  need(p.blades >= 1 && p.blades <= 64, "blades must be in 1..64");
+  need(p.m > 0, [&] { return "m must be > 0 (got " + format_number(p.m) + ")"; });
+  need(p.k > 0, [&] { return "k must be > 0: it sets w_n = sqrt(k/m) (got " + format_number(p.k) + ")"; });
+  need(p.omega > 0, [&] { return "omega must be > 0 (got " + format_number(p.omega) + ")"; });
+  need(p.L > 0, [&] { return "L must be > 0 (got " + format_number(p.L) + ")"; });
+  need(p.R > p.L, [&] {
+    return "R must be greater than L (R = " + format_number(p.R) + ", L = " + format_number(p.L) + ")";
+  });
+  need(p.k1 >= 0, [&] { return "k1 must be >= 0 (got " + format_number(p.k1) + ")"; });
+  need(p.mu >= 0, [&] { return "mu must be >= 0 (got " + format_number(p.mu) + ")"; });
+  need(p.blades >= 1 && p.blades <= 64, [] { return std::string("blades must be in 1..64"); });
 }
 
 std::string to_string(contact_law law) {
