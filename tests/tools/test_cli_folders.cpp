@@ -43,6 +43,7 @@ TEST(cli_folders, a_folder_of_the_users_is_refused_and_left_as_it_was) {
     expect_one_error_line(run(job + " --overwrite --out " + dir.string()), "holds no rotorsweep outputs");
     EXPECT_EQ(slurp(dir / "tiles" / "mine.txt"), "my notes");
     EXPECT_EQ(slurp(dir / "meta.json"), "{\"mine\": true}");
+    EXPECT_FALSE(fs::exists(dir / ".rotorsweep.lock")) << "nothing written into a folder of the user's";
   }
 }
 

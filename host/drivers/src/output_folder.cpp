@@ -85,9 +85,25 @@ std::set<std::string> names_in(const json& m, const char* key) {
   return out;
 }
 
+// A non-empty folder without a manifest is the user's: refused before anything is written
+// into it (the lock file included).
+void refuse_foreign(const fs::path& dir, const std::string& dir_text) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec) || entries(dir).empty() || fs::exists(dir / manifest_name, ec)) return;
+  if (fs::exists(dir / "map_job.json", ec))
+    throw input_error(dir_text +
+                      " holds a map of an older rotorsweep (map_job.json), which this one cannot "
+                      "continue; choose another " +
+                      field("out"));
+  throw input_error(dir_text + " is not empty and holds no rotorsweep outputs (no " + manifest_name +
+                    "); rotorsweep writes only into a new, empty or its own folder: choose another " +
+                    field("out"));
+}
+
 }  // namespace
 
 folder_lock::folder_lock(const std::string& dir) {
+  refuse_foreign(dir, dir);
   const auto path = fs::path(dir) / lock_name;
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw input_error("cannot lock " + field("out") + " " + dir + ": " + std::strerror(errno));
@@ -109,22 +125,14 @@ folder_lock::~folder_lock() {
 
 folder_state check_folder(const std::string& dir_text, const std::string& command, const std::string& job,
                           const folder_policy& policy) {
+  if (policy.resume && policy.overwrite)
+    throw input_error(field("resume") + " and " + field("overwrite") + " exclude each other");
   const fs::path dir(dir_text);
   std::error_code ec;
   if (!fs::exists(dir, ec) || entries(dir).empty()) return folder_state::empty;
+  refuse_foreign(dir, dir_text);
   json m;
-  if (!read_manifest(dir, m)) {
-    if (fs::exists(dir / "map_job.json", ec))
-      throw input_error(dir_text +
-                        " holds a map of an older rotorsweep (map_job.json), which this one cannot "
-                        "continue; choose another " +
-                        field("out"));
-    throw input_error(dir_text + " is not empty and holds no rotorsweep outputs (no " + manifest_name +
-                      "); rotorsweep writes only into a new, empty or its own folder: choose another " +
-                      field("out"));
-  }
-  if (policy.resume && policy.overwrite)
-    throw input_error(field("resume") + " and " + field("overwrite") + " exclude each other");
+  read_manifest(dir, m);
   if (policy.overwrite) return folder_state::empty;
   const std::string was = m.value("command", std::string("?"));
   const bool complete = m.value("complete", false);
