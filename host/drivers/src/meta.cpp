@@ -136,7 +136,8 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
                   {"observables", observables_json(r.values)}};
   j["timing"] = {{"wall_seconds", r.wall_seconds},
                  {"lane_steps", r.lane_steps},
-                 {"lane_steps_per_second", r.wall_seconds > 0 ? r.lane_steps / r.wall_seconds : 0.0}};
+                 {"lane_steps_this_process", r.lane_steps_run},
+                 {"lane_steps_per_second", r.wall_seconds > 0 ? r.lane_steps_run / r.wall_seconds : 0.0}};
   return j.dump(2) + "\n";
 }
 

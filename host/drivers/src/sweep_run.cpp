@@ -187,6 +187,7 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   outcome.complete = spec.prec == precision::float64 ? run(double{}) : run(float{});
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.lane_steps = planned_lane_steps(spec);
+  r.lane_steps_run = outcome.lane_steps_run;
   if (outcome.complete && r.values.has(observable::period)) {
     const auto periods = detect_periods(r.sections_data, r.sections, r.samples, r.starts, spec.period);
     std::copy(periods.begin(), periods.end(), r.values[observable::period].begin());

@@ -88,5 +88,10 @@ TEST(sweep_parts, a_stopped_sweep_resumes_to_the_same_bits_and_damaged_parts_are
         EXPECT_TRUE(same_bits(whole.values[o.id], resumed.values[o.id])) << o.name;
       }
     EXPECT_TRUE(same_bits(whole.initial_states, resumed.initial_states));
+    // The lane-steps this process ran: all of them uninterrupted, fewer when parts were reused.
+    EXPECT_NEAR(whole.lane_steps_run, whole.lane_steps, 1e-9 * whole.lane_steps);
+    if (second.parts_resumed > 0) {
+      EXPECT_LT(resumed.lane_steps_run, resumed.lane_steps);
+    }
   }
 }

@@ -93,6 +93,7 @@ struct bifurcation_result {
   std::vector<double> spectrum;  // [count][starts][4], 1/s, descending (variational)
   double wall_seconds = 0;
   double lane_steps = 0;
+  double lane_steps_run = 0;  // of them, integrated by this process (a resume reuses the rest)
 };
 
 /// Progress: lane-steps done and total.
