@@ -102,6 +102,10 @@ void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& s
   sc->add_option("--transient", integ.transient, "revolutions before recording")->capture_default_str();
   sc->add_option("--steps-per-rev", integ.steps_per_rev, "RK4 steps per revolution (N)")
       ->capture_default_str();
+  sc->add_option("--contact-steps", r.contact_steps,
+                 "split: a step that crosses the ring's edge or turns a friction is split at the "
+                 "crossing (converged answers at contact); fixed: one RK4 step (docs/accuracy.md)")
+      ->capture_default_str();
   sc->add_option("--initial", r.initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
   sc->add_option("--starts", start.starts,
                  "initial states per " + what +
@@ -130,7 +134,8 @@ std::array<double, 4> parse4(const std::string& text, const char* what) {
 }
 }  // namespace
 
-void apply_run_options(const run_opts& r, start_settings& st) {
+void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ) {
+  integ.contact_steps = parse_contact_steps(r.contact_steps);
   if (!r.initial.empty()) st.initial = parse4(r.initial, "--initial");
   if (!r.box.empty()) st.box = parse4(r.box, "--start-box");
   if (r.seed < 0) throw input_error("--seed must be >= 0");

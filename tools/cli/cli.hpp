@@ -81,13 +81,14 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out);
 
 /// The integration and start options that sweeps and maps share (`what`: "sample", "pixel").
 struct run_opts {
-  std::string initial, box;
+  std::string initial, box, contact_steps = "split";
   long long seed = 1;
 };
 void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,
                      const std::string& what);
-/// --initial, --start-box and --seed into the start settings (K is set by its own option).
-void apply_run_options(const run_opts& r, start_settings& st);
+/// --initial, --start-box and --seed into the start settings (K is set by its own option),
+/// --contact-steps into the integrator's.
+void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ);
 
 param_set model_from(const common_opts& c);
 /// input_error when a --set names a swept parameter (or pins the derived name of one: xi

@@ -119,7 +119,7 @@ class map_command final : public command {
     spec_.continuation_x = continuation_ == "x";
     spec_.prec = parse_precision(common_.precision);
     spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
-    apply_run_options(run_, spec_.start);
+    apply_run_options(run_, spec_.start, spec_.integ);
     check_map_spec(spec_);
     auto be = backend_from(common_);
     check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);

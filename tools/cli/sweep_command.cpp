@@ -103,7 +103,7 @@ class sweep_command final : public command {
     spec.axis = parse_axis(sweep_);
     check_sets_not_swept(common_, {spec.axis.name});
     spec.prec = parse_precision(common_.precision);
-    apply_run_options(run_, spec.start);
+    apply_run_options(run_, spec.start, spec.integ);
     const auto coord = parse_plot_coord(plot_);
     spec.period = {period_tol_, period_max_};
     check_spec(spec);

@@ -27,6 +27,14 @@ lyapunov_method parse_lyapunov_method(std::string_view t) {
                     "' (known: twin, variational, tangent)");
 }
 
+std::string to_string(kernels::contact_steps c) { return c == kernels::contact_steps::split ? "split" : "fixed"; }
+
+kernels::contact_steps parse_contact_steps(std::string_view t) {
+  if (t == "split") return kernels::contact_steps::split;
+  if (t == "fixed") return kernels::contact_steps::fixed;
+  throw input_error("unknown " + field("contact_steps") + " '" + std::string(t) + "' (known: split, fixed)");
+}
+
 precision parse_precision(std::string_view t) {
   if (t == "double" || t == "float64") return precision::float64;
   if (t == "float" || t == "float32") return precision::float32;

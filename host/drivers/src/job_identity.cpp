@@ -63,6 +63,7 @@ std::string sweep_job_json(const bifurcation_spec& s, const backend& be) {
   j["parameters"] = detail::params_identity(s.params);
   j["axis"] = detail::axis_json(s.axis);
   j["steps_per_rev"] = s.integ.steps_per_rev;
+  j["contact_steps"] = to_string(s.integ.contact_steps);
   j["transient"] = s.integ.transient;
   j["sections"] = s.integ.sections;
   j["starts"] = detail::starts_identity(s.start);

@@ -30,6 +30,7 @@ std::string map_job_json(const map_spec& s, const backend& be) {
   j["x"] = axis_json(s.x);
   j["y"] = axis_json(s.y);
   j["steps_per_rev"] = s.integ.steps_per_rev;
+  j["contact_steps"] = to_string(s.integ.contact_steps);
   j["transient"] = s.integ.transient;
   j["sections"] = s.integ.sections;
   j["starts"] = detail::starts_identity(s.start);

@@ -116,6 +116,7 @@ struct runner {
     e.blades = p0.blades;
     e.law = p0.contact;
     e.resize(lanes, sections >= 0 ? sections : L.period ? s.window() : 0, s.integ.steps_per_rev);
+    e.stepping = s.integ.contact_steps;
     return e;
   }
 

@@ -101,6 +101,7 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   j["grid"] = {{"axes", nlohmann::ordered_json::array({axis})}};
   j["integrator"] = {{"method", "rk4, phase as independent variable"},
                      {"steps_per_rev", spec.integ.steps_per_rev},
+                     {"contact_steps", to_string(spec.integ.contact_steps)},
                      {"transient_revolutions", spec.integ.transient},
                      {"sections", spec.integ.sections},
                      {"section_phase", "2 pi"},
@@ -163,6 +164,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                {"layout", "[NY, NX] (row i = y[i], column j = x[j]); [NY, NX, K] with K starts"}};
   j["integrator"] = {{"method", "rk4, phase as independent variable"},
                      {"steps_per_rev", spec.integ.steps_per_rev},
+                     {"contact_steps", to_string(spec.integ.contact_steps)},
                      {"transient_revolutions", spec.integ.transient},
                      {"recorded_revolutions", spec.integ.sections},
                      {"mode", spec.continuation_x ? "continuation along x" : "independent"}};

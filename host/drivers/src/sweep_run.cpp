@@ -56,6 +56,7 @@ struct sweep_runner {
     e.blades = r.samples[0].blades;
     e.law = r.samples[0].contact;
     e.resize(lanes, spec.keep_sections ? spec.integ.sections : 0, spec.integ.steps_per_rev);
+    e.stepping = spec.integ.contact_steps;
     return e;
   }
   bool pass(ensemble<T>& e) {

@@ -29,7 +29,7 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
 template <class T>
 void ensemble<T>::set_params(std::size_t i, const kernels::model_params& p) {
   coeff_version = 0;
-  const auto q = kernels::make_coeffs(p, steps_per_rev);
+  const auto q = kernels::make_coeffs(p, steps_per_rev, stepping);
   int f = 0;
 #define ROTORSWEEP_STORE_FIELD(name) coeffs[f++][i] = static_cast<T>(q.name);
   ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_STORE_FIELD)

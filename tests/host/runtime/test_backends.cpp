@@ -91,6 +91,7 @@ TEST_P(backend_test, phase_stepping_matches_physical_time_rk4) {
   for (double om : {0.25, 0.37, 0.42, 0.6}) {
     const int N = 1024, revs = 40;
     auto spec = small_spec("omega=" + std::to_string(om) + ":" + std::to_string(om) + ":1", N, 0, revs);
+    spec.integ.contact_steps = rs::kernels::contact_steps::fixed;  // the reference takes plain steps
     const auto r = rs::run_bifurcation(spec, *be);
     physical_time_reference ref{r.samples[0]};
     const auto expect = ref.sections(N, revs);

@@ -28,7 +28,13 @@ struct integrator_settings {
   int steps_per_rev = 4096;  // N: RK4 steps per revolution, h = 2 pi / N in phase
   int transient = 100;       // revolutions integrated before recording
   int sections = 100;        // recorded Poincare sections (phase 2 pi)
+  // Steps that cross the ring's edge or turn a friction: split at the crossings, or taken as
+  // one RK4 step (docs/accuracy.md).
+  kernels::contact_steps contact_steps = kernels::contact_steps::split;
 };
+std::string to_string(kernels::contact_steps c);
+/// "fixed" | "split"; input_error otherwise.
+kernels::contact_steps parse_contact_steps(std::string_view text);
 
 /// Initial states: start 0 is `initial`; starts 1..K-1 are drawn uniformly from
 /// initial +/- box, reproducibly from `seed` (the same draw for any thread count or backend).

@@ -27,6 +27,8 @@ struct ensemble {
   kernels::contact_law law = kernels::contact_law::linear;
   int sections = 0;       // recorded sections per lane
   int steps_per_rev = 0;  // N: the coefficients are scaled by the phase step
+  // How set_params sets the lanes' contact steps (split_h): set it before them.
+  kernels::contact_steps stepping = kernels::contact_steps::fixed;
 
   std::vector<T> x, y, vx, vy;
   std::array<std::vector<T>, kernels::coeff_count> coeffs;

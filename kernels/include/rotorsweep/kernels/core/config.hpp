@@ -9,12 +9,15 @@
 #define ROTORSWEEP_HD __host__ __device__
 #define ROTORSWEEP_INLINE __forceinline__
 #define ROTORSWEEP_COLD __forceinline__  // a device call costs a stack frame
+// A path so rare that the common one must not carry its registers (split contact steps).
+#define ROTORSWEEP_RARE __noinline__
 #else
 #define ROTORSWEEP_HD
 #define ROTORSWEEP_INLINE inline __attribute__((always_inline))
 // A rare path kept out of line on the CPU, so that the common path around it keeps its
 // registers (inlined, the contact-free step lost half its speed to spills).
 #define ROTORSWEEP_COLD inline __attribute__((noinline))
+#define ROTORSWEEP_RARE inline __attribute__((noinline))
 #endif
 
 namespace rotorsweep::kernels {

@@ -11,6 +11,10 @@ namespace rotorsweep::kernels {
 
 enum class contact_law : int { linear = 0, exp = 1, exp0 = 2 };
 
+/// How a step in which a blade enters or leaves the ring (or its friction turns) is taken:
+/// as one RK4 step (fixed) or split at the crossings (split, kernels/rotor/split_step.hpp).
+enum class contact_steps : int { fixed = 0, split = 1 };
+
 /// Base (SI) parameters of one rotor. Derived names (xi, k1_over_k, delta) are resolved by
 /// the host before a value lands here.
 struct model_params {
@@ -58,7 +62,8 @@ struct model_params {
   X(inv_dl)    /* 1 / delta: scaled positions (Lyapunov twins) */        \
   X(inv_dv)    /* 1 / (delta w_n): scaled velocities */                  \
   X(inv_pos2)  /* 1 / (runaway radius)^2 */                              \
-  X(inv_vel2)  /* 1 / (runaway speed)^2 */
+  X(inv_vel2)  /* 1 / (runaway speed)^2 */                              \
+  X(split_h)   /* h where contact steps are split at crossings, else 0 */
 
 template <class T>
 struct lane_coeffs {
@@ -105,7 +110,8 @@ inline double force_scale(const model_params& p, int steps_per_rev) {
 
 /// All coefficients in double for N steps per revolution; a float lane rounds each once,
 /// after the differences are formed.
-inline lane_coeffs<double> make_coeffs(const model_params& p, int steps_per_rev) {
+inline lane_coeffs<double> make_coeffs(const model_params& p, int steps_per_rev,
+                                       contact_steps steps = contact_steps::fixed) {
   lane_coeffs<double> q{};
   const double om = p.spin();
   const double g = phase_step(steps_per_rev) / (2.0 * om);
@@ -132,6 +138,7 @@ inline lane_coeffs<double> make_coeffs(const model_params& p, int steps_per_rev)
   const double rr = runaway_radius(p), vv = runaway_speed(p);
   q.inv_pos2 = 1.0 / (rr * rr);
   q.inv_vel2 = 1.0 / (vv * vv);
+  q.split_h = steps == contact_steps::split ? phase_step(steps_per_rev) : 0.0;
   return q;
 }
 

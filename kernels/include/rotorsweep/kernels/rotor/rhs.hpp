@@ -53,6 +53,19 @@ struct jac2 {
   T xx, xy, yx, yy;
 };
 
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> plus(const state4<T>& s, const state4<T>& k) {
+  return {s.x + k.x, s.y + k.y, s.vx + k.vx, s.vy + k.vy};
+}
+
+/// Jacobian-vector product of the half-step increment.
+template <class T>
+ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p,
+                                                    const state4<T>& y) {
+  return {p.hw * y.vx, p.hw * y.vy, A.xx * y.x + A.xy * y.y - p.c_h * y.vx,
+          A.yx * y.x + A.yy * y.y - p.c_h * y.vy};
+}
+
 /// The farthest-reaching blade of one lane at one stage (D is monotone in w): its reach, cos
 /// and sin, the largest reach of the other blades, and its index (ties keep the first blade).
 template <class T>
@@ -85,12 +98,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE farthest_blade<T> farthest_by_selects(const T& x
   return f;
 }
 
+/// The friction coefficient signed by the tangential contact velocity's direction (cross:
+/// the rotated radius crossed with the tip velocity).
+struct sliding_friction {
+  template <class T>
+  ROTORSWEEP_HD ROTORSWEEP_INLINE T operator()(const T& cross, const T& mu, int) const {
+    return select(cross > T(0), mu, select(cross < T(0), -mu, T(0)));
+  }
+};
+
 /// Blade contact at penetration key D > 0 (where `in`) of a stage state s (u = y + y0 - delta;
 /// cj, sj: the blade's cos and sin): its force into ax, ay and fsum, its Jacobian into A.
-template <contact_law Law, bool Jac, class T, class In>
+/// friction(cross, mu, j) gives blade j's signed friction coefficient (sliding_friction; a
+/// split step holds the sign of its sub-step's start instead).
+template <contact_law Law, bool Jac, class T, class In, class Friction = sliding_friction>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void add_blade_contact(const state4<T>& s, const lane_coeffs<T>& p,
                                                        const T& u, const T& cj, const T& sj, const T& D,
-                                                       const In& in, T& ax, T& ay, T& fsum, jac2<T>* A) {
+                                                       const In& in, T& ax, T& ay, T& fsum, jac2<T>* A,
+                                                       const Friction& friction = {}, int j = 0) {
   using std::sqrt;
   const T rx = s.x + p.L * cj;
   const T ry = u + p.delta + p.L * sj;
@@ -107,7 +132,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void add_blade_contact(const state4<T>& s, const
   const T tvx = s.vx - p.L_omega * sj;
   const T tvy = s.vy + p.L_omega * cj;
   const T cross = rx * tvy - ry * tvx;
-  const T ms = select(cross > T(0), p.mu, select(cross < T(0), -p.mu, T(0)));
+  const T ms = friction(cross, p.mu, j);
   const T mrx = rx - ms * ry, mry = ms * rx + ry;
   ax -= g * mrx;
   ay -= g * mry;

@@ -8,12 +8,59 @@
 #include "rotorsweep/kernels/core/schedule.hpp"
 #include "rotorsweep/kernels/rotor/rhs.hpp"
 #include "rotorsweep/kernels/rotor/screen.hpp"
+#include "rotorsweep/kernels/rotor/split_step.hpp"
 
 namespace rotorsweep::kernels {
 
-template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> plus(const state4<T>& s, const state4<T>& k) {
-  return {s.x + k.x, s.y + k.y, s.vx + k.vx, s.vy + k.vy};
+/// The lanes whose step from s0 (table entry t0) to s1 (t1) crossed: a stage in contact and
+/// another not (f: the force sums at the four stages), or, where a stage touched, a blade's
+/// contact or friction sign different at the two ends.
+template <int Blades, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE auto crossed_step(const state4<T>& s0, const state4<T>& s1,
+                                                  const lane_coeffs<T>& p, const S* t0, const S* t1,
+                                                  int blades, const T (&f)[4]) {
+  const T zero(0);
+  const auto touched = (f[0] > zero) | (f[1] > zero) | (f[2] > zero) | (f[3] > zero);
+  auto crossed = touched ^ ((f[0] > zero) & (f[1] > zero) & (f[2] > zero) & (f[3] > zero));
+  if (!any(touched)) return crossed;
+  const int nb = Blades > 0 ? Blades : blades;
+  auto ends = [&](const state4<T>& s, const S* t, int j, T& D, T& cross) {
+    const T u = s.y + p.e;
+    const T c(t[trig_per_blade * j]), sn(t[trig_per_blade * j + 1]), oms(t[trig_per_blade * j + 2]);
+    D = penetration_key(penetration_shared(s.x, u, p), blade_reach(s.x, u, c, sn, oms, p), p);
+    cross = (s.x + p.L * c) * (s.vy + p.L_omega * c) - (u + p.delta + p.L * sn) * (s.vx - p.L_omega * sn);
+  };
+  for (int j = 0; j < nb; ++j) {
+    T D0, D1, c0, c1;
+    ends(s0, t0, j, D0, c0);
+    ends(s1, t1, j, D1, c1);
+    const auto in0 = D0 > zero, in1 = D1 > zero;
+    const auto turned = ((c0 > zero) ^ (c1 > zero)) | ((c0 < zero) ^ (c1 < zero));
+    crossed = crossed | (in0 ^ in1) | (in0 & in1 & turned);
+  }
+  // A lane none of whose stages touched counts as not crossed, whatever its neighbours did
+  // (its step's end may lie a rounding past the ring, but alone it would not have looked).
+  return crossed & touched;
+}
+
+/// Where p.split_h is set: the lanes whose step crossed are redone from (s0, y0) by
+/// split_step, one lane at a time (a SIMD batch hands its crossing lanes to the scalar code,
+/// so a lane's bits do not depend on its neighbours).
+template <contact_law Law, int Blades, int V, class T, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void split_crossings(const state4<T>& s0, state4<T>& s, const state4<T>* y0,
+                                                     state4<T>* y, const lane_coeffs<T>& p, const S* t0,
+                                                     const S* t1, int blades, const T (&f)[4]) {
+  if (!any(p.split_h > T(0))) return;
+  const auto crossed = crossed_step<Blades>(s0, s, p, t0, t1, blades, f);
+  if (!any(crossed)) return;
+  const int nb = Blades > 0 ? Blades : blades;
+  if constexpr (std::is_arithmetic_v<T>) {
+    s = s0;
+    for (int v = 0; v < V; ++v) y[v] = y0[v];
+    split_step<Law, V>(s, y, p, t0, nb);
+  } else {
+    split_lanes<Law, V>(crossed, s0, s, y0, y, p, t0, nb);
+  }
 }
 
 /// One classic RK4 step of size h in phase. The right-hand side returns half-step
@@ -25,16 +72,19 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
                                               const S* t1, int blades, T& force0_h) {
   const T third(1.0 / 3.0);
   state4<T> k1, k2, k3, k4;
-  T f;
+  T f[4];
   rhs_at<Law, Blades, false>(s, p, Reads::template stage<Blades, 0>(t0), blades, k1, force0_h);
+  f[0] = force0_h;
   const auto h = Reads::template stage<Blades, 1>(th);
-  rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f);
-  rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f);
-  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, Reads::template stage<Blades, 2>(t1), blades, k4, f);
+  rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f[1]);
+  rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f[2]);
+  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, Reads::template stage<Blades, 2>(t1), blades, k4, f[3]);
+  const state4<T> s0 = s;
   s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
+  split_crossings<Law, Blades, 0>(s0, s, static_cast<const state4<T>*>(nullptr), static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
 }
 
 /// The same step, taken as the contact-free matrix step by every lane that clear_of_ring
@@ -72,14 +122,6 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_step(state4<T>& s, const lane_coeffs<T>
   }
 }
 
-/// Jacobian-vector product of the half-step increment.
-template <class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE state4<T> jac_times(const jac2<T>& A, const lane_coeffs<T>& p,
-                                                    const state4<T>& y) {
-  return {p.hw * y.vx, p.hw * y.vy, A.xx * y.x + A.xy * y.y - p.c_h * y.vx,
-          A.yx * y.x + A.yy * y.y - p.c_h * y.vy};
-}
-
 /// One RK4 step of the state and of `V` tangent vectors: the exact linearisation of the RK4
 /// map, the Jacobian taken at each stage state.
 template <contact_law Law, int Blades, int V, class Reads = direct_reads, class T, class S>
@@ -89,15 +131,19 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   const T third(1.0 / 3.0);
   state4<T> k1, k2, k3, k4;
   jac2<T> A1, A2, A3, A4;
-  T f;
+  T f[4];
   rhs_at<Law, Blades, true>(s, p, Reads::template stage<Blades, 0>(t0), blades, k1, force0_h, &A1);
+  f[0] = force0_h;
   const state4<T> s2 = plus(s, k1);
   const auto h = Reads::template stage<Blades, 1>(th);
-  rhs_at<Law, Blades, true>(s2, p, h, blades, k2, f, &A2);
+  rhs_at<Law, Blades, true>(s2, p, h, blades, k2, f[1], &A2);
   const state4<T> s3 = plus(s, k2);
-  rhs_at<Law, Blades, true>(s3, p, h, blades, k3, f, &A3);
+  rhs_at<Law, Blades, true>(s3, p, h, blades, k3, f[2], &A3);
   const state4<T> s4 = plus(s, plus(k3, k3));
-  rhs_at<Law, Blades, true>(s4, p, Reads::template stage<Blades, 2>(t1), blades, k4, f, &A4);
+  rhs_at<Law, Blades, true>(s4, p, Reads::template stage<Blades, 2>(t1), blades, k4, f[3], &A4);
+  const state4<T> s0 = s;
+  state4<T> y0[V];
+  for (int v = 0; v < V; ++v) y0[v] = y[v];
   for (int v = 0; v < V; ++v) {
     const state4<T> l1 = jac_times(A1, p, y[v]);
     const state4<T> l2 = jac_times(A2, p, plus(y[v], l1));
@@ -112,6 +158,7 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
+  split_crossings<Law, Blades, V>(s0, s, y0, y, p, t0, t1, blades, f);
 }
 
 /// The same with the contact-free step where clear_of_ring clears the lane: there the

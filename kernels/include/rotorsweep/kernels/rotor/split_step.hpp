@@ -1,0 +1,380 @@
+// Contact steps split at their crossings (--contact-steps split): the force has a kink where a
+// blade enters or leaves the ring and a jump where its friction changes sign, and a fixed RK4
+// step across either loses its order. A step that crosses is redone as sub-steps between the
+// crossings, each with the contact set of its start held (a smooth force), the crossings
+// located to a few ulps of the step. The step still ends on the common phase grid.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "rotorsweep/kernels/core/config.hpp"
+#include "rotorsweep/kernels/rotor/rhs.hpp"
+#include "rotorsweep/kernels/rotor/screen.hpp"
+
+namespace rotorsweep::kernels {
+
+/// Which blades touch and which way their friction acts, held over a sub-step.
+struct contact_set {
+  std::uint64_t in = 0;   // blade j touches (D_j > 0)
+  std::uint64_t pos = 0;  // its tangential cross product is > 0
+  std::uint64_t neg = 0;  // < 0
+};
+
+ROTORSWEEP_HD ROTORSWEEP_INLINE std::uint64_t blade_bit(int j) { return std::uint64_t(1) << j; }
+
+/// A phase theta past the step's start: cos, sin and 1 - cos (without cancellation).
+template <class E>
+struct phase_turn {
+  E c, s, omc;
+};
+
+template <class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE phase_turn<E> turn_of(E theta) {
+  using std::cos;
+  using std::sin;
+  const E h = sin(theta / E(2));
+  return {cos(theta), sin(theta), E(2) * h * h};
+}
+
+/// Blade j's cos, sin and 1 - sin at the step's start phase plus the turn r, from the table's
+/// entry t0 of the step's start.
+template <class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void turned_blade(const S* t0, int j, const phase_turn<E>& r, E& c, E& sn,
+                                                  E& oms) {
+  const E c0(t0[trig_per_blade * j]), s0(t0[trig_per_blade * j + 1]), o0(t0[trig_per_blade * j + 2]);
+  c = c0 * r.c - s0 * r.s;
+  sn = s0 * r.c + c0 * r.s;
+  oms = o0 + s0 * r.omc - c0 * r.s;  // 1 - sin(a + theta)
+}
+
+/// Blade j's two event functions at a state: its penetration key D (contact where > 0) and
+/// the cross product whose sign is its friction's; with their gradients (state, then phase).
+template <class E>
+struct blade_events {
+  E D, cross;
+  E rx, ry, tvx, tvy, c, sn;
+};
+
+template <class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE blade_events<E> events_of(const state4<E>& s, const lane_coeffs<E>& p,
+                                                          const E& c, const E& sn, const E& oms) {
+  const E u = s.y + p.e;
+  blade_events<E> b;
+  b.D = penetration_key(penetration_shared(s.x, u, p), blade_reach(s.x, u, c, sn, oms, p), p);
+  b.rx = s.x + p.L * c;
+  b.ry = u + p.delta + p.L * sn;
+  b.tvx = s.vx - p.L_omega * sn;
+  b.tvy = s.vy + p.L_omega * c;
+  b.cross = b.rx * b.tvy - b.ry * b.tvx;
+  b.c = c;
+  b.sn = sn;
+  return b;
+}
+
+template <class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE blade_events<E> events_at(const state4<E>& s, const lane_coeffs<E>& p,
+                                                          const S* t0, int j, const phase_turn<E>& r) {
+  E c, sn, oms;
+  turned_blade(t0, j, r, c, sn, oms);
+  return events_of(s, p, c, sn, oms);
+}
+
+/// The friction sign bits of blade j from its cross product.
+ROTORSWEEP_HD ROTORSWEEP_INLINE void set_friction(contact_set& cs, int j, bool positive, bool negative) {
+  const std::uint64_t b = blade_bit(j);
+  cs.pos = positive ? cs.pos | b : cs.pos & ~b;
+  cs.neg = negative ? cs.neg | b : cs.neg & ~b;
+}
+
+template <class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE contact_set contact_set_at(const state4<E>& s, const lane_coeffs<E>& p,
+                                                           const S* t0, int nb, const phase_turn<E>& r) {
+  contact_set cs;
+  for (int j = 0; j < nb; ++j) {
+    const blade_events<E> b = events_at(s, p, t0, j, r);
+    if (b.D > E(0)) {
+      cs.in |= blade_bit(j);
+      set_friction(cs, j, b.cross > E(0), b.cross < E(0));
+    }
+  }
+  return cs;
+}
+
+/// The friction of a held contact set: each blade's sign as at the sub-step's start.
+struct held_friction {
+  const contact_set* cs;
+  template <class T>
+  ROTORSWEEP_HD ROTORSWEEP_INLINE T operator()(const T&, const T& mu, int j) const {
+    const std::uint64_t b = blade_bit(j);
+    return (cs->pos & b) ? mu : (cs->neg & b) ? -mu : T(0);
+  }
+};
+
+/// rhs with the contact set held: the blades in cs.in push with the law continued past D = 0
+/// (a smooth force), the others not at all.
+template <contact_law Law, bool Jac, class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void held_rhs(const state4<E>& s, const lane_coeffs<E>& p, const S* t0,
+                                              int nb, const phase_turn<E>& r, const contact_set& cs,
+                                              state4<E>& ds, jac2<E>* A = nullptr) {
+  const E u = s.y + p.e;
+  const E q = penetration_shared(s.x, u, p);
+  stage_sums<E> a = free_sums<Jac>(s, p, A);
+  const held_friction fr{&cs};
+  for (int j = 0; j < nb; ++j) {
+    if (!(cs.in & blade_bit(j))) continue;
+    E c, sn, oms;
+    turned_blade(t0, j, r, c, sn, oms);
+    const E D = penetration_key(q, blade_reach(s.x, u, c, sn, oms, p), p);
+    add_blade_contact<Law, Jac>(s, p, u, c, sn, D, true, a.ax, a.ay, a.fsum, A, fr, j);
+  }
+  E f;
+  finish_rhs(s, p, a, ds, f);
+}
+
+/// RK4 from fraction a to b of the step (of p.split_h in phase) with cs held, the V tangents
+/// alongside (the exact linearisation of this sub-step).
+template <contact_law Law, int V, class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void held_substep(state4<E>& s, state4<E>* y, const lane_coeffs<E>& p,
+                                                  const S* t0, int nb, E a, E b, const contact_set& cs) {
+  const E h = p.split_h, f = b - a, third(1.0 / 3.0);
+  const phase_turn<E> r0 = turn_of(a * h), rm = turn_of((a + b) / E(2) * h), r1 = turn_of(b * h);
+  auto stage = [&](const state4<E>& at, const phase_turn<E>& r, jac2<E>& A) {
+    state4<E> k;
+    held_rhs<Law, (V > 0)>(at, p, t0, nb, r, cs, k, &A);
+    return state4<E>{f * k.x, f * k.y, f * k.vx, f * k.vy};
+  };
+  jac2<E> A1, A2, A3, A4;
+  const state4<E> k1 = stage(s, r0, A1);
+  const state4<E> k2 = stage(plus(s, k1), rm, A2);
+  const state4<E> k3 = stage(plus(s, k2), rm, A3);
+  const state4<E> k4 = stage(plus(s, plus(k3, k3)), r1, A4);
+  for (int v = 0; v < V; ++v) {
+    auto lin = [&](const jac2<E>& A, const state4<E>& z) {
+      const state4<E> l = jac_times(A, p, z);
+      return state4<E>{f * l.x, f * l.y, f * l.vx, f * l.vy};
+    };
+    const state4<E> l1 = lin(A1, y[v]);
+    const state4<E> l2 = lin(A2, plus(y[v], l1));
+    const state4<E> l3 = lin(A3, plus(y[v], l2));
+    const state4<E> l4 = lin(A4, plus(y[v], plus(l3, l3)));
+    y[v].x += third * (l1.x + l4.x + E(2) * (l2.x + l3.x));
+    y[v].y += third * (l1.y + l4.y + E(2) * (l2.y + l3.y));
+    y[v].vx += third * (l1.vx + l4.vx + E(2) * (l2.vx + l3.vx));
+    y[v].vy += third * (l1.vy + l4.vy + E(2) * (l2.vy + l3.vy));
+  }
+  s.x += third * (k1.x + k4.x + E(2) * (k2.x + k3.x));
+  s.y += third * (k1.y + k4.y + E(2) * (k2.y + k3.y));
+  s.vx += third * (k1.vx + k4.vx + E(2) * (k2.vx + k3.vx));
+  s.vy += third * (k1.vy + k4.vy + E(2) * (k2.vy + k3.vy));
+}
+
+/// One event function: blade j's contact (kind 0, g = D) or friction (kind 1, g = cross).
+struct step_event {
+  int j = -1, kind = 0;
+};
+
+/// Whether g of blade j has left the side that cs holds.
+template <class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE bool left_side(const blade_events<E>& b, const contact_set& cs, int j,
+                                               int kind) {
+  const std::uint64_t bit = blade_bit(j);
+  if (kind == 0) return (b.D > E(0)) != bool(cs.in & bit);
+  if (cs.pos & bit) return !(b.cross > E(0));
+  if (cs.neg & bit) return !(b.cross < E(0));
+  return false;
+}
+
+/// The fraction in [a, b] where event ev's function leaves cs's side along the held sub-step
+/// from s (at a): Illinois on the bracket [a held, b left], bisecting where it stalls. The
+/// end past the crossing is returned, so that the next sub-step starts on its new side. The
+/// function is signed so that the held side is positive; at a it may sit a rounding on the
+/// wrong side (an event just flipped there), which counts as held.
+template <contact_law Law, class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_event(const state4<E>& s, const lane_coeffs<E>& p, const S* t0,
+                                               int nb, E a, E b, const contact_set& cs, step_event ev) {
+  const E tol = E(sizeof(E) == 4 ? 0x1p-17 : 0x1p-46);
+  const std::uint64_t bit = blade_bit(ev.j);
+  const bool held_positive = ev.kind == 0 ? bool(cs.in & bit) : bool(cs.pos & bit);
+  auto value = [&](E at, bool& left) {
+    state4<E> m = s;
+    held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, at, cs);
+    const blade_events<E> g = events_at(m, p, t0, ev.j, turn_of(at * p.split_h));
+    left = left_side(g, cs, ev.j, ev.kind);
+    const E v = ev.kind == 0 ? g.D : g.cross;
+    return held_positive ? v : -v;
+  };
+  bool left;
+  E ghi = value(b, left);
+  if (!left) return b;  // rounding: the end is on the held side after all
+  if (ghi > E(0)) ghi = E(0);
+  const phase_turn<E> ra = turn_of(a * p.split_h);
+  const blade_events<E> g0 = events_at(s, p, t0, ev.j, ra);
+  E glo = ev.kind == 0 ? g0.D : g0.cross;
+  glo = glo < E(0) ? -glo : glo;
+  E lo = a, hi = b;
+  int side = 0;
+  E width = hi - lo;
+  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
+    E m = (glo != ghi) ? lo + glo * (hi - lo) / (glo - ghi) : (lo + hi) / E(2);
+    // Every third turn, a bisection where the bracket did not halve since the last.
+    if (it % 3 == 2) {
+      if (hi - lo > width / E(2)) m = (lo + hi) / E(2);
+      width = hi - lo;
+    }
+    if (!(m > lo && m < hi)) m = (lo + hi) / E(2);
+    const E gm = value(m, left);
+    if (left) {
+      hi = m, ghi = gm > E(0) ? E(0) : gm;
+      if (side == 1) glo /= E(2);
+      side = 1;
+    } else {
+      lo = m, glo = gm < E(0) ? E(0) : gm;
+      if (side == -1) ghi /= E(2);
+      side = -1;
+    }
+  }
+  return hi;
+}
+
+/// Tangents across a crossing where the force jumps (friction, or a law with P(0+) != 0):
+/// y += (f+ - f-) (grad g . y) / (grad g . f- + dg/dphase), the saltation matrix; it is the
+/// identity where the force is continuous.
+template <contact_law Law, int V, class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void cross_tangents(const state4<E>& s, state4<E>* y, const lane_coeffs<E>& p,
+                                                    const S* t0, int nb, E at, const contact_set& before,
+                                                    const contact_set& after, step_event ev) {
+  const phase_turn<E> r = turn_of(at * p.split_h);
+  state4<E> fm, fp;
+  held_rhs<Law, false>(s, p, t0, nb, r, before, fm);
+  held_rhs<Law, false>(s, p, t0, nb, r, after, fp);
+  const blade_events<E> b = events_at(s, p, t0, ev.j, r);
+  // Gradients in the state and in the blade angle; rhs gives (h/2) ds/dphase.
+  E gx, gy, gvx, gvy, ga;
+  if (ev.kind == 0) {
+    gx = E(2) * b.rx, gy = E(2) * b.ry, gvx = E(0), gvy = E(0);
+    ga = E(2) * p.L * (b.ry * b.c - b.rx * b.sn);
+  } else {
+    gx = b.tvy, gy = -b.tvx, gvx = -b.ry, gvy = b.rx;
+    ga = p.L_omega * (b.c * b.ry - b.sn * b.rx) - p.L * (b.sn * b.tvy + b.c * b.tvx);
+  }
+  const E den = gx * fm.x + gy * fm.y + gvx * fm.vx + gvy * fm.vy + ga * (p.split_h / E(2));
+  if (!(den != E(0))) return;
+  const state4<E> d{fp.x - fm.x, fp.y - fm.y, fp.vx - fm.vx, fp.vy - fm.vy};
+  for (int v = 0; v < V; ++v) {
+    const E w = (gx * y[v].x + gy * y[v].y + gvx * y[v].vx + gvy * y[v].vy) / den;
+    y[v] = {y[v].x + w * d.x, y[v].y + w * d.y, y[v].vx + w * d.vx, y[v].vy + w * d.vy};
+  }
+}
+
+/// One step of one lane (a scalar, a GPU thread) from s at the step's start (table entry t0)
+/// split at its crossings, the V tangents alongside. At most max_pieces sub-steps: a lane
+/// that crosses more often in one step takes the rest held. Isa: the caller's lane group
+/// type, so that each instruction-set translation unit keeps its own copy of this
+/// out-of-line function (one shared symbol would run one unit's code, FMA or not, for all).
+template <contact_law Law, int V, class E, class S, class Isa = E>
+ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const lane_coeffs<E>& p,
+                                              const S* t0, int nb) {
+  constexpr int max_pieces = 8;
+  contact_set cs = contact_set_at(s, p, t0, nb, turn_of(E(0)));
+  E a(0);
+  for (int piece = 1;; ++piece) {
+    state4<E> end = s;
+    held_substep<Law, 0>(end, static_cast<state4<E>*>(nullptr), p, t0, nb, a, E(1), cs);
+    // The earliest of the events whose function has left its side by the step's end, or
+    // else by its middle (a graze in and out within the sub-step).
+    step_event first;
+    E at(1);
+    auto search = [&](const state4<E>& z, E b) {
+      const phase_turn<E> r = turn_of(b * p.split_h);
+      for (int j = 0; j < nb; ++j) {
+        const blade_events<E> g = events_at(z, p, t0, j, r);
+        for (int kind = 0; kind < 2; ++kind) {
+          if (!left_side(g, cs, j, kind)) continue;
+          const step_event ev{j, kind};
+          const E t = locate_event<Law>(s, p, t0, nb, a, b < at ? b : at, cs, ev);
+          if (t < at) at = t, first = ev;
+        }
+      }
+    };
+    if (piece < max_pieces) {
+      search(end, E(1));
+      if (first.j < 0) {
+        const E mid = (a + E(1)) / E(2);
+        state4<E> m = s;
+        held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, mid, cs);
+        search(m, mid);
+      }
+    }
+    if (first.j < 0) {
+      if constexpr (V == 0)
+        s = end;
+      else
+        held_substep<Law, V>(s, y, p, t0, nb, a, E(1), cs);
+      return;
+    }
+    held_substep<Law, V>(s, y, p, t0, nb, a, at, cs);
+    contact_set next = cs;
+    const std::uint64_t bit = blade_bit(first.j);
+    if (first.kind == 0) {
+      next.in ^= bit;
+      const blade_events<E> b = events_at(s, p, t0, first.j, turn_of(at * p.split_h));
+      set_friction(next, first.j, (next.in & bit) && b.cross > E(0), (next.in & bit) && b.cross < E(0));
+    } else {
+      set_friction(next, first.j, bool(cs.neg & bit), bool(cs.pos & bit));
+    }
+    if constexpr (V > 0) cross_tangents<Law, V>(s, y, p, t0, nb, at, cs, next, first);
+    cs = next;
+    a = at;
+  }
+}
+
+/// split_step for the lanes of a SIMD batch in `crossed`, each from its (s0, y0), by the
+/// scalar code: the rare crossing steps do not widen the batch's common path.
+template <contact_law Law, int V, class T, class Mask, class S>
+inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, const state4<T>* y0,
+                        state4<T>* y, const lane_coeffs<T>& p, const S* t0, int nb) {
+  using E = typename scalar_of<T>::type;
+  constexpr int W = static_cast<int>(T::size);
+  constexpr int Y = V > 0 ? V : 1;
+  alignas(64) E which[W], c[coeff_count][W], st[4][W], sy[Y][4][W];
+  select(crossed, T(1), T(0)).store_aligned(which);
+  int k = 0;
+#define ROTORSWEEP_STORE_FIELD(name) p.name.store_aligned(c[k++]);
+  ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_STORE_FIELD)
+#undef ROTORSWEEP_STORE_FIELD
+  auto put = [](const state4<T>& z, E (&to)[4][W]) {
+    z.x.store_aligned(to[0]);
+    z.y.store_aligned(to[1]);
+    z.vx.store_aligned(to[2]);
+    z.vy.store_aligned(to[3]);
+  };
+  auto get = [](const E (&from)[4][W]) {
+    return state4<T>{T::load_aligned(from[0]), T::load_aligned(from[1]), T::load_aligned(from[2]),
+                     T::load_aligned(from[3])};
+  };
+  put(s, st);
+  for (int v = 0; v < V; ++v) put(y[v], sy[v]);
+  alignas(64) E st0[4][W], sy0[Y][4][W];
+  put(s0, st0);
+  for (int v = 0; v < V; ++v) put(y0[v], sy0[v]);
+  for (int j = 0; j < W; ++j) {
+    if (which[j] == E(0)) continue;
+    lane_coeffs<E> q;
+    k = 0;
+#define ROTORSWEEP_LOAD_FIELD(name) q.name = c[k++][j];
+    ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_LOAD_FIELD)
+#undef ROTORSWEEP_LOAD_FIELD
+    state4<E> z{st0[0][j], st0[1][j], st0[2][j], st0[3][j]};
+    state4<E> yz[Y];
+    for (int v = 0; v < V; ++v) yz[v] = {sy0[v][0][j], sy0[v][1][j], sy0[v][2][j], sy0[v][3][j]};
+    split_step<Law, V, E, S, T>(z, yz, q, t0, nb);
+    st[0][j] = z.x, st[1][j] = z.y, st[2][j] = z.vx, st[3][j] = z.vy;
+    for (int v = 0; v < V; ++v)
+      sy[v][0][j] = yz[v].x, sy[v][1][j] = yz[v].y, sy[v][2][j] = yz[v].vx, sy[v][3][j] = yz[v].vy;
+  }
+  s = get(st);
+  for (int v = 0; v < V; ++v) y[v] = get(sy[v]);
+}
+
+}  // namespace rotorsweep::kernels
