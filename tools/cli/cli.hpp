@@ -81,7 +81,7 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out);
 
 /// The integration and start options that sweeps and maps share (`what`: "sample", "pixel").
 struct run_opts {
-  std::string initial, box, contact_steps = "split";
+  std::string initial, box, contact_steps = "fixed";
   long long seed = 1;
 };
 void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,

@@ -30,7 +30,7 @@ struct integrator_settings {
   int sections = 100;        // recorded Poincare sections (phase 2 pi)
   // Steps that cross the ring's edge or turn a friction: split at the crossings, or taken as
   // one RK4 step (docs/accuracy.md).
-  kernels::contact_steps contact_steps = kernels::contact_steps::split;
+  kernels::contact_steps contact_steps = kernels::contact_steps::fixed;
 };
 std::string to_string(kernels::contact_steps c);
 /// "fixed" | "split"; input_error otherwise.

@@ -47,7 +47,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto crossed_step(const state4<T>& s0, const sta
 /// split_step, one lane at a time (a SIMD batch hands its crossing lanes to the scalar code,
 /// so a lane's bits do not depend on its neighbours).
 template <contact_law Law, int Blades, int V, class T, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void split_crossings(const state4<T>& s0, state4<T>& s, const state4<T>* y0,
+ROTORSWEEP_HD ROTORSWEEP_INLINE void split_crossings(const state4<T>& s0, state4<T>& s, const state4<T>& k1,
+                                                     const state4<T>* y0,
                                                      state4<T>* y, const lane_coeffs<T>& p, const S* t0,
                                                      const S* t1, int blades, const T (&f)[4]) {
   if (!any(p.split_h > T(0))) return;
@@ -55,11 +56,12 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void split_crossings(const state4<T>& s0, state4
   if (!any(crossed)) return;
   const int nb = Blades > 0 ? Blades : blades;
   if constexpr (std::is_arithmetic_v<T>) {
+    const fixed_step<T> fx{s, k1};
     s = s0;
     for (int v = 0; v < V; ++v) y[v] = y0[v];
-    split_step<Law, V>(s, y, p, t0, nb);
+    split_step<Law, V>(s, y, p, t0, nb, fx);
   } else {
-    split_lanes<Law, V>(crossed, s0, s, y0, y, p, t0, nb);
+    split_lanes<Law, V>(crossed, s0, s, k1, y0, y, p, t0, nb);
   }
 }
 
@@ -84,7 +86,7 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  split_crossings<Law, Blades, 0>(s0, s, static_cast<const state4<T>*>(nullptr), static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
+  split_crossings<Law, Blades, 0>(s0, s, k1, static_cast<const state4<T>*>(nullptr), static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
 }
 
 /// The same step, taken as the contact-free matrix step by every lane that clear_of_ring
@@ -158,7 +160,7 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  split_crossings<Law, Blades, V>(s0, s, y0, y, p, t0, t1, blades, f);
+  split_crossings<Law, Blades, V>(s0, s, k1, y0, y, p, t0, t1, blades, f);
 }
 
 /// The same with the contact-free step where clear_of_ring clears the lane: there the

@@ -33,8 +33,16 @@ template <class E>
 ROTORSWEEP_HD ROTORSWEEP_INLINE phase_turn<E> turn_of(E theta) {
   using std::cos;
   using std::sin;
-  const E h = sin(theta / E(2));
-  return {cos(theta), sin(theta), E(2) * h * h};
+  if (theta > E(0.25) || theta < E(-0.25)) {
+    const E h = sin(theta / E(2));
+    return {cos(theta), sin(theta), E(2) * h * h};
+  }
+  // A sub-step's turn is at most one step (2 pi / N): Taylor series, exact to rounding for
+  // |theta| <= 1/4 and far cheaper than the library's sin and cos.
+  const E t2 = theta * theta;
+  const E sn = theta * (E(1) + t2 * (E(-1.0 / 6) + t2 * (E(1.0 / 120) + t2 * (E(-1.0 / 5040) + t2 * (E(1.0 / 362880) + t2 * (E(-1.0 / 39916800) + t2 * E(1.0 / 6227020800)))))));
+  const E omc = t2 * (E(0.5) + t2 * (E(-1.0 / 24) + t2 * (E(1.0 / 720) + t2 * (E(-1.0 / 40320) + t2 * (E(1.0 / 3628800) + t2 * (E(-1.0 / 479001600) + t2 * E(1.0 / 87178291200)))))));
+  return {E(1) - omc, sn, omc};
 }
 
 /// Blade j's cos, sin and 1 - sin at the step's start phase plus the turn r, from the table's
@@ -185,45 +193,56 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE bool left_side(const blade_events<E>& b, const c
   return false;
 }
 
-/// The fraction in [a, b] where event ev's function leaves cs's side along the held sub-step
-/// from s (at a): Illinois on the bracket [a held, b left], bisecting where it stalls. The
-/// end past the crossing is returned, so that the next sub-step starts on its new side. The
-/// function is signed so that the held side is positive; at a it may sit a rounding on the
-/// wrong side (an event just flipped there), which counts as held.
-template <contact_law Law, class E, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_event(const state4<E>& s, const lane_coeffs<E>& p, const S* t0,
-                                               int nb, E a, E b, const contact_set& cs, step_event ev) {
-  const E tol = E(sizeof(E) == 4 ? 0x1p-17 : 0x1p-46);
+/// A held sub-step from fraction a to 1 of the step as a cubic (Hermite) in u in [0, 1], from
+/// its end states and their rates: the crossings are bracketed and located on it without
+/// further sub-steps.
+template <class E>
+struct held_cubic {
+  state4<E> s0, s1, d0, d1;  // the states at u = 0, 1 and their derivatives in u
+  E a;
+  ROTORSWEEP_HD ROTORSWEEP_INLINE state4<E> at(E u) const {
+    const E u2 = u * u, u3 = u2 * u;
+    const E h00 = E(2) * u3 - E(3) * u2 + E(1), h10 = u3 - E(2) * u2 + u, h01 = E(3) * u2 - E(2) * u3,
+            h11 = u3 - u2;
+    auto mix = [&](E q0, E r0, E q1, E r1) { return h00 * q0 + h10 * r0 + h01 * q1 + h11 * r1; };
+    return {mix(s0.x, d0.x, s1.x, d1.x), mix(s0.y, d0.y, s1.y, d1.y), mix(s0.vx, d0.vx, s1.vx, d1.vx),
+            mix(s0.vy, d0.vy, s1.vy, d1.vy)};
+  }
+  ROTORSWEEP_HD ROTORSWEEP_INLINE E fraction(E u) const { return a + u * (E(1) - a); }
+};
+
+/// Event ev's function at state z and step fraction t, signed so that cs's side is positive,
+/// and whether it has left that side.
+template <class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE E held_value(const state4<E>& z, const lane_coeffs<E>& p, const S* t0, E t,
+                                             const contact_set& cs, step_event ev, bool& left) {
+  const blade_events<E> g = events_at(z, p, t0, ev.j, turn_of(t * p.split_h));
+  left = left_side(g, cs, ev.j, ev.kind);
   const std::uint64_t bit = blade_bit(ev.j);
   const bool held_positive = ev.kind == 0 ? bool(cs.in & bit) : bool(cs.pos & bit);
-  auto value = [&](E at, bool& left) {
-    state4<E> m = s;
-    held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, at, cs);
-    const blade_events<E> g = events_at(m, p, t0, ev.j, turn_of(at * p.split_h));
-    left = left_side(g, cs, ev.j, ev.kind);
-    const E v = ev.kind == 0 ? g.D : g.cross;
-    return held_positive ? v : -v;
-  };
+  const E v = ev.kind == 0 ? g.D : g.cross;
+  return held_positive ? v : -v;
+}
+
+/// Where on the cubic, within [lo held, hi left] in u, event ev leaves cs's side: Illinois,
+/// until two estimates agree to tol. At lo the function may sit a rounding on the wrong side
+/// (an event just flipped there), which counts as held.
+template <class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_on_cubic(const held_cubic<E>& q, const lane_coeffs<E>& p, const S* t0,
+                                                  E lo, E hi, const contact_set& cs, step_event ev, E tol) {
   bool left;
-  E ghi = value(b, left);
-  if (!left) return b;  // rounding: the end is on the held side after all
-  if (ghi > E(0)) ghi = E(0);
-  const phase_turn<E> ra = turn_of(a * p.split_h);
-  const blade_events<E> g0 = events_at(s, p, t0, ev.j, ra);
-  E glo = ev.kind == 0 ? g0.D : g0.cross;
+  E glo = held_value(q.at(lo), p, t0, q.fraction(lo), cs, ev, left);
+  E ghi = held_value(q.at(hi), p, t0, q.fraction(hi), cs, ev, left);
   glo = glo < E(0) ? -glo : glo;
-  E lo = a, hi = b;
+  ghi = ghi > E(0) ? E(0) : ghi;
   int side = 0;
-  E width = hi - lo;
-  for (int it = 0; it < 100 && hi - lo > tol; ++it) {
-    E m = (glo != ghi) ? lo + glo * (hi - lo) / (glo - ghi) : (lo + hi) / E(2);
-    // Every third turn, a bisection where the bracket did not halve since the last.
-    if (it % 3 == 2) {
-      if (hi - lo > width / E(2)) m = (lo + hi) / E(2);
-      width = hi - lo;
-    }
+  E m = (lo + hi) / E(2), last = E(-1);
+  for (int it = 0; it < 60 && hi - lo > tol; ++it) {
+    m = (glo != ghi) ? lo + glo * (hi - lo) / (glo - ghi) : (lo + hi) / E(2);
     if (!(m > lo && m < hi)) m = (lo + hi) / E(2);
-    const E gm = value(m, left);
+    if (m - last < tol && last - m < tol) break;
+    last = m;
+    const E gm = held_value(q.at(m), p, t0, q.fraction(m), cs, ev, left);
     if (left) {
       hi = m, ghi = gm > E(0) ? E(0) : gm;
       if (side == 1) glo /= E(2);
@@ -234,7 +253,32 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_event(const state4<E>& s, const lane_co
       side = -1;
     }
   }
-  return hi;
+  return m;
+}
+
+/// The crossing at fraction t (located on the cubic) corrected by one Newton step on the
+/// real held sub-step from s at a, m its state there: the location then lies far below the
+/// step's own error.
+template <contact_law Law, class E, class S>
+ROTORSWEEP_HD ROTORSWEEP_INLINE E refine_crossing(const held_cubic<E>& q, const state4<E>& s, state4<E>& m,
+                                                  const lane_coeffs<E>& p, const S* t0, int nb, E u,
+                                                  const contact_set& cs, step_event ev) {
+  const E a = q.a, t = q.fraction(u);
+  m = s;
+  held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, t, cs);
+  bool left;
+  const E g = held_value(m, p, t0, t, cs, ev, left);
+  const E du = E(sizeof(E) == 4 ? 1e-2 : 1e-4);
+  const E ul = u > du ? u - du : E(0), ur = u + du < E(1) ? u + du : E(1);
+  const E slope = (held_value(q.at(ur), p, t0, q.fraction(ur), cs, ev, left) -
+                   held_value(q.at(ul), p, t0, q.fraction(ul), cs, ev, left)) / (ur - ul);
+  if (!(slope < E(0))) return t;  // a graze: the cubic's root stands
+  const E u2 = u - g / slope;
+  if (!(u2 > E(0) && u2 < E(1)) || u2 == u) return t;
+  const E t2 = q.fraction(u2);
+  m = s;
+  held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, t2, cs);
+  return t2;
 }
 
 /// Tangents across a crossing where the force jumps (friction, or a law with P(0+) != 0):
@@ -267,6 +311,12 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void cross_tangents(const state4<E>& s, state4<E
   }
 }
 
+/// What the fixed RK4 step found: its end and its first stage's increment.
+template <class E>
+struct fixed_step {
+  state4<E> end, k1;
+};
+
 /// One step of one lane (a scalar, a GPU thread) from s at the step's start (table entry t0)
 /// split at its crossings, the V tangents alongside. At most max_pieces sub-steps: a lane
 /// that crosses more often in one step takes the rest held. Isa: the caller's lane group
@@ -274,46 +324,93 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void cross_tangents(const state4<E>& s, state4<E
 /// out-of-line function (one shared symbol would run one unit's code, FMA or not, for all).
 template <contact_law Law, int V, class E, class S, class Isa = E>
 ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const lane_coeffs<E>& p,
-                                              const S* t0, int nb) {
+                                              const S* t0, int nb, const fixed_step<E>& fx) {
+  // A force continuous at D = 0 has a kink there, which a crossing located to O(h^3) already
+  // leaves far below the step's error: the fixed step predicts it (a quadratic through its
+  // start, first stage and end).
+  constexpr bool kink = Law != contact_law::exp;
   constexpr int max_pieces = 8;
   contact_set cs = contact_set_at(s, p, t0, nb, turn_of(E(0)));
   E a(0);
+  bool predicted = kink;
   for (int piece = 1;; ++piece) {
-    state4<E> end = s;
-    held_substep<Law, 0>(end, static_cast<state4<E>*>(nullptr), p, t0, nb, a, E(1), cs);
-    // The earliest of the events whose function has left its side by the step's end, or
-    // else by its middle (a graze in and out within the sub-step).
+    held_cubic<E> q;
+    q.a = a, q.s0 = s, q.s1 = s;
+    bool have_rates = piece == 1 && predicted;
+    if (have_rates) {
+      q.s1 = fx.end;
+      q.d0 = {E(2) * fx.k1.x, E(2) * fx.k1.y, E(2) * fx.k1.vx, E(2) * fx.k1.vy};
+      const E two(2);
+      q.d1 = {two * (q.s1.x - q.s0.x) - q.d0.x, two * (q.s1.y - q.s0.y) - q.d0.y,
+              two * (q.s1.vx - q.s0.vx) - q.d0.vx, two * (q.s1.vy - q.s0.vy) - q.d0.vy};
+    } else {
+      held_substep<Law, 0>(q.s1, static_cast<state4<E>*>(nullptr), p, t0, nb, a, E(1), cs);
+    }
+    // The earliest event whose function has left its side by the end of the step, or, on
+    // the first piece, by its middle (a graze in and out within the step).
     step_event first;
-    E at(1);
-    auto search = [&](const state4<E>& z, E b) {
-      const phase_turn<E> r = turn_of(b * p.split_h);
+    E u_first(2);
+    auto search = [&](int k) {
+      const E u = E(k) / E(2);
+      const state4<E> z = k == 2 ? q.s1 : q.at(u);
+      const phase_turn<E> r = turn_of(q.fraction(u) * p.split_h);
       for (int j = 0; j < nb; ++j) {
         const blade_events<E> g = events_at(z, p, t0, j, r);
         for (int kind = 0; kind < 2; ++kind) {
           if (!left_side(g, cs, j, kind)) continue;
+          if (!have_rates) {
+            const E rate = E(2) * (E(1) - a);  // d/du of the held rhs's half-step increments
+            held_rhs<Law, false>(q.s0, p, t0, nb, turn_of(a * p.split_h), cs, q.d0);
+            held_rhs<Law, false>(q.s1, p, t0, nb, turn_of(p.split_h), cs, q.d1);
+            q.d0 = {rate * q.d0.x, rate * q.d0.y, rate * q.d0.vx, rate * q.d0.vy};
+            q.d1 = {rate * q.d1.x, rate * q.d1.y, rate * q.d1.vx, rate * q.d1.vy};
+            have_rates = true;
+          }
           const step_event ev{j, kind};
-          const E t = locate_event<Law>(s, p, t0, nb, a, b < at ? b : at, cs, ev);
-          if (t < at) at = t, first = ev;
+          // A kink's error grows as the cube of the distance by which its crossing is missed,
+          // so 1/4096 of a step is ample; a jump's crossing is refined on the real sub-step.
+          const bool coarse = kink && kind == 0;
+          const E tol = coarse ? E(0x1p-12) : E(sizeof(E) == 4 ? 0x1p-16 : 0x1p-30);
+          const E at = locate_on_cubic(q, p, t0, E(0), u, cs, ev, tol);
+          if (at < u_first) u_first = at, first = ev;
         }
       }
     };
     if (piece < max_pieces) {
-      search(end, E(1));
-      if (first.j < 0) {
-        const E mid = (a + E(1)) / E(2);
-        state4<E> m = s;
-        held_substep<Law, 0>(m, static_cast<state4<E>*>(nullptr), p, t0, nb, a, mid, cs);
-        search(m, mid);
+      search(2);
+      if (first.j < 0 && piece == 1 && !have_rates) {
+        const E rate = E(2);
+        held_rhs<Law, false>(q.s0, p, t0, nb, turn_of(E(0)), cs, q.d0);
+        held_rhs<Law, false>(q.s1, p, t0, nb, turn_of(p.split_h), cs, q.d1);
+        q.d0 = {rate * q.d0.x, rate * q.d0.y, rate * q.d0.vx, rate * q.d0.vy};
+        q.d1 = {rate * q.d1.x, rate * q.d1.y, rate * q.d1.vx, rate * q.d1.vy};
+        have_rates = true;
+        search(1);
       }
+    }
+    if (predicted && piece == 1 && (first.j < 0 || first.kind != 0)) {
+      predicted = false;  // no contact crossing after all: the held sub-step decides
+      --piece;
+      continue;
     }
     if (first.j < 0) {
       if constexpr (V == 0)
-        s = end;
+        s = q.s1;
       else
         held_substep<Law, V>(s, y, p, t0, nb, a, E(1), cs);
       return;
     }
-    held_substep<Law, V>(s, y, p, t0, nb, a, at, cs);
+    state4<E> m;
+    E at = q.fraction(u_first);
+    if (kink && first.kind == 0) {
+      held_substep<Law, V>(s, y, p, t0, nb, a, at, cs);
+    } else {
+      at = refine_crossing<Law>(q, s, m, p, t0, nb, u_first, cs, first);
+      if constexpr (V == 0)
+        s = m;
+      else
+        held_substep<Law, V>(s, y, p, t0, nb, a, at, cs);
+    }
     contact_set next = cs;
     const std::uint64_t bit = blade_bit(first.j);
     if (first.kind == 0) {
@@ -332,8 +429,8 @@ ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const 
 /// split_step for the lanes of a SIMD batch in `crossed`, each from its (s0, y0), by the
 /// scalar code: the rare crossing steps do not widen the batch's common path.
 template <contact_law Law, int V, class T, class Mask, class S>
-inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, const state4<T>* y0,
-                        state4<T>* y, const lane_coeffs<T>& p, const S* t0, int nb) {
+inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, const state4<T>& k1,
+                        const state4<T>* y0, state4<T>* y, const lane_coeffs<T>& p, const S* t0, int nb) {
   using E = typename scalar_of<T>::type;
   constexpr int W = static_cast<int>(T::size);
   constexpr int Y = V > 0 ? V : 1;
@@ -355,8 +452,9 @@ inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, 
   };
   put(s, st);
   for (int v = 0; v < V; ++v) put(y[v], sy[v]);
-  alignas(64) E st0[4][W], sy0[Y][4][W];
+  alignas(64) E st0[4][W], sy0[Y][4][W], sk1[4][W];
   put(s0, st0);
+  put(k1, sk1);
   for (int v = 0; v < V; ++v) put(y0[v], sy0[v]);
   for (int j = 0; j < W; ++j) {
     if (which[j] == E(0)) continue;
@@ -368,7 +466,8 @@ inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, 
     state4<E> z{st0[0][j], st0[1][j], st0[2][j], st0[3][j]};
     state4<E> yz[Y];
     for (int v = 0; v < V; ++v) yz[v] = {sy0[v][0][j], sy0[v][1][j], sy0[v][2][j], sy0[v][3][j]};
-    split_step<Law, V, E, S, T>(z, yz, q, t0, nb);
+    const fixed_step<E> fx{{st[0][j], st[1][j], st[2][j], st[3][j]}, {sk1[0][j], sk1[1][j], sk1[2][j], sk1[3][j]}};
+    split_step<Law, V, E, S, T>(z, yz, q, t0, nb, fx);
     st[0][j] = z.x, st[1][j] = z.y, st[2][j] = z.vx, st[3][j] = z.vy;
     for (int v = 0; v < V; ++v)
       sy[v][0][j] = yz[v].x, sy[v][1][j] = yz[v].y, sy[v][2][j] = yz[v].vx, sy[v][3][j] = yz[v].vy;
