@@ -14,5 +14,5 @@ rm -rf "$dir"
 "$bin" bifurcation --sweep y0=0.0100001:0.0100003:3 --starts 2 --precision float --transient 3 --sections 4 \
   --steps-per-rev 256 --out "$dir/f" 2>/dev/null
 "$bin" map --x omega=0.3:0.9:5 --y k1_over_k=100:200:3 --observables mle,period,amplitude,max_force,contact_fraction,flag \
-  --transient 3 --sections 8 --steps-per-rev 256 --starts 2 --precision float --out "$dir/m" 2>/dev/null
+  --transient 3 --sections 8 --steps-per-rev 256 --starts 2 --precision float --method tangent --out "$dir/m" 2>/dev/null
 "$py" "$script" "$dir/d" "$dir/f" "$dir/m"

@@ -119,7 +119,10 @@ TEST(cli_inputs, contradictions_and_typos_get_a_clear_line) {
                   {"a mistyped subcommand", "bifurcaton " + s},
                   {"a mistyped option", "bifurcation " + s + " --steps-per-revs 128"},
                   {"threads past any machine", "bifurcation " + s + " --threads 100000"},
-                  {"a job file that is not there", "bifurcation " + s + " --config /no/such/job.toml"}},
+                  {"a job file that is not there", "bifurcation " + s + " --config /no/such/job.toml"},
+                  {"a float twin", "lyapunov " + s + " --precision float"},
+                  {"a float twin on a map", "map " + grid + " --precision float"},
+                  {"an unknown contact-steps", "bifurcation " + s + " --contact-steps exact"}},
                  "contradiction-");
   const auto r = run("bifurcaton " + s + " --out " + (work() / "typo").string());
   EXPECT_NE(r.err.find("did you mean 'bifurcation'"), std::string::npos) << r.err;

@@ -171,16 +171,6 @@ std::unique_ptr<backend> backend_from(const common_opts& c) {
   return make_backend(opts);
 }
 
-void warn_float_twin(precision p, bool twin) {
-  if (p == precision::float32 && twin)
-    std::fprintf(
-        stderr,
-        "%s: note: in float the twin's eps offset is below the state's rounding, so lambda_max is noisier "
-        "(about 3 %% of chaotic samples change sign); --method tangent or variational is as exact in float "
-        "as in double\n",
-        prog);
-}
-
 std::atomic<bool> stop_requested{false};
 
 namespace {

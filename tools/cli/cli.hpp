@@ -98,7 +98,6 @@ void check_sets_not_swept(const common_opts& c, const std::vector<std::string>& 
 std::unique_ptr<backend> backend_from(const common_opts& c);
 
 /// The twin's offset (1e-9 of delta) is below float's resolution of the state; says so once.
-void warn_float_twin(precision p, bool twin);
 
 /// Ctrl-C (or SIGTERM) sets stop_requested while a stop_signals lives; a second one kills at
 /// once (the handler puts the default back).

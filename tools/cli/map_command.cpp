@@ -156,7 +156,6 @@ class map_command final : public command {
         static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
         spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
         be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
-    warn_float_twin(spec_.prec, spec_.lyapunov.twin());
     // The handler stays until the outputs are written (the guard's scope): a stop asked for
     // after the last tile lets them be written (a second signal still stops at once), rather
     // than killing the process silently between its tiles and its files.

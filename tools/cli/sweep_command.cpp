@@ -136,7 +136,6 @@ class sweep_command final : public command {
                    common_.out.c_str());
     begin_folder(common_.out, name, job, common_.overwrite);
 
-    warn_float_twin(spec.prec, spec.lyapunov.twin());
     std::fprintf(stderr, "%s: %s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", prog,
                  name.c_str(), spec.axis.name.c_str(), static_cast<long long>(spec.axis.count),
                  spec.start.starts, spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(),

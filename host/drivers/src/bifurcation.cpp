@@ -120,7 +120,7 @@ double table_bytes(precision p, int steps_per_rev, int blades) {
 }
 
 void check_run_settings(const integrator_settings& in, const start_settings& st,
-                        const lyapunov_settings& ly) {
+                        const lyapunov_settings& ly, precision prec) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
     throw input_error(field("steps_per_rev") + " must be in 4..16777216, got " +
                       std::to_string(in.steps_per_rev));
@@ -139,11 +139,16 @@ void check_run_settings(const integrator_settings& in, const start_settings& st,
         throw input_error(field("start_box") + " must be four finite numbers >= 0");
   if (ly.enabled && !(ly.eps > 0 && ly.eps < 1))
     throw input_error(field("eps") + " must be in (0, 1), got " + format_number(ly.eps));
+  if (ly.twin() && prec == precision::float32)
+    throw input_error(field("method") + " twin needs " + field("precision") +
+                      " double: in float the twin collapses onto its base (eps below the rounding) or, "
+                      "with an eps float resolves, leaves the linear range; use " + field("method") +
+                      " tangent or variational, which are as exact in float as in double");
 }
 
 void check_spec(const bifurcation_spec& spec) {
   const auto& in = spec.integ;
-  check_run_settings(in, spec.start, spec.lyapunov);
+  check_run_settings(in, spec.start, spec.lyapunov, spec.prec);
   if (spec.axis.count < 1) throw input_error("sweep COUNT must be >= 1");
   if (!(spec.period.tol > 0) || !std::isfinite(spec.period.tol))
     throw input_error(field("period_tol") + " must be a positive number");

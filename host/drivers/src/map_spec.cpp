@@ -78,7 +78,7 @@ void check_map_spec(const map_spec& s) {
     throw input_error(field("x") + " and " + field("y") + " sweep the same parameter '" + s.x.name + "'");
   if (s.x.count > (1 << 20) || s.y.count > (1 << 20))
     throw input_error(field("x") + "/" + field("y") + ": at most 1048576 values per axis");
-  check_run_settings(in, s.start, map_lyapunov(s));
+  check_run_settings(in, s.start, map_lyapunov(s), s.prec);
   if (s.start.starts > 4096)
     throw input_error(field("starts") + " must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error(field("observables") + ": name at least one");

@@ -47,6 +47,7 @@ const rs::lyapunov_method methods[] = {rs::lyapunov_method::twin, rs::lyapunov_m
 TEST_P(call_split_test, maps_do_not_depend_on_call_length_or_batch) {
   for (auto prec : {rs::precision::float64, rs::precision::float32})
     for (auto method : methods) {
+      if (prec == rs::precision::float32 && method == rs::lyapunov_method::twin) continue;  // refused
       rs::map_spec s;
       s.params = rs::preset("paper");
       s.x = rs::parse_axis("omega=0.3:0.9:7");
@@ -78,6 +79,7 @@ TEST_P(call_split_test, maps_do_not_depend_on_call_length_or_batch) {
 TEST_P(call_split_test, sweeps_do_not_depend_on_call_length) {
   for (auto prec : {rs::precision::float64, rs::precision::float32})
     for (auto method : methods) {
+      if (prec == rs::precision::float32 && method == rs::lyapunov_method::twin) continue;  // refused
       rs::bifurcation_spec s;
       s.params = rs::preset("paper");
       s.axis = rs::parse_axis("omega=0.3:0.9:9");

@@ -113,9 +113,11 @@ double ensemble_lane_bytes(precision p, int kept_sections);
 double table_bytes(precision p, int steps_per_rev, int blades);
 
 /// Checks the integrator, start and Lyapunov settings (eps only when enabled) that sweeps
-/// and maps share; input_error naming the option on the first problem.
+/// and maps share; input_error naming the option on the first problem. A float twin is
+/// refused: a separation that keeps the twin linear (1e-9 of the orbit) is below float's
+/// rounding, and one that float resolves (1e-4) is no longer linear at grazing orbits.
 void check_run_settings(const integrator_settings& integ, const start_settings& start,
-                        const lyapunov_settings& lyapunov);
+                        const lyapunov_settings& lyapunov, precision prec);
 
 /// Checks the whole spec (every sample's parameters, integrator settings, memory) and throws
 /// input_error on the first problem. run_bifurcation calls it first.
