@@ -253,16 +253,18 @@ struct runner {
       return double(lanes) * s.integ.steps_per_rev * revs * detail::trajectories_of(m) / sec;
     };
     const double plain = timed(kernels::lyapunov_mode::none);
-    double recorded = plain;
+    double recorded = plain, transient = plain;
     if (L.mle) {
       const auto ly = map_lyapunov(s);
       detail::seed_lyapunov(e, ly);
       recorded = timed(detail::recorded_mode(ly));
+      // Tangent vectors ride through the transient too (run_pass).
+      if (kernels::tangents_of(detail::recorded_mode(ly)) > 0) transient = recorded;
     }
     // Seconds per pixel-start of the whole map, then for what is left.
     const double N = s.integ.steps_per_rev;
     const double twin = recorded_lanes(s);
-    const double per_lane = N * s.integ.transient / plain + N * s.integ.sections * twin / recorded;
+    const double per_lane = N * s.integ.transient / transient + N * s.integ.sections * twin / recorded;
     const double lane_steps_per_lane = N * (s.integ.transient + twin * s.integ.sections);
     rate = lane_steps_per_lane / per_lane;
     return (total - done) / rate;

@@ -46,8 +46,11 @@ void seed_lyapunov(ensemble<T>& e, const lyapunov_settings& ly) {
   seed_lyapunov(e, recorded_mode(ly), ly.eps);
 }
 
-// Transient revolutions, then observers reset and the twins or tangents seeded, then the
-// recorded ones; sections are kept for revolutions >= record_from. Calls go in chunks of
+// Transient revolutions, then observers reset and the twins seeded, then the recorded ones;
+// sections are kept for revolutions >= record_from. Tangent vectors are seeded before the
+// transient and carried through it, so that the recorded revolutions start from vectors
+// aligned with the orbit's most expanding directions (seeded at its end, a vector takes
+// hundreds of revolutions to turn on a grazing orbit); only their sums are cleared then. Calls go in chunks of
 // about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
 // counts as a lane). stop() is asked before every call; true ends the pass, which then
 // returns false.
@@ -57,20 +60,26 @@ bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const int
   const double lane_rev = double(e.lanes) * in.steps_per_rev;
   const int chunk = static_cast<int>(
       std::clamp(std::floor(be.lane_steps_per_call() / (double(e.padded) * in.steps_per_rev)), 1.0, 1e6));
+  const auto recorded = recorded_mode(ly);
+  const bool tangents = kernels::tangents_of(recorded) > 0;
   auto run = [&](int from, int to) {
     for (int r = from; r < to;) {
       if (stop()) return false;
       const int n = std::min(chunk, to - r);
-      const auto mode = r < in.transient ? kernels::lyapunov_mode::none : recorded_mode(ly);
+      const auto mode = r < in.transient && !tangents ? kernels::lyapunov_mode::none : recorded;
       be.advance(e, table, advance_request{r, n, record_from, mode, ly.eps});
       r += n;
       after_call(lane_rev * n * trajectories_of(mode));
     }
     return true;
   };
+  if (tangents) seed_lyapunov(e, ly);
   if (!run(0, in.transient)) return false;
   e.reset_observers();
-  seed_lyapunov(e, ly);
+  if (tangents)
+    e.clear_tangent_sums();
+  else
+    seed_lyapunov(e, ly);
   return run(in.transient, in.transient + in.sections);
 }
 

@@ -85,6 +85,11 @@ void ensemble<T>::seed_tangents() {
 }
 
 template <class T>
+void ensemble<T>::clear_tangent_sums() {
+  for (auto& sums : log_r) std::fill(sums.begin(), sums.end(), 0.0);
+}
+
+template <class T>
 void ensemble<T>::fill_padding() {
   coeff_version = 0;
   for (std::size_t i = lanes; i < padded; ++i) {

@@ -61,6 +61,8 @@ struct ensemble {
   void seed_twins(double eps);
   /// Sets the four tangent vectors to the scaled-state unit vectors and clears their sums.
   void seed_tangents();
+  /// Clears the tangents' log sums and keeps the vectors (aligned by a transient).
+  void clear_tangent_sums();
   /// Fills padding lanes with lane 0's coefficients and state.
   void fill_padding();
 
