@@ -39,6 +39,12 @@ std::unique_ptr<command> make_bench_command();
 std::unique_ptr<command> make_info_command();
 std::unique_ptr<command> make_params_command();
 
+/// `rotorsweep converge JOB ...`: the job at N, 2N and 4N through `run` (a command line without
+/// the program's name, its exit status back), its options expanded by `expand` (a job file).
+using command_line_runner = int (*)(const std::vector<std::string>&);
+using command_line_expander = std::vector<std::string> (*)(const std::vector<std::string>&);
+int run_converge(const std::vector<std::string>& words, command_line_runner run, command_line_expander expand);
+
 std::string human(double v);       // %.3g
 std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown
 

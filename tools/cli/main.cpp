@@ -104,8 +104,14 @@ std::vector<std::string> with_job_file(CLI::App& app, std::vector<std::string> a
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  rs::register_builtin_backends();
+// One command line (without the program's name): the subcommands, parsed and run.
+int run_command_line(const std::vector<std::string>& words) {
+  std::vector<std::string> owned{prog};
+  owned.insert(owned.end(), words.begin(), words.end());
+  std::vector<char*> argv_words;
+  for (auto& w : owned) argv_words.push_back(w.data());
+  const int argc = static_cast<int>(argv_words.size());
+  char** argv = argv_words.data();
   CLI::App app{
       "rotorsweep: massive parameter sweeps of a Jeffcott rotor whose rigid blades rub an outer ring\n"
       "(Thiery & Aidanpaa 2012). Every lane is an independent rotor; RK4 in phase; Poincare sections at 2 "
@@ -120,6 +126,8 @@ int main(int argc, char** argv) {
       "  rotorsweep lyapunov --sweep omega=0.1:1.0:500 --periods 2000 --out fig2d\n"
       "  rotorsweep map --x omega=0.3:0.9:256 --y y0=0.0100000048:0.0100002:256 --steps-per-rev 1024 --out "
       "omy0\n"
+      "  rotorsweep converge map --x omega=0.3:0.9:64 --y y0=0.0100000048:0.0100002:64 --steps-per-rev 512 "
+      "--out conv\n"
       "  rotorsweep info\n"
       "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
   std::vector<std::unique_ptr<rs::cli::command>> commands;
@@ -131,6 +139,9 @@ int main(int argc, char** argv) {
   commands.push_back(rs::cli::make_params_command());
   std::vector<CLI::App*> subcommands;
   for (auto& c : commands) subcommands.push_back(c->add(app));
+  // Listed for --help and for suggestions; run by run_converge before any parsing.
+  app.add_subcommand("converge", "run a job at N, 2N and 4N steps per revolution and report its convergence")
+      ->allow_extras();
 
   try {
     const auto args = with_job_file(app, std::vector<std::string>(argv + 1, argv + argc));
@@ -180,4 +191,32 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
     return 1;
   }
+}
+
+// The job commands' options expanded by a job file (--config), for converge.
+std::vector<std::string> expand_job(const std::vector<std::string>& words) {
+  CLI::App app;
+  std::vector<std::unique_ptr<rs::cli::command>> commands;
+  commands.push_back(rs::cli::make_sweep_command(false));
+  commands.push_back(rs::cli::make_sweep_command(true));
+  commands.push_back(rs::cli::make_map_command());
+  for (auto& c : commands) c->add(app);
+  return with_job_file(app, words);
+}
+
+int main(int argc, char** argv) {
+  rs::register_builtin_backends();
+  const std::vector<std::string> words(argv + 1, argv + argc);
+  if (!words.empty() && words[0] == "converge") {
+    try {
+      return rs::cli::run_converge(words, run_command_line, expand_job);
+    } catch (const rs::input_error& e) {
+      std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
+      return 1;
+    }
+  }
+  return run_command_line(words);
 }

@@ -153,4 +153,55 @@ void ensure_writable_dir(const std::filesystem::path& dir) {
   std::filesystem::remove(probe, ec);
 }
 
+namespace {
+template <class E>
+void append_as_doubles(std::ifstream& in, std::vector<double>& out, std::int64_t n) {
+  std::vector<E> raw(static_cast<std::size_t>(n));
+  in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size() * sizeof(E)));
+  if (!in) throw std::runtime_error("short");
+  out.assign(raw.begin(), raw.end());
+}
+}  // namespace
+
+npy_array read_npy(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  auto bad = [&](const std::string& why) {
+    return std::runtime_error(path.string() + ": not an NPY file of rotorsweep's (" + why + ")");
+  };
+  if (!in) throw std::runtime_error(path.string() + ": cannot be read");
+  char pre[10];
+  in.read(pre, 10);
+  if (!in || std::string(pre, 6) != "\x93NUMPY" || pre[6] != 1) throw bad("no NPY 1.0 magic");
+  const std::size_t len = std::uint8_t(pre[8]) | (std::size_t(std::uint8_t(pre[9])) << 8);
+  std::string dict(len, ' ');
+  in.read(dict.data(), static_cast<std::streamsize>(len));
+  if (!in || dict.find("'fortran_order': False") == std::string::npos) throw bad("header");
+  npy_array a;
+  const auto open = dict.find("'shape': ("), close = dict.find(')', open);
+  if (open == std::string::npos || close == std::string::npos) throw bad("no shape");
+  std::string dims = dict.substr(open + 10, close - open - 10);
+  for (std::size_t at = 0; at < dims.size();) {
+    const auto comma = dims.find(',', at);
+    const std::string item = dims.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    if (item.find_first_not_of(' ') != std::string::npos) a.shape.push_back(std::stoll(item));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  const std::int64_t n = elements(a.shape);
+  int kind = -1;
+  const char* names[] = {"'<f8'", "'<f4'", "'<i4'", "'|u1'"};
+  for (int k = 0; k < 4; ++k)
+    if (dict.find(names[k]) != std::string::npos) kind = k;
+  if (kind < 0) throw bad("dtype");
+  try {
+    if (kind == 0) append_as_doubles<double>(in, a.data, n);
+    if (kind == 1) append_as_doubles<float>(in, a.data, n);
+    if (kind == 2) append_as_doubles<std::int32_t>(in, a.data, n);
+    if (kind == 3) append_as_doubles<std::uint8_t>(in, a.data, n);
+  } catch (const std::runtime_error&) {
+    throw bad("shorter than its shape");
+  }
+  return a;
+}
+
 }  // namespace rotorsweep

@@ -44,6 +44,15 @@ std::string npy_header(npy_dtype dtype, const std::vector<std::int64_t>& shape);
 /// (i4) or uint8 (u1), atomically.
 void write_npy(const std::filesystem::path& path, std::span<const double> data,
                const std::vector<std::int64_t>& shape, npy_dtype dtype = npy_dtype::f8);
+/// An NPY array read back as doubles (any dtype rotorsweep writes), with its shape.
+struct npy_array {
+  std::vector<double> data;
+  std::vector<std::int64_t> shape;
+};
+/// Reads an NPY 1.0 file of rotorsweep's (little-endian f8, f4, i4 or u1, C order); throws
+/// std::runtime_error naming the file if it is not one.
+npy_array read_npy(const std::filesystem::path& path);
+
 /// Writes bytes as uint8, atomically.
 void write_npy(const std::filesystem::path& path, std::span<const std::uint8_t> data,
                const std::vector<std::int64_t>& shape);
