@@ -1,8 +1,9 @@
 // Contact steps split at their crossings (--contact-steps split): the force has a kink where a
 // blade enters or leaves the ring and a jump where its friction changes sign, and a fixed RK4
 // step across either loses its order. A step that crosses is redone as sub-steps between the
-// crossings, each with the contact set of its start held (a smooth force), the crossings
-// located to a few ulps of the step. The step still ends on the common phase grid.
+// crossings, each with the contact set of its start held (a smooth force). The crossings are
+// located on a cubic through a piece's ends, a jump's refined on the real sub-step, far below
+// the step's own error. The step still ends on the common phase grid.
 #pragma once
 
 #include <cmath>
@@ -346,6 +347,15 @@ ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const 
     } else {
       held_substep<Law, 0>(q.s1, static_cast<state4<E>*>(nullptr), p, t0, nb, a, E(1), cs);
     }
+    // The cubic's rates at its ends, from the held rhs (d/du of its half-step increments).
+    auto rates = [&] {
+      const E rate = E(2) * (E(1) - a);
+      held_rhs<Law, false>(q.s0, p, t0, nb, turn_of(a * p.split_h), cs, q.d0);
+      held_rhs<Law, false>(q.s1, p, t0, nb, turn_of(p.split_h), cs, q.d1);
+      q.d0 = {rate * q.d0.x, rate * q.d0.y, rate * q.d0.vx, rate * q.d0.vy};
+      q.d1 = {rate * q.d1.x, rate * q.d1.y, rate * q.d1.vx, rate * q.d1.vy};
+      have_rates = true;
+    };
     // The earliest event whose function has left its side by the end of the step, or, on
     // the first piece, by its middle (a graze in and out within the step).
     step_event first;
@@ -358,14 +368,7 @@ ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const 
         const blade_events<E> g = events_at(z, p, t0, j, r);
         for (int kind = 0; kind < 2; ++kind) {
           if (!left_side(g, cs, j, kind)) continue;
-          if (!have_rates) {
-            const E rate = E(2) * (E(1) - a);  // d/du of the held rhs's half-step increments
-            held_rhs<Law, false>(q.s0, p, t0, nb, turn_of(a * p.split_h), cs, q.d0);
-            held_rhs<Law, false>(q.s1, p, t0, nb, turn_of(p.split_h), cs, q.d1);
-            q.d0 = {rate * q.d0.x, rate * q.d0.y, rate * q.d0.vx, rate * q.d0.vy};
-            q.d1 = {rate * q.d1.x, rate * q.d1.y, rate * q.d1.vx, rate * q.d1.vy};
-            have_rates = true;
-          }
+          if (!have_rates) rates();
           const step_event ev{j, kind};
           // A kink's error grows as the cube of the distance by which its crossing is missed,
           // so 1/4096 of a step is ample; a jump's crossing is refined on the real sub-step.
@@ -378,13 +381,8 @@ ROTORSWEEP_HD ROTORSWEEP_RARE void split_step(state4<E>& s, state4<E>* y, const 
     };
     if (piece < max_pieces) {
       search(2);
-      if (first.j < 0 && piece == 1 && !have_rates) {
-        const E rate = E(2);
-        held_rhs<Law, false>(q.s0, p, t0, nb, turn_of(E(0)), cs, q.d0);
-        held_rhs<Law, false>(q.s1, p, t0, nb, turn_of(p.split_h), cs, q.d1);
-        q.d0 = {rate * q.d0.x, rate * q.d0.y, rate * q.d0.vx, rate * q.d0.vy};
-        q.d1 = {rate * q.d1.x, rate * q.d1.y, rate * q.d1.vx, rate * q.d1.vy};
-        have_rates = true;
+      if (first.j < 0 && piece == 1) {
+        if (!have_rates) rates();
         search(1);
       }
     }
