@@ -5,6 +5,8 @@
 
 #include <cuda_runtime.h>
 
+#include <type_traits>
+
 #include "launch.hpp"
 #include "rotorsweep/kernels/rotor/advance_lane.hpp"
 #include "tuning.hpp"
@@ -18,12 +20,16 @@ constexpr int min_blocks = kernels::tangents_of(Mode) == 4   ? tuning.min_blocks
                            : sizeof(T) == 8                  ? tuning.min_blocks_double
                                                              : tuning.min_blocks_float;
 
-template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, class T>
+// Split: the kernel of --contact-steps split (its steps that cross are split).
+template <bool Split>
+using schedule_of = warp_schedule<std::conditional_t<Split, device_split_reads, device_reads>>;
+
+template <kernels::contact_law Law, int Blades, kernels::lyapunov_mode Mode, bool Split, class T>
 __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, Mode>)
     advance_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   // The warp's threads with a lane take their steps in batches (warp_batch.hpp).
-  const warp_schedule warp{__ballot_sync(0xffffffffu, i < d.lanes)};
+  const schedule_of<Split> warp{__ballot_sync(0xffffffffu, i < d.lanes)};
   if (i < d.lanes)
     kernels::advance_lane<Law, Blades, Mode, tuning.window>(d.soa, i, table, blades, N, revs, d.out, eps,
                                                             warp);
@@ -35,7 +41,7 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, Mode>)
 // pixels instead of 32, and a pixel's base and twin meet the ring at the same steps, so fewer
 // of a warp's steps diverge into the stages (1.28-1.39x over one thread stepping the base and
 // then the twin). Per trajectory the arithmetic is advance_lane's.
-template <kernels::contact_law Law, int Blades, class T>
+template <kernels::contact_law Law, int Blades, bool Split, class T>
 __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, kernels::lyapunov_mode::twin>)
     twin_pairs_kernel(device_lanes<T> d, const T* __restrict__ table, int blades, int N, int revs, T eps) {
   const long long t = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -44,7 +50,7 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, kernels::lyap
   // A pair is active or idle as a whole; the shuffles name only the active threads.
   const unsigned active = __ballot_sync(0xffffffffu, i < d.lanes);
   if (i >= d.lanes) return;
-  const warp_schedule warp{active};
+  const schedule_of<Split> warp{active};
   const auto& s0 = d.soa;
   const kernels::lane_coeffs<T> p = kernels::load_lane_coeffs(s0, i);
   kernels::state4<T> s = twin ? kernels::state4<T>{s0.tx[i], s0.ty[i], s0.tvx[i], s0.tvy[i]}
@@ -81,16 +87,23 @@ template <class T, kernels::lyapunov_mode Mode>
 void launch_kernels(const device_lanes<T>& d, const kernel_launch<T>& k) {
   const std::size_t threads = Mode == kernels::lyapunov_mode::twin ? 2 * k.lanes : k.lanes;
   const auto blocks = static_cast<unsigned>((threads + tuning.block_size - 1) / tuning.block_size);
-  kernels::dispatch_model(k.law, k.blades, [&](auto law, auto blades) {
-    constexpr auto L = decltype(law)::value;
-    constexpr int B = decltype(blades)::value;
-    if constexpr (Mode == kernels::lyapunov_mode::twin)
-      twin_pairs_kernel<L, B, T>
-          <<<blocks, tuning.block_size, 0, k.stream>>>(d, k.table, k.blades, k.steps_per_rev, k.revs, k.eps);
-    else
-      advance_kernel<L, B, Mode, T>
-          <<<blocks, tuning.block_size, 0, k.stream>>>(d, k.table, k.blades, k.steps_per_rev, k.revs, k.eps);
-  });
+  auto launch = [&](auto split) {
+    constexpr bool S = decltype(split)::value;
+    kernels::dispatch_model(k.law, k.blades, [&](auto law, auto blades) {
+      constexpr auto L = decltype(law)::value;
+      constexpr int B = decltype(blades)::value;
+      if constexpr (Mode == kernels::lyapunov_mode::twin)
+        twin_pairs_kernel<L, B, S, T><<<blocks, tuning.block_size, 0, k.stream>>>(
+            d, k.table, k.blades, k.steps_per_rev, k.revs, k.eps);
+      else
+        advance_kernel<L, B, Mode, S, T><<<blocks, tuning.block_size, 0, k.stream>>>(
+            d, k.table, k.blades, k.steps_per_rev, k.revs, k.eps);
+    });
+  };
+  if (k.split)
+    launch(std::true_type{});
+  else
+    launch(std::false_type{});
 }
 
 }  // namespace rotorsweep::cuda

@@ -70,8 +70,11 @@ struct stage_entry {
 
 /// The table reads of a GPU thread (kernels' Reads): a fixed blade count's screen entries in
 /// registers, and in float its stage entries too (in double the exponential laws' kernels
-/// then spilled more).
+/// then spilled more). Its kernels take fixed contact steps: the split steps' code in a
+/// kernel costs its fixed steps a third of their speed (registers), so they have kernels of
+/// their own (device_split_reads).
 struct device_reads {
+  static constexpr bool split_steps = false;
   template <int Blades, int Phase, class S>
   ROTORSWEEP_HD ROTORSWEEP_INLINE static auto stage(const S* t) {
 #if defined(__CUDA_ARCH__)
@@ -94,6 +97,11 @@ struct device_reads {
     return entry;
 #endif
   }
+};
+
+/// device_reads for the kernels of --contact-steps split.
+struct device_split_reads : device_reads {
+  static constexpr bool split_steps = true;
 };
 
 }  // namespace rotorsweep::cuda

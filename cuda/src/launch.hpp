@@ -26,6 +26,7 @@ struct kernel_launch {
   int blades, steps_per_rev, revs;
   T eps;
   std::size_t lanes;
+  bool split = false;  // --contact-steps split: the kernels that split crossing steps
 };
 
 /// Launches the kernels of mode Mode for every lane of d (defined per precision and mode).

@@ -160,7 +160,15 @@ class range_runner {
     transfer(p, true);
     if (plan_.pieced && p.c == begin_) check(cudaEventRecord(g_.first, st), "cudaEventRecord");
     check(cudaEventRecord(p.sl.start, st), "cudaEventRecord");
-    kernel_launch<T> kl{st, p.b.table, e_.law, e_.blades, t_.steps_per_rev, 0, static_cast<T>(req_.eps), p.m};
+    kernel_launch<T> kl{st,
+                        p.b.table,
+                        e_.law,
+                        e_.blades,
+                        t_.steps_per_rev,
+                        0,
+                        static_cast<T>(req_.eps),
+                        p.m,
+                        e_.stepping == kernels::contact_steps::split};
     // At least one launch: a call of no revolutions still goes through its kernel.
     int r0 = 0;
     do {

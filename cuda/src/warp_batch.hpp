@@ -181,10 +181,11 @@ __device__ __forceinline__ void warp_revolution(state4<T>& s, step_observers<T>&
 }
 
 /// The kernels' schedule (Sched) for the threads of a warp: revolutions through
-/// warp_revolutions, table entries through device_reads.
+/// warp_revolutions, table entries through Reads (device_reads, device_split_reads).
+template <class Reads = device_reads>
 struct warp_schedule {
   static constexpr bool takes_revolutions = true;
-  using reads = device_reads;
+  using reads = Reads;
   unsigned warp;  // the threads that call together
   ROTORSWEEP_HD ROTORSWEEP_INLINE bool active() const { return warp != 0; }
   template <int Blades, int Window, class T, class S, class Matrix, class Stages>

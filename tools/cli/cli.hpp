@@ -43,7 +43,8 @@ std::unique_ptr<command> make_params_command();
 /// the program's name, its exit status back), its options expanded by `expand` (a job file).
 using command_line_runner = int (*)(const std::vector<std::string>&);
 using command_line_expander = std::vector<std::string> (*)(const std::vector<std::string>&);
-int run_converge(const std::vector<std::string>& words, command_line_runner run, command_line_expander expand);
+int run_converge(const std::vector<std::string>& words, command_line_runner run,
+                 command_line_expander expand);
 
 std::string human(double v);       // %.3g
 std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown

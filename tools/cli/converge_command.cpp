@@ -75,7 +75,8 @@ struct quantity_runs {
   std::vector<std::int64_t> shape;
 };
 
-quantity_runs gather(const std::string& job, const std::string& observables, const std::vector<fs::path>& dirs) {
+quantity_runs gather(const std::string& job, const std::string& observables,
+                     const std::vector<fs::path>& dirs) {
   quantity_runs q;
   const bool map = job == "map";
   const bool sections = job == "bifurcation";
@@ -113,19 +114,25 @@ quantity_runs gather(const std::string& job, const std::string& observables, con
 
 void print_summary(const std::string& job, const std::string& quantity, const std::vector<int>& steps,
                    const convergence_report& r) {
-  std::printf("converge %s at N = %d, %d, %d: %s\n", job.c_str(), steps[0], steps[1], steps[2], quantity.c_str());
-  std::printf("  regular    %8zu  observed order median %.2f; error of the N = %d run: median %.2g, largest %.2g",
-              r.regular, r.median_order, steps[2], r.median_error, r.max_error);
-  if (r.pre_asymptotic) std::printf(" (%zu with order < 1: error there is the 2N-4N difference)", r.pre_asymptotic);
-  std::printf("\n  irregular  %8zu  (aperiodic or chaotic; reported apart) 2N-4N difference: median %.2g, largest %.2g\n",
-              r.irregular, r.irregular_median_error, r.irregular_max_error);
+  std::printf("converge %s at N = %d, %d, %d: %s\n", job.c_str(), steps[0], steps[1], steps[2],
+              quantity.c_str());
+  std::printf(
+      "  regular    %8zu  observed order median %.2f; error of the N = %d run: median %.2g, largest %.2g",
+      r.regular, r.median_order, steps[2], r.median_error, r.max_error);
+  if (r.pre_asymptotic)
+    std::printf(" (%zu with order < 1: error there is the 2N-4N difference)", r.pre_asymptotic);
+  std::printf(
+      "\n  irregular  %8zu  (aperiodic or chaotic; reported apart) 2N-4N difference: median %.2g, largest "
+      "%.2g\n",
+      r.irregular, r.irregular_median_error, r.irregular_max_error);
   std::printf("  flagged    %8zu\n", r.flagged);
   std::fflush(stdout);
 }
 
 }  // namespace
 
-int run_converge(const std::vector<std::string>& words, command_line_runner run, command_line_expander expand) {
+int run_converge(const std::vector<std::string>& words, command_line_runner run,
+                 command_line_expander expand) {
   if (words.size() < 2 || words[1] == "-h" || words[1] == "--help") {
     std::fputs(converge_help, stdout);
     return 0;
@@ -156,7 +163,8 @@ int run_converge(const std::vector<std::string>& words, command_line_runner run,
   const std::string observables = last_value(expanded, "--observables");
   if (job == "map" && !observables.empty() && observables.find("mle") == std::string::npos &&
       observables.find("amplitude") == std::string::npos)
-    throw input_error("converge map: --observables must include mle or amplitude, the quantities it compares");
+    throw input_error(
+        "converge map: --observables must include mle or amplitude, the quantities it compares");
   // The job's identity: its words without the ones converge sets itself.
   std::vector<std::string> base = without(without(job_words, "--out"), "--steps-per-rev");
   std::string identity = "[";
@@ -176,7 +184,8 @@ int run_converge(const std::vector<std::string>& words, command_line_runner run,
     sub.insert(sub.end(), {"--steps-per-rev", std::to_string(steps[k]), "--out", dirs.back().string()});
     // Continued where a run stopped; --overwrite instead recomputes every run.
     if (!has_word(sub, "--resume") && !has_word(sub, "--overwrite")) sub.push_back("--resume");
-    std::fprintf(stderr, "%s: converge: run %d of 3, N = %d -> %s\n", prog, k + 1, steps[k], dirs.back().c_str());
+    std::fprintf(stderr, "%s: converge: run %d of 3, N = %d -> %s\n", prog, k + 1, steps[k],
+                 dirs.back().c_str());
     const int rc = run(sub);
     if (rc != 0) {
       if (rc == 130)

@@ -27,7 +27,9 @@ lyapunov_method parse_lyapunov_method(std::string_view t) {
                     "' (known: twin, variational, tangent)");
 }
 
-std::string to_string(kernels::contact_steps c) { return c == kernels::contact_steps::split ? "split" : "fixed"; }
+std::string to_string(kernels::contact_steps c) {
+  return c == kernels::contact_steps::split ? "split" : "fixed";
+}
 
 kernels::contact_steps parse_contact_steps(std::string_view t) {
   if (t == "split") return kernels::contact_steps::split;
@@ -119,8 +121,8 @@ double table_bytes(precision p, int steps_per_rev, int blades) {
   return (p == precision::float64 ? 8.0 : 4.0) * double(kernels::table_values(steps_per_rev, blades));
 }
 
-void check_run_settings(const integrator_settings& in, const start_settings& st,
-                        const lyapunov_settings& ly, precision prec) {
+void check_run_settings(const integrator_settings& in, const start_settings& st, const lyapunov_settings& ly,
+                        precision prec) {
   if (in.steps_per_rev < 4 || in.steps_per_rev > (1 << 24))
     throw input_error(field("steps_per_rev") + " must be in 4..16777216, got " +
                       std::to_string(in.steps_per_rev));
@@ -142,8 +144,8 @@ void check_run_settings(const integrator_settings& in, const start_settings& st,
   if (ly.twin() && prec == precision::float32)
     throw input_error(field("method") + " twin needs " + field("precision") +
                       " double: in float the twin collapses onto its base (eps below the rounding) or, "
-                      "with an eps float resolves, leaves the linear range; use " + field("method") +
-                      " tangent or variational, which are as exact in float as in double");
+                      "with an eps float resolves, leaves the linear range; use " +
+                      field("method") + " tangent or variational, which are as exact in float as in double");
 }
 
 void check_spec(const bifurcation_spec& spec) {

@@ -150,14 +150,15 @@ void check_convergence_folder(const std::string& dir, const std::string& identit
                       " holds a convergence run of another job (see converge.json); give a new folder");
 }
 
-void begin_convergence_folder(const std::string& dir, const std::string& identity, const std::vector<int>& steps) {
+void begin_convergence_folder(const std::string& dir, const std::string& identity,
+                              const std::vector<int>& steps) {
   fs::create_directories(dir);
   write_file_atomic(fs::path(dir) / "converge.json", manifest(identity, steps).dump(2) + "\n");
 }
 
-void write_convergence_outputs(const std::string& dir, const std::string& identity, const std::vector<int>& steps,
-                               const std::string& quantity, const std::vector<std::int64_t>& shape,
-                               const convergence_report& r) {
+void write_convergence_outputs(const std::string& dir, const std::string& identity,
+                               const std::vector<int>& steps, const std::string& quantity,
+                               const std::vector<std::int64_t>& shape, const convergence_report& r) {
   const fs::path d(dir);
   write_npy(d / "order.npy", r.order, shape);
   write_npy(d / "error.npy", r.error, shape);

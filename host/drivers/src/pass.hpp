@@ -50,10 +50,9 @@ void seed_lyapunov(ensemble<T>& e, const lyapunov_settings& ly) {
 // sections are kept for revolutions >= record_from. Tangent vectors are seeded before the
 // transient and carried through it, so that the recorded revolutions start from vectors
 // aligned with the orbit's most expanding directions (seeded at its end, a vector takes
-// hundreds of revolutions to turn on a grazing orbit); only their sums are cleared then. Calls go in chunks of
-// about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin
-// counts as a lane). stop() is asked before every call; true ends the pass, which then
-// returns false.
+// hundreds of revolutions to turn on a grazing orbit); only their sums are cleared then. Calls go in chunks
+// of about be.lane_steps_per_call() lane-steps; after each, after_call(lane_steps) (a twin counts as a lane).
+// stop() is asked before every call; true ends the pass, which then returns false.
 template <class T, class Stop, class After>
 bool run_pass(ensemble<T>& e, const trig_table<T>& table, backend& be, const integrator_settings& in,
               const lyapunov_settings& ly, int record_from, Stop&& stop, After&& after_call) {

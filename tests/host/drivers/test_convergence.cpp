@@ -27,7 +27,8 @@ TEST(convergence, a_fourth_order_quantity_gives_order_four_and_its_true_error) {
     EXPECT_NEAR(rep.order[i], 4.0, 1e-6);
     // The 4N run's true error, relative to the sample's size in that group.
     double truth = 0;
-    for (int k = 0; k < 2; ++k) truth = std::max(truth, 3e4 * std::pow(400, -4.0) / std::fabs(r.fine[2 * i + k]));
+    for (int k = 0; k < 2; ++k)
+      truth = std::max(truth, 3e4 * std::pow(400, -4.0) / std::fabs(r.fine[2 * i + k]));
     EXPECT_NEAR(rep.error[i], truth, 1e-3 * truth) << i;
   }
   EXPECT_NEAR(rep.median_order, 4.0, 1e-6);

@@ -115,7 +115,8 @@ struct event_located_reference {
 
 // Largest difference in the scaled state (x/delta, v/(delta w_n)), relative to the orbit's
 // largest scaled magnitude (the "relative error").
-double relative_error(const std::vector<double>& a, const std::vector<double>& ref, const rs::model_params& p) {
+double relative_error(const std::vector<double>& a, const std::vector<double>& ref,
+                      const rs::model_params& p) {
   const double d = p.R - p.L, v = d * p.omega_n();
   double num = 0, den = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -197,7 +198,8 @@ TEST_P(contact_steps_test, without_contact_both_modes_are_the_same_fourth_order_
   auto exact = [&](double x0, double v0, double t, double& x, double& v) {
     const double A = x0, B = (v0 + zeta_w * x0) / wd, e = std::exp(-zeta_w * t);
     x = e * (A * std::cos(wd * t) + B * std::sin(wd * t));
-    v = e * (-zeta_w * (A * std::cos(wd * t) + B * std::sin(wd * t)) + wd * (-A * std::sin(wd * t) + B * std::cos(wd * t)));
+    v = e * (-zeta_w * (A * std::cos(wd * t) + B * std::sin(wd * t)) +
+             wd * (-A * std::sin(wd * t) + B * std::cos(wd * t)));
   };
   std::vector<double> ref;
   for (int rev = 1; rev <= 4; ++rev) {

@@ -17,7 +17,8 @@ namespace rs = rotorsweep;
 
 namespace {
 
-rs::bifurcation_spec grazing_spec(int transient, int sections, rs::kernels::contact_steps mode, int N = 4096) {
+rs::bifurcation_spec grazing_spec(int transient, int sections, rs::kernels::contact_steps mode,
+                                  int N = 4096) {
   rs::bifurcation_spec s;
   s.params = rs::preset("paper");
   rs::apply_assignment(s.params, "omega=0.74");

@@ -51,10 +51,11 @@ convergence_report assess_convergence(const convergence_runs& runs);
 /// (continued); input_error otherwise, naming what is there.
 void check_convergence_folder(const std::string& dir, const std::string& identity);
 /// Writes converge.json, not complete, for `identity` at `steps`.
-void begin_convergence_folder(const std::string& dir, const std::string& identity, const std::vector<int>& steps);
+void begin_convergence_folder(const std::string& dir, const std::string& identity,
+                              const std::vector<int>& steps);
 /// The arrays and the summary; converge.json marked complete last.
-void write_convergence_outputs(const std::string& dir, const std::string& identity, const std::vector<int>& steps,
-                               const std::string& quantity, const std::vector<std::int64_t>& shape,
-                               const convergence_report& report);
+void write_convergence_outputs(const std::string& dir, const std::string& identity,
+                               const std::vector<int>& steps, const std::string& quantity,
+                               const std::vector<std::int64_t>& shape, const convergence_report& report);
 
 }  // namespace rotorsweep

@@ -43,14 +43,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto crossed_step(const state4<T>& s0, const sta
   return crossed & touched;
 }
 
+/// Whether steps read through Reads may be split (a GPU has kernels of each kind; the CPU
+/// decides by p.split_h alone).
+template <class Reads>
+constexpr bool splits_steps() {
+  if constexpr (requires { Reads::split_steps; })
+    return Reads::split_steps;
+  else
+    return true;
+}
+
 /// Where p.split_h is set: the lanes whose step crossed are redone from (s0, y0) by
 /// split_step, one lane at a time (a SIMD batch hands its crossing lanes to the scalar code,
 /// so a lane's bits do not depend on its neighbours).
 template <contact_law Law, int Blades, int V, class T, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void split_crossings(const state4<T>& s0, state4<T>& s, const state4<T>& k1,
-                                                     const state4<T>* y0,
-                                                     state4<T>* y, const lane_coeffs<T>& p, const S* t0,
-                                                     const S* t1, int blades, const T (&f)[4]) {
+                                                     const state4<T>* y0, state4<T>* y,
+                                                     const lane_coeffs<T>& p, const S* t0, const S* t1,
+                                                     int blades, const T (&f)[4]) {
   if (!any(p.split_h > T(0))) return;
   const auto crossed = crossed_step<Blades>(s0, s, p, t0, t1, blades, f);
   if (!any(crossed)) return;
@@ -80,13 +90,16 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
   const auto h = Reads::template stage<Blades, 1>(th);
   rhs_at<Law, Blades, false>(plus(s, k1), p, h, blades, k2, f[1]);
   rhs_at<Law, Blades, false>(plus(s, k2), p, h, blades, k3, f[2]);
-  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, Reads::template stage<Blades, 2>(t1), blades, k4, f[3]);
+  rhs_at<Law, Blades, false>(plus(s, plus(k3, k3)), p, Reads::template stage<Blades, 2>(t1), blades, k4,
+                             f[3]);
   const state4<T> s0 = s;
   s.x += third * (k1.x + k4.x + T(2) * (k2.x + k3.x));
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  split_crossings<Law, Blades, 0>(s0, s, k1, static_cast<const state4<T>*>(nullptr), static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
+  if constexpr (splits_steps<Reads>())
+    split_crossings<Law, Blades, 0>(s0, s, k1, static_cast<const state4<T>*>(nullptr),
+                                    static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
 }
 
 /// The same step, taken as the contact-free matrix step by every lane that clear_of_ring
@@ -160,7 +173,8 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  split_crossings<Law, Blades, V>(s0, s, k1, y0, y, p, t0, t1, blades, f);
+  if constexpr (splits_steps<Reads>())
+    split_crossings<Law, Blades, V>(s0, s, k1, y0, y, p, t0, t1, blades, f);
 }
 
 /// The same with the contact-free step where clear_of_ring clears the lane: there the

@@ -41,8 +41,19 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE phase_turn<E> turn_of(E theta) {
   // A sub-step's turn is at most one step (2 pi / N): Taylor series, exact to rounding for
   // |theta| <= 1/4 and far cheaper than the library's sin and cos.
   const E t2 = theta * theta;
-  const E sn = theta * (E(1) + t2 * (E(-1.0 / 6) + t2 * (E(1.0 / 120) + t2 * (E(-1.0 / 5040) + t2 * (E(1.0 / 362880) + t2 * (E(-1.0 / 39916800) + t2 * E(1.0 / 6227020800)))))));
-  const E omc = t2 * (E(0.5) + t2 * (E(-1.0 / 24) + t2 * (E(1.0 / 720) + t2 * (E(-1.0 / 40320) + t2 * (E(1.0 / 3628800) + t2 * (E(-1.0 / 479001600) + t2 * E(1.0 / 87178291200)))))));
+  const E sn =
+      theta *
+      (E(1) + t2 * (E(-1.0 / 6) +
+                    t2 * (E(1.0 / 120) +
+                          t2 * (E(-1.0 / 5040) + t2 * (E(1.0 / 362880) + t2 * (E(-1.0 / 39916800) +
+                                                                               t2 * E(1.0 / 6227020800)))))));
+  const E omc =
+      t2 *
+      (E(0.5) +
+       t2 * (E(-1.0 / 24) +
+             t2 * (E(1.0 / 720) +
+                   t2 * (E(-1.0 / 40320) +
+                         t2 * (E(1.0 / 3628800) + t2 * (E(-1.0 / 479001600) + t2 * E(1.0 / 87178291200)))))));
   return {E(1) - omc, sn, omc};
 }
 
@@ -229,8 +240,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE E held_value(const state4<E>& z, const lane_coef
 /// until two estimates agree to tol. At lo the function may sit a rounding on the wrong side
 /// (an event just flipped there), which counts as held.
 template <class E, class S>
-ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_on_cubic(const held_cubic<E>& q, const lane_coeffs<E>& p, const S* t0,
-                                                  E lo, E hi, const contact_set& cs, step_event ev, E tol) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE E locate_on_cubic(const held_cubic<E>& q, const lane_coeffs<E>& p,
+                                                  const S* t0, E lo, E hi, const contact_set& cs,
+                                                  step_event ev, E tol) {
   bool left;
   E glo = held_value(q.at(lo), p, t0, q.fraction(lo), cs, ev, left);
   E ghi = held_value(q.at(hi), p, t0, q.fraction(hi), cs, ev, left);
@@ -272,7 +284,8 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE E refine_crossing(const held_cubic<E>& q, const 
   const E du = E(sizeof(E) == 4 ? 1e-2 : 1e-4);
   const E ul = u > du ? u - du : E(0), ur = u + du < E(1) ? u + du : E(1);
   const E slope = (held_value(q.at(ur), p, t0, q.fraction(ur), cs, ev, left) -
-                   held_value(q.at(ul), p, t0, q.fraction(ul), cs, ev, left)) / (ur - ul);
+                   held_value(q.at(ul), p, t0, q.fraction(ul), cs, ev, left)) /
+                  (ur - ul);
   if (!(slope < E(0))) return t;  // a graze: the cubic's root stands
   const E u2 = u - g / slope;
   if (!(u2 > E(0) && u2 < E(1)) || u2 == u) return t;
@@ -438,13 +451,13 @@ inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, 
 #define ROTORSWEEP_STORE_FIELD(name) p.name.store_aligned(c[k++]);
   ROTORSWEEP_COEFF_FIELDS(ROTORSWEEP_STORE_FIELD)
 #undef ROTORSWEEP_STORE_FIELD
-  auto put = [](const state4<T>& z, E (&to)[4][W]) {
+  auto put = [](const state4<T>& z, E(&to)[4][W]) {
     z.x.store_aligned(to[0]);
     z.y.store_aligned(to[1]);
     z.vx.store_aligned(to[2]);
     z.vy.store_aligned(to[3]);
   };
-  auto get = [](const E (&from)[4][W]) {
+  auto get = [](const E(&from)[4][W]) {
     return state4<T>{T::load_aligned(from[0]), T::load_aligned(from[1]), T::load_aligned(from[2]),
                      T::load_aligned(from[3])};
   };
@@ -464,7 +477,8 @@ inline void split_lanes(const Mask& crossed, const state4<T>& s0, state4<T>& s, 
     state4<E> z{st0[0][j], st0[1][j], st0[2][j], st0[3][j]};
     state4<E> yz[Y];
     for (int v = 0; v < V; ++v) yz[v] = {sy0[v][0][j], sy0[v][1][j], sy0[v][2][j], sy0[v][3][j]};
-    const fixed_step<E> fx{{st[0][j], st[1][j], st[2][j], st[3][j]}, {sk1[0][j], sk1[1][j], sk1[2][j], sk1[3][j]}};
+    const fixed_step<E> fx{{st[0][j], st[1][j], st[2][j], st[3][j]},
+                           {sk1[0][j], sk1[1][j], sk1[2][j], sk1[3][j]}};
     split_step<Law, V, E, S, T>(z, yz, q, t0, nb, fx);
     st[0][j] = z.x, st[1][j] = z.y, st[2][j] = z.vx, st[3][j] = z.vy;
     for (int v = 0; v < V; ++v)
