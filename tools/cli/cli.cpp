@@ -105,7 +105,7 @@ void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& s
   sc->add_option("--contact-steps", r.contact_steps,
                  "fixed: one RK4 step, first or second order where a blade meets the ring; split: "
                  "a step that crosses the ring's edge or turns a friction is split there, fourth "
-                 "order, about 1.7x the time of a map (docs/accuracy.md)")
+                 "order, a map's time 1.7x on the CPU, 4.5x on a GPU (docs/accuracy.md)")
       ->capture_default_str();
   sc->add_option("--initial", r.initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
   sc->add_option("--starts", start.starts,
