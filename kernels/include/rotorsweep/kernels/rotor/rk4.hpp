@@ -45,13 +45,11 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto crossed_step(const state4<T>& s0, const sta
 
 /// Whether steps read through Reads may be split (a GPU has kernels of each kind; the CPU
 /// decides by p.split_h alone).
+template <class Reads, class = void>
+struct splits_steps : std::true_type {};
 template <class Reads>
-constexpr bool splits_steps() {
-  if constexpr (requires { Reads::split_steps; })
-    return Reads::split_steps;
-  else
-    return true;
-}
+struct splits_steps<Reads, std::void_t<decltype(Reads::split_steps)>>
+    : std::bool_constant<Reads::split_steps> {};
 
 /// Where p.split_h is set: the lanes whose step crossed are redone from (s0, y0) by
 /// split_step, one lane at a time (a SIMD batch hands its crossing lanes to the scalar code,
@@ -97,7 +95,7 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_stages(state4<T>& s, const lane_coeffs<T>
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  if constexpr (splits_steps<Reads>())
+  if constexpr (splits_steps<Reads>::value)
     split_crossings<Law, Blades, 0>(s0, s, k1, static_cast<const state4<T>*>(nullptr),
                                     static_cast<state4<T>*>(nullptr), p, t0, t1, blades, f);
 }
@@ -173,7 +171,7 @@ ROTORSWEEP_HD ROTORSWEEP_COLD void rk4_tangent_stages(state4<T>& s, state4<T>* y
   s.y += third * (k1.y + k4.y + T(2) * (k2.y + k3.y));
   s.vx += third * (k1.vx + k4.vx + T(2) * (k2.vx + k3.vx));
   s.vy += third * (k1.vy + k4.vy + T(2) * (k2.vy + k3.vy));
-  if constexpr (splits_steps<Reads>())
+  if constexpr (splits_steps<Reads>::value)
     split_crossings<Law, Blades, V>(s0, s, k1, y0, y, p, t0, t1, blades, f);
 }
 
