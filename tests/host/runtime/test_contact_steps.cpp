@@ -173,7 +173,8 @@ TEST_P(contact_steps_test, split_steps_converge_at_fourth_order_where_fixed_step
                 s2048, s4096, s8192, split_order, f2048, f8192, fixed_order);
     EXPECT_LT(s1024, 1e-3) << "omega " << omega;
     EXPECT_LT(s4096, 1e-5) << "omega " << omega;
-    EXPECT_GT(split_order, 3.3) << "omega " << omega;
+    // 0.62 is in its asymptotic range by N = 2048; 0.30 only from 8192 (4.0 up to 16384).
+    EXPECT_GT(split_order, omega > 0.5 ? 3.5 : 3.3) << "omega " << omega;
     EXPECT_LT(fixed_order, 2.5) << "omega " << omega;
     EXPECT_GT(f8192, 10 * s8192) << "omega " << omega;
   }
