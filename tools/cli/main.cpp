@@ -104,6 +104,20 @@ std::vector<std::string> with_job_file(CLI::App& app, std::vector<std::string> a
 
 }  // namespace
 
+// run(), its errors as one line: bad input exits 2, a failed run 1.
+template <class Run>
+int reporting_errors(Run&& run) {
+  try {
+    return run();
+  } catch (const rs::input_error& e) {
+    std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
+    return 1;
+  }
+}
+
 // One command line (without the program's name): the subcommands, parsed and run.
 int run_command_line(const std::vector<std::string>& words) {
   std::vector<std::string> owned{prog};
@@ -180,17 +194,11 @@ int run_command_line(const std::vector<std::string>& words) {
     return 2;
   }
 
-  try {
+  return reporting_errors([&] {
     for (std::size_t i = 0; i < commands.size(); ++i)
       if (subcommands[i]->parsed()) return commands[i]->run({argc, argv});
     return 2;
-  } catch (const rs::input_error& e) {
-    std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
-    return 1;
-  }
+  });
 }
 
 // The job commands' options expanded by a job file (--config), for converge.
@@ -207,16 +215,7 @@ std::vector<std::string> expand_job(const std::vector<std::string>& words) {
 int main(int argc, char** argv) {
   rs::register_builtin_backends();
   const std::vector<std::string> words(argv + 1, argv + argc);
-  if (!words.empty() && words[0] == "converge") {
-    try {
-      return rs::cli::run_converge(words, run_command_line, expand_job);
-    } catch (const rs::input_error& e) {
-      std::fprintf(stderr, "%s: error: %s\n", prog, e.with_flags().c_str());
-      return 2;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: failed: %s\n", prog, e.what());
-      return 1;
-    }
-  }
+  if (!words.empty() && words[0] == "converge")
+    return reporting_errors([&] { return rs::cli::run_converge(words, run_command_line, expand_job); });
   return run_command_line(words);
 }

@@ -8,6 +8,7 @@
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/kernels/rotor/model.hpp"
+#include "section_difference.hpp"
 
 namespace rs = rotorsweep;
 
@@ -68,17 +69,10 @@ rs::bifurcation_spec small_spec(const std::string& axis, int N, int transient, i
   return s;
 }
 
-// Largest difference of two section arrays in the scaled state (x/delta, v/(delta w_n)),
-// relative to the largest scaled magnitude.
+// Largest difference of two section arrays in the scaled state (x/delta, v/(delta w_n)) of
+// the paper's preset, relative to the largest scaled magnitude.
 double scaled_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  const double d = 0.01, v = 0.1;
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double sc = (i % 4) < 2 ? d : v;
-    num = std::max(num, std::fabs(a[i] - b[i]) / sc);
-    den = std::max(den, std::fabs(b[i]) / sc);
-  }
-  return num / den;
+  return rotorsweep::testing::scaled_relative_difference(a, b, 0.01, 0.1);
 }
 
 }  // namespace

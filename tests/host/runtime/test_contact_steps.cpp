@@ -10,6 +10,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/kernels/rotor/model.hpp"
+#include "section_difference.hpp"
 
 namespace rs = rotorsweep;
 using rs::kernels::contact_steps;
@@ -117,14 +118,8 @@ struct event_located_reference {
 // largest scaled magnitude (the "relative error").
 double relative_error(const std::vector<double>& a, const std::vector<double>& ref,
                       const rs::model_params& p) {
-  const double d = p.R - p.L, v = d * p.omega_n();
-  double num = 0, den = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double sc = (i % 4) < 2 ? d : v;
-    num = std::max(num, std::fabs(a[i] - ref[i]) / sc);
-    den = std::max(den, std::fabs(ref[i]) / sc);
-  }
-  return num / den;
+  const double d = p.R - p.L;
+  return rotorsweep::testing::scaled_relative_difference(a, ref, d, d * p.omega_n());
 }
 
 rs::bifurcation_spec section_spec(double omega, int N, int transient, int sections, contact_steps mode) {

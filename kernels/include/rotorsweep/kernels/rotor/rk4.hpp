@@ -24,16 +24,18 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE auto crossed_step(const state4<T>& s0, const sta
   auto crossed = touched ^ ((f[0] > zero) & (f[1] > zero) & (f[2] > zero) & (f[3] > zero));
   if (!any(touched)) return crossed;
   const int nb = Blades > 0 ? Blades : blades;
-  auto ends = [&](const state4<T>& s, const S* t, int j, T& D, T& cross) {
-    const T u = s.y + p.e;
+  // The blades share each end's u and q (penetration_shared).
+  const T u0 = s0.y + p.e, u1 = s1.y + p.e;
+  const T q0 = penetration_shared(s0.x, u0, p), q1 = penetration_shared(s1.x, u1, p);
+  auto ends = [&](const state4<T>& s, const T& u, const T& q, const S* t, int j, T& D, T& cross) {
     const T c(t[trig_per_blade * j]), sn(t[trig_per_blade * j + 1]), oms(t[trig_per_blade * j + 2]);
-    D = penetration_key(penetration_shared(s.x, u, p), blade_reach(s.x, u, c, sn, oms, p), p);
+    D = penetration_key(q, blade_reach(s.x, u, c, sn, oms, p), p);
     cross = (s.x + p.L * c) * (s.vy + p.L_omega * c) - (u + p.delta + p.L * sn) * (s.vx - p.L_omega * sn);
   };
   for (int j = 0; j < nb; ++j) {
     T D0, D1, c0, c1;
-    ends(s0, t0, j, D0, c0);
-    ends(s1, t1, j, D1, c1);
+    ends(s0, u0, q0, t0, j, D0, c0);
+    ends(s1, u1, q1, t1, j, D1, c1);
     const auto in0 = D0 > zero, in1 = D1 > zero;
     const auto turned = ((c0 > zero) ^ (c1 > zero)) | ((c0 < zero) ^ (c1 < zero));
     crossed = crossed | (in0 ^ in1) | (in0 & in1 & turned);

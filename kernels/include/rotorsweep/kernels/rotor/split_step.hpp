@@ -152,12 +152,24 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void held_rhs(const state4<E>& s, const lane_coe
   finish_rhs(s, p, a, ds, f);
 }
 
+/// s += (k1 + 2 k2 + 2 k3 + k4) / 3: RK4's update from half-step increments, as rk4_stages
+/// writes it.
+template <class E>
+ROTORSWEEP_HD ROTORSWEEP_INLINE void rk4_update(state4<E>& s, const state4<E>& k1, const state4<E>& k2,
+                                                const state4<E>& k3, const state4<E>& k4) {
+  const E third(1.0 / 3.0);
+  s.x += third * (k1.x + k4.x + E(2) * (k2.x + k3.x));
+  s.y += third * (k1.y + k4.y + E(2) * (k2.y + k3.y));
+  s.vx += third * (k1.vx + k4.vx + E(2) * (k2.vx + k3.vx));
+  s.vy += third * (k1.vy + k4.vy + E(2) * (k2.vy + k3.vy));
+}
+
 /// RK4 from fraction a to b of the step (of p.split_h in phase) with cs held, the V tangents
 /// alongside (the exact linearisation of this sub-step).
 template <contact_law Law, int V, class E, class S>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void held_substep(state4<E>& s, state4<E>* y, const lane_coeffs<E>& p,
                                                   const S* t0, int nb, E a, E b, const contact_set& cs) {
-  const E h = p.split_h, f = b - a, third(1.0 / 3.0);
+  const E h = p.split_h, f = b - a;
   const phase_turn<E> r0 = turn_of(a * h), rm = turn_of((a + b) / E(2) * h), r1 = turn_of(b * h);
   auto stage = [&](const state4<E>& at, const phase_turn<E>& r, jac2<E>& A) {
     state4<E> k;
@@ -178,15 +190,9 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void held_substep(state4<E>& s, state4<E>* y, co
     const state4<E> l2 = lin(A2, plus(y[v], l1));
     const state4<E> l3 = lin(A3, plus(y[v], l2));
     const state4<E> l4 = lin(A4, plus(y[v], plus(l3, l3)));
-    y[v].x += third * (l1.x + l4.x + E(2) * (l2.x + l3.x));
-    y[v].y += third * (l1.y + l4.y + E(2) * (l2.y + l3.y));
-    y[v].vx += third * (l1.vx + l4.vx + E(2) * (l2.vx + l3.vx));
-    y[v].vy += third * (l1.vy + l4.vy + E(2) * (l2.vy + l3.vy));
+    rk4_update(y[v], l1, l2, l3, l4);
   }
-  s.x += third * (k1.x + k4.x + E(2) * (k2.x + k3.x));
-  s.y += third * (k1.y + k4.y + E(2) * (k2.y + k3.y));
-  s.vx += third * (k1.vx + k4.vx + E(2) * (k2.vx + k3.vx));
-  s.vy += third * (k1.vy + k4.vy + E(2) * (k2.vy + k3.vy));
+  rk4_update(s, k1, k2, k3, k4);
 }
 
 /// One event function: blade j's contact (kind 0, g = D) or friction (kind 1, g = cross).
