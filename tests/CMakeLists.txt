@@ -28,3 +28,9 @@ add_test(NAME npy_loads_with_numpy
           sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_npy.sh $<TARGET_FILE:rotorsweep> ${CMAKE_CURRENT_BINARY_DIR}/npy_work
           ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_npy.py)
 set_tests_properties(npy_loads_with_numpy PROPERTIES SKIP_RETURN_CODE 77)
+
+# The Python package (python/rotorsweep): load and plot every kind of output folder.
+add_test(NAME python_load_and_plot
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHON=${Python3_EXECUTABLE}"
+          sh ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.sh $<TARGET_FILE:rotorsweep> ${CMAKE_SOURCE_DIR})
+set_tests_properties(python_load_and_plot PROPERTIES SKIP_RETURN_CODE 77)
