@@ -36,7 +36,11 @@ if(ROTORSWEEP_ENABLE_SANITIZERS)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
-option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module" OFF)
+option(ROTORSWEEP_ENABLE_PYTHON "Build the Python module (pip install . sets it)" OFF)
+if(ROTORSWEEP_ENABLE_PYTHON)
+  # The libraries go into a shared extension module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -212,12 +216,23 @@ target_link_libraries(rotorsweep_backends PUBLIC rotorsweep::drivers rotorsweep:
                       PRIVATE rotorsweep::warnings rotorsweep::light)
 add_library(rotorsweep::backends ALIAS rotorsweep_backends)
 
+# The command line as a library (every subcommand, job files, errors), which the program and
+# the Python module run.
 file(GLOB ROTORSWEEP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/*.cpp)
-add_executable(rotorsweep ${ROTORSWEEP_CLI_SOURCES})
-target_link_libraries(rotorsweep PRIVATE rotorsweep::backends rotorsweep::warnings rotorsweep::light CLI11::CLI11
-                                         tomlplusplus::tomlplusplus)
+list(REMOVE_ITEM ROTORSWEEP_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/main.cpp)
+add_library(rotorsweep_cli STATIC ${ROTORSWEEP_CLI_SOURCES})
+add_library(rotorsweep::cli ALIAS rotorsweep_cli)
+target_include_directories(rotorsweep_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli)
+target_link_libraries(rotorsweep_cli PUBLIC rotorsweep::backends CLI11::CLI11 tomlplusplus::tomlplusplus
+                                     PRIVATE rotorsweep::warnings rotorsweep::light)
 # CLI11 is header-only and large: parsed once for every subcommand's unit.
-target_precompile_headers(rotorsweep PRIVATE <CLI/CLI.hpp>)
+target_precompile_headers(rotorsweep_cli PRIVATE <CLI/CLI.hpp>)
+add_executable(rotorsweep tools/cli/main.cpp)
+target_link_libraries(rotorsweep PRIVATE rotorsweep::cli rotorsweep::warnings)
+
+if(ROTORSWEEP_ENABLE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ROTORSWEEP_ENABLE_TESTS)
   enable_testing()

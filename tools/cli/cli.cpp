@@ -53,7 +53,14 @@ bool progress_pace::due(bool force) {
 
 progress_line::progress_line() : t0_(std::chrono::steady_clock::now()) {}
 
+front_end& hooks() {
+  static front_end h;
+  return h;
+}
+
 void progress_line::operator()(double done, double total) {
+  if (hooks().progress) hooks().progress(done, total);
+  if (hooks().quiet) return;
   // The summary line follows the last call; a log needs no 100 % line before it.
   if (done >= total ? !pace_.tty : !pace_.due()) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();

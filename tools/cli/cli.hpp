@@ -6,6 +6,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,22 @@ std::unique_ptr<command> make_map_command();
 std::unique_ptr<command> make_bench_command();
 std::unique_ptr<command> make_info_command();
 std::unique_ptr<command> make_params_command();
+
+/// What a front end other than the terminal (the Python module) takes from a run: its
+/// progress as (lane-steps done, total) and its error line; unset, they go to stderr.
+/// quiet keeps the progress and summary lines off stderr.
+struct front_end {
+  std::function<void(double, double)> progress;
+  std::function<void(const std::string&)> error;
+  bool quiet = false;
+};
+front_end& hooks();
+
+/// One command line without the program's name: parsed, checked and run; the exit status
+/// (0, 1 failed, 2 bad input, 130 stopped). Errors go to hooks().error or stderr.
+int run_command_line(const std::vector<std::string>& words);
+/// The job commands' options with a job file's (--config) put first, as the parser sees them.
+std::vector<std::string> expand_job(const std::vector<std::string>& words);
 
 /// `rotorsweep converge JOB ...`: the job at N, 2N and 4N through `run` (a command line without
 /// the program's name, its exit status back), its options expanded by `expand` (a job file).

@@ -31,6 +31,8 @@ std::string map_progress_text(const map_progress& p) {
 class map_progress_printer {
  public:
   void operator()(const map_progress& p) {
+    if (hooks().progress) hooks().progress(p.lane_steps_done, p.lane_steps_total);
+    if (hooks().quiet) return;
     if (!pace_.due(p.batch_finished) && !(p.batch_finished && !pace_.tty)) return;
     if (!pace_.tty) {
       std::fprintf(stderr, "%s: %s\n", prog, map_progress_text(p).c_str());

@@ -1,0 +1,113 @@
+"""The jobs from Python, with the CLI's names: every keyword is the option of the same name
+(`steps_per_rev=1024` is `--steps-per-rev 1024`), `set={"y0": 0.01000002}` the `--set`s.
+Results come back as xarray Datasets (rotorsweep.load); with `out=` the folder stays, and a
+map there is resumable exactly as on the command line (`resume=True`)."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import tempfile
+
+from .dataset import load
+
+try:
+    from . import _rotorsweep
+except ImportError as e:  # the package imported from the source tree without its build
+    _rotorsweep = None
+    _import_error = e
+
+
+def _engine():
+    if _rotorsweep is None:
+        raise ImportError(f"rotorsweep's engine is not built ({_import_error}); install with pip install .")
+    return _rotorsweep
+
+
+def _axis(value, what: str) -> str:
+    """'omega=0.1:1:500', or ("omega", 0.1, 1.0, 500)."""
+    if isinstance(value, str):
+        return value
+    try:
+        name, start, stop, count = value
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be 'NAME=FROM:TO:COUNT' or (name, from, to, count), not {value!r}") from None
+    return f"{name}={start!r}:{stop!r}:{int(count)}"
+
+
+def _words(options: dict) -> list[str]:
+    words = []
+    for key, value in options.items():
+        if value is None or value is False:
+            continue
+        flag = "--" + key.replace("_", "-")
+        if key == "set":
+            for name, v in dict(value).items():
+                words += ["--set", f"{name}={v!r}" if isinstance(v, float) else f"{name}={v}"]
+        elif value is True:
+            words.append(flag)
+        elif isinstance(value, (list, tuple)):
+            words += [flag, ",".join(str(v) for v in value)]
+        else:
+            words += [flag, repr(value) if isinstance(value, float) else str(value)]
+    return words
+
+
+def _progress(progress):
+    """The callable given, or a tqdm bar when tqdm is installed and progress=True."""
+    if progress is not True:
+        return (progress if callable(progress) else None), None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return None, None
+    bar = tqdm(total=1.0, unit="", bar_format="{l_bar}{bar}| {elapsed}<{remaining}")
+
+    def update(done, total):
+        bar.total = total or 1.0
+        bar.n = done
+        bar.refresh()
+
+    return update, bar
+
+
+def _job(command: str, out, progress, options: dict):
+    callback, bar = _progress(progress)
+    try:
+        if out is not None:
+            words = [command, *_words(options), "--out", str(out)]
+            _engine().run(words, callback)
+            return load(out)
+        with tempfile.TemporaryDirectory(prefix="rotorsweep-") as tmp:
+            _engine().run([command, *_words(options), "--out", str(pathlib.Path(tmp) / "run")], callback)
+            return load(pathlib.Path(tmp) / "run").load()
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+def bifurcation(sweep, *, out=None, progress=True, **options):
+    """Poincaré sections along one parameter: `bifurcation("omega=0.1:1:500", transient=100)`."""
+    return _job("bifurcation", out, progress, {"sweep": _axis(sweep, "sweep"), **options})
+
+
+def lyapunov(sweep, *, out=None, progress=True, **options):
+    """λ_max (and with method="variational" the spectrum) along one parameter."""
+    return _job("lyapunov", out, progress, {"sweep": _axis(sweep, "sweep"), **options})
+
+
+def map(x, y, *, out=None, progress=True, **options):  # noqa: A001  (the CLI's name)
+    """A 2-D map: `map(("omega", 0.3, 0.9, 256), "y0=0.0100000048:0.0100002:256", steps_per_rev=1024)`."""
+    return _job("map", out, progress, {"x": _axis(x, "x"), "y": _axis(y, "y"), **options})
+
+
+def bench(**options) -> list[dict]:
+    """`rotorsweep bench`: its rows (backend, precision, mode, lanes, lane-steps/s, ...)."""
+    with tempfile.TemporaryDirectory(prefix="rotorsweep-") as tmp:
+        path = pathlib.Path(tmp) / "bench.json"
+        _engine().run(["bench", *_words(options), "--json", str(path)], None)
+        return json.loads(path.read_text())["rows"]
+
+
+def version() -> str:
+    return _engine().version()

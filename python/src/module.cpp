@@ -1,0 +1,72 @@
+// rotorsweep._rotorsweep: the command line run in-process, with the GIL released while it
+// integrates, its progress handed to a Python callable and its errors raised as exceptions.
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/function.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "rotorsweep/builtin_backends.hpp"
+#include "rotorsweep/meta.hpp"
+
+namespace nb = nanobind;
+namespace cli = rotorsweep::cli;
+
+namespace {
+
+// Runs `words` as `rotorsweep WORDS...`. progress(done, total) is called with the GIL held;
+// an exception it raises stops the run. Exit 2 raises ValueError with the CLI's message,
+// 130 KeyboardInterrupt, 1 RuntimeError.
+int run(const std::vector<std::string>& words, nb::object progress, bool quiet) {
+  std::string error;
+  // A callback's exception, kept as an object: the callback may run on a worker thread.
+  std::optional<nb::python_error> failure;
+  auto& h = cli::hooks();
+  cli::stop_requested = false;
+  h.quiet = quiet;
+  h.error = [&](const std::string& line) { error = line; };
+  h.progress = nullptr;
+  if (!progress.is_none())
+    h.progress = [&](double done, double total) {
+      nb::gil_scoped_acquire gil;
+      if (failure) return;
+      try {
+        progress(done, total);
+      } catch (nb::python_error& e) {
+        failure.emplace(e);
+        cli::stop_requested = true;
+      }
+    };
+  int rc;
+  {
+    nb::gil_scoped_release released;
+    rc = cli::run_command_line(words);
+  }
+  h = cli::front_end{};
+  cli::stop_requested = false;
+  if (failure) throw nb::python_error(*failure);
+  const std::string message = error.rfind("error: ", 0) == 0 ? error.substr(7)
+                              : error.rfind("failed: ", 0) == 0 ? error.substr(8)
+                                                                 : error;
+  if (rc == 2) throw nb::value_error(message.c_str());
+  if (rc == 130) {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+    throw nb::python_error();
+  }
+  if (rc != 0) throw std::runtime_error(message.empty() ? "rotorsweep failed" : message);
+  return rc;
+}
+
+}  // namespace
+
+NB_MODULE(_rotorsweep, m) {
+  rotorsweep::register_builtin_backends();
+  m.doc() = "rotorsweep's engine; use the functions of the rotorsweep package";
+  m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true,
+        "Runs `rotorsweep WORDS...` in this process; raises ValueError on bad input.");
+  m.def("version", [] { return rotorsweep::version(); });
+}

@@ -1,0 +1,76 @@
+"""The jobs run from Python: the same bytes as the CLI's files, errors as ValueError with the
+CLI's message, progress callbacks, stops, and maps resumable with out=."""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "python"))
+pytest.importorskip("xarray")
+engine = pytest.importorskip("rotorsweep._rotorsweep", reason="the extension module is not built")
+import rotorsweep  # noqa: E402
+
+BIN = os.environ.get("ROTORSWEEP_BIN", str(ROOT / "build" / "rotorsweep"))
+SMALL = dict(transient=10, steps_per_rev=256)
+
+
+def cli(tmp, *words):
+    if not pathlib.Path(BIN).exists():
+        pytest.skip(f"no rotorsweep binary at {BIN}")
+    subprocess.run([BIN, *words, "--out", str(tmp)], check=True, capture_output=True)
+    return tmp
+
+
+def test_arrays_equal_the_cli_files_byte_for_byte(tmp_path):
+    ds = rotorsweep.bifurcation("omega=0.3:0.9:9", sections=6, progress=False, **SMALL)
+    ref = cli(tmp_path / "b", "bifurcation", "--sweep", "omega=0.3:0.9:9", "--sections", "6", "--transient", "10",
+              "--steps-per-rev", "256")
+    assert ds["poincare"].values.tobytes() == np.load(ref / "poincare.npy").tobytes()
+    ly = rotorsweep.lyapunov(("omega", 0.3, 0.9, 5), method="tangent", periods=20, progress=False, **SMALL)
+    ref = cli(tmp_path / "l", "lyapunov", "--sweep", "omega=0.3:0.9:5", "--method", "tangent", "--periods", "20",
+              "--transient", "10", "--steps-per-rev", "256")
+    assert ly["mle"].values.tobytes() == np.load(ref / "mle.npy").tobytes()
+    m = rotorsweep.map("omega=0.3:0.9:6", ("y0", 0.0100000048, 0.0100002, 4), sections=20,
+                       set={"mu": 0.2}, progress=False, **SMALL)
+    ref = cli(tmp_path / "m", "map", "--x", "omega=0.3:0.9:6", "--y", "y0=0.0100000048:0.0100002:4", "--sections",
+              "20", "--set", "mu=0.2", "--transient", "10", "--steps-per-rev", "256")
+    assert m["mle"].values.tobytes() == np.load(ref / "mle.npy").tobytes()
+
+
+def test_bad_input_raises_value_error_with_the_cli_message():
+    with pytest.raises(ValueError, match="steps"):
+        rotorsweep.bifurcation("omega=0.3:0.9:5", steps_per_rev=2, progress=False)
+    with pytest.raises(ValueError, match="precision double"):
+        rotorsweep.lyapunov("omega=0.3:0.9:5", precision="float", progress=False)
+    with pytest.raises(ValueError, match="sweep must be"):
+        rotorsweep.bifurcation(("omega", 0.3), progress=False)
+
+
+def test_progress_is_reported_and_an_exception_in_it_stops_the_run():
+    seen = []
+    rotorsweep.bifurcation("omega=0.3:0.9:5", sections=4, progress=lambda d, t: seen.append((d, t)), **SMALL)
+    assert seen and seen[-1][0] == seen[-1][1]
+
+    class Enough(Exception):
+        pass
+
+    def stop(done, total):
+        raise Enough
+
+    with pytest.raises(Enough):
+        rotorsweep.bifurcation("omega=0.3:0.9:400", steps_per_rev=4096, sections=100, progress=stop)
+
+
+def test_a_map_with_out_is_kept_and_resumable(tmp_path):
+    out = tmp_path / "map"
+    a = rotorsweep.map("omega=0.3:0.9:6", "y0=0.0100000048:0.0100002:4", sections=20, out=out, progress=False,
+                       **SMALL)
+    assert (out / "meta.json").exists()
+    b = rotorsweep.map("omega=0.3:0.9:6", "y0=0.0100000048:0.0100002:4", sections=20, out=out, resume=True,
+                       progress=False, **SMALL)
+    assert a["mle"].values.tobytes() == b["mle"].values.tobytes()
