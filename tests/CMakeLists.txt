@@ -29,8 +29,17 @@ add_test(NAME npy_loads_with_numpy
           ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_npy.py)
 set_tests_properties(npy_loads_with_numpy PROPERTIES SKIP_RETURN_CODE 77)
 
-# The Python package (python/rotorsweep): load and plot every kind of output folder.
-add_test(NAME python_load_and_plot
-  COMMAND ${CMAKE_COMMAND} -E env "PYTHON=${Python3_EXECUTABLE}"
-          sh ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.sh $<TARGET_FILE:rotorsweep> ${CMAKE_SOURCE_DIR})
-set_tests_properties(python_load_and_plot PROPERTIES SKIP_RETURN_CODE 77)
+# The Python package: load and plot every kind of output folder, the module against the CLI,
+# the examples and the paper script at a tiny size. With ROTORSWEEP_ENABLE_PYTHON it imports the
+# package staged in BUILD/python (module included); without it the module's tests skip.
+if(ROTORSWEEP_ENABLE_PYTHON)
+  set(pytest_python ${ROTORSWEEP_PYTHON_EXECUTABLE})
+  set(pytest_path ${PROJECT_BINARY_DIR}/python)
+else()
+  set(pytest_python ${Python3_EXECUTABLE})
+  set(pytest_path ${PROJECT_SOURCE_DIR}/python)
+endif()
+add_test(NAME python_package
+  COMMAND ${CMAKE_COMMAND} -E env "PYTHON=${pytest_python}" "PYTHONPATH=${pytest_path}"
+          sh ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.sh $<TARGET_FILE:rotorsweep> ${PROJECT_SOURCE_DIR})
+set_tests_properties(python_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

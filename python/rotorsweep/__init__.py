@@ -8,7 +8,7 @@ output folders as xarray Datasets, and publication figures.
 """
 
 from ._figures import plot
-from .api import bench, bifurcation, lyapunov, map, version
+from .api import bench, bifurcation, info, lyapunov, map, params, version
 from .dataset import load
 
-__all__ = ["bench", "bifurcation", "load", "lyapunov", "map", "plot", "version"]
+__all__ = ["bench", "bifurcation", "info", "load", "lyapunov", "map", "params", "plot", "version"]

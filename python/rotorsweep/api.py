@@ -1,7 +1,10 @@
 """The jobs from Python, with the CLI's names: every keyword is the option of the same name
 (`steps_per_rev=1024` is `--steps-per-rev 1024`), `set={"y0": 0.01000002}` the `--set`s.
-Results come back as xarray Datasets (rotorsweep.load); with `out=` the folder stays, and a
-map there is resumable exactly as on the command line (`resume=True`)."""
+A model parameter given as a keyword is a `--set` (`mu=0.2`), or an axis when its value is
+(from, to, count) or "FROM:TO:COUNT" (`omega=(0.1, 1.0, 500)`; a map's first such keyword is
+its x axis, the second its y). Results come back as xarray Datasets (rotorsweep.load); with
+`out=` the folder stays, and a map there is resumable exactly as on the command line
+(`resume=True`)."""
 
 from __future__ import annotations
 
@@ -9,7 +12,7 @@ import json
 import pathlib
 import tempfile
 
-from .dataset import load
+from .dataset import PARAMETERS, load
 
 try:
     from . import _rotorsweep
@@ -33,6 +36,40 @@ def _axis(value, what: str) -> str:
     except (TypeError, ValueError):
         raise ValueError(f"{what} must be 'NAME=FROM:TO:COUNT' or (name, from, to, count), not {value!r}") from None
     return f"{name}={start!r}:{stop!r}:{int(count)}"
+
+
+# Model parameters that are not numbers (`rotorsweep params` lists the numeric ones).
+_DISCRETE = ("contact", "blades")
+
+
+def _is_parameter(name: str) -> bool:
+    return name in _DISCRETE or name in PARAMETERS
+
+
+def _is_axis_value(value) -> bool:
+    return (isinstance(value, str) and value.count(":") == 2) or (
+        isinstance(value, (tuple, list)) and len(value) == 3)
+
+
+def _parameter_keywords(options: dict, axes_wanted: list[str]) -> dict:
+    """Moves model-parameter keywords into axes (in the order given) and --sets."""
+    options = dict(options)
+    sets = dict(options.pop("set", None) or {})
+    free = [a for a in axes_wanted if options.get(a) is None]
+    for name in [k for k in options if _is_parameter(k)]:
+        value = options.pop(name)
+        if _is_axis_value(value):
+            if not free:
+                raise ValueError(f"{name}={value!r}: an axis, but this job has no free axis "
+                                 f"({', '.join(axes_wanted)} already given)")
+            options[free.pop(0)] = (name, *value) if isinstance(value, (tuple, list)) else f"{name}={value}"
+        else:
+            if name in sets:
+                raise ValueError(f"{name} is given twice (as a keyword and in set=)")
+            sets[name] = value
+    if sets:
+        options["set"] = sets
+    return options
 
 
 def _words(options: dict) -> list[str]:
@@ -86,19 +123,31 @@ def _job(command: str, out, progress, options: dict):
             bar.close()
 
 
-def bifurcation(sweep, *, out=None, progress=True, **options):
-    """Poincaré sections along one parameter: `bifurcation("omega=0.1:1:500", transient=100)`."""
-    return _job("bifurcation", out, progress, {"sweep": _axis(sweep, "sweep"), **options})
+def _with_axes(options: dict, names: list[str]) -> dict:
+    options = _parameter_keywords(options, names)
+    for name in names:
+        if options.get(name) is None:
+            raise ValueError(f"{name} is missing: give it as {name}='omega=0.1:1:500', "
+                             f"{name}=('omega', 0.1, 1.0, 500) or a parameter keyword omega=(0.1, 1.0, 500)")
+        options[name] = _axis(options[name], name)
+    return options
 
 
-def lyapunov(sweep, *, out=None, progress=True, **options):
+def bifurcation(sweep=None, *, out=None, progress=True, **options):
+    """Poincaré sections along one parameter: `bifurcation("omega=0.1:1:500", transient=100)`
+    or `bifurcation(omega=(0.1, 1.0, 500), mu=0.2)`."""
+    return _job("bifurcation", out, progress, _with_axes({"sweep": sweep, **options}, ["sweep"]))
+
+
+def lyapunov(sweep=None, *, out=None, progress=True, **options):
     """λ_max (and with method="variational" the spectrum) along one parameter."""
-    return _job("lyapunov", out, progress, {"sweep": _axis(sweep, "sweep"), **options})
+    return _job("lyapunov", out, progress, _with_axes({"sweep": sweep, **options}, ["sweep"]))
 
 
-def map(x, y, *, out=None, progress=True, **options):  # noqa: A001  (the CLI's name)
-    """A 2-D map: `map(("omega", 0.3, 0.9, 256), "y0=0.0100000048:0.0100002:256", steps_per_rev=1024)`."""
-    return _job("map", out, progress, {"x": _axis(x, "x"), "y": _axis(y, "y"), **options})
+def map(x=None, y=None, *, out=None, progress=True, **options):  # noqa: A001  (the CLI's name)
+    """A 2-D map: `map(("omega", 0.3, 0.9, 256), "y0=0.0100000048:0.0100002:256", steps_per_rev=1024)`
+    or `map(omega=(0.3, 0.9, 256), y0=(0.0100000048, 0.0100002, 256))`."""
+    return _job("map", out, progress, _with_axes({"x": x, "y": y, **options}, ["x", "y"]))
 
 
 def bench(**options) -> list[dict]:
@@ -107,6 +156,17 @@ def bench(**options) -> list[dict]:
         path = pathlib.Path(tmp) / "bench.json"
         _engine().run(["bench", *_words(options), "--json", str(path)], None)
         return json.loads(path.read_text())["rows"]
+
+
+def info() -> dict:
+    """What `rotorsweep info` prints: version, the backends usable here (best first), the
+    default backend with its instruction set and threads, the GPUs."""
+    return _engine().info()
+
+
+def params(preset: str = "paper") -> dict:
+    """Every numeric model parameter: {name: {unit, value, meaning, derived}} for a preset."""
+    return _engine().params(preset)
 
 
 def version() -> str:

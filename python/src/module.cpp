@@ -10,7 +10,10 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "rotorsweep/backend.hpp"
 #include "rotorsweep/builtin_backends.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/params.hpp"
 #include "rotorsweep/meta.hpp"
 
 namespace nb = nanobind;
@@ -61,6 +64,48 @@ int run(const std::vector<std::string>& words, nb::object progress, bool quiet) 
   return rc;
 }
 
+// What `rotorsweep info` prints, as a dict.
+nb::dict info() {
+  nb::dict d;
+  d["version"] = rotorsweep::version();
+  nb::list names;
+  for (const auto& n : rotorsweep::available_backends()) names.append(n);
+  d["backends"] = names;
+  const auto be = rotorsweep::make_backend({});
+  d["default_backend"] = be->name();
+  d["instruction_set"] = be->instruction_set();
+  d["threads"] = be->threads();
+  nb::list precisions;
+  precisions.append("double");
+  precisions.append("float");
+  d["precisions"] = precisions;
+  nb::list lines;
+  const auto kinds = rotorsweep::registered_backends();
+  for (auto it = kinds.rbegin(); it != kinds.rend(); ++it)
+    for (const auto& line : it->describe()) lines.append(line);
+  d["details"] = lines;
+  return d;
+}
+
+// The parameter table with a preset's values: name -> (unit, value, meaning, derived).
+nb::dict params(const std::string& preset_name) {
+  nb::dict d;
+  try {
+    const auto p = rotorsweep::resolve(rotorsweep::preset(preset_name));
+    for (const auto& row : rotorsweep::param_table()) {
+      nb::dict r;
+      r["unit"] = row.unit;
+      r["value"] = rotorsweep::get_param(p, row.name);
+      r["meaning"] = row.description;
+      r["derived"] = row.derived;
+      d[row.name.c_str()] = r;
+    }
+  } catch (const rotorsweep::input_error& e) {
+    throw nb::value_error(e.with_flags().c_str());
+  }
+  return d;
+}
+
 }  // namespace
 
 NB_MODULE(_rotorsweep, m) {
@@ -69,4 +114,7 @@ NB_MODULE(_rotorsweep, m) {
   m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true,
         "Runs `rotorsweep WORDS...` in this process; raises ValueError on bad input.");
   m.def("version", [] { return rotorsweep::version(); });
+  m.def("info", &info, "Version, backends usable here, the default backend and its instruction set.");
+  m.def("params", &params, nb::arg("preset") = "paper",
+        "Every numeric model parameter: unit, the preset's value, meaning, derived.");
 }

@@ -13,7 +13,6 @@ xr = pytest.importorskip("xarray")
 pytest.importorskip("matplotlib")
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python"))
 import rotorsweep  # noqa: E402
 
 BIN = os.environ.get("ROTORSWEEP_BIN", str(ROOT / "build" / "rotorsweep"))

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "python"))
 pytest.importorskip("xarray")
 engine = pytest.importorskip("rotorsweep._rotorsweep", reason="the extension module is not built")
 import rotorsweep  # noqa: E402

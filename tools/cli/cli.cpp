@@ -188,13 +188,16 @@ extern "C" void on_stop_signal(int sig) {
 }  // namespace
 
 stop_signals::stop_signals() {
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
+  struct sigaction on_stop {};
+  on_stop.sa_handler = on_stop_signal;
+  sigemptyset(&on_stop.sa_mask);
+  sigaction(SIGINT, &on_stop, &old_int_);
+  sigaction(SIGTERM, &on_stop, &old_term_);
 }
 
 stop_signals::~stop_signals() {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
 }
 
 }  // namespace rotorsweep::cli

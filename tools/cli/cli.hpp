@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -124,13 +125,17 @@ std::unique_ptr<backend> backend_from(const common_opts& c);
 /// The twin's offset (1e-9 of delta) is below float's resolution of the state; says so once.
 
 /// Ctrl-C (or SIGTERM) sets stop_requested while a stop_signals lives; a second one kills at
-/// once (the handler puts the default back).
+/// once (the handler puts the default back). The handlers it found are put back when it ends,
+/// so that a host process (Python's own SIGINT handler) keeps its own.
 extern std::atomic<bool> stop_requested;
 struct stop_signals {
   stop_signals();
   ~stop_signals();
   stop_signals(const stop_signals&) = delete;
   stop_signals& operator=(const stop_signals&) = delete;
+
+ private:
+  struct sigaction old_int_{}, old_term_{};
 };
 
 }  // namespace rotorsweep::cli
