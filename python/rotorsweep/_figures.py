@@ -92,15 +92,31 @@ def _colours(var: str, data: np.ndarray):
     if var in ("period", "attractors"):
         top = int(finite.max()) if finite.size else 1
         bounds = np.arange(-0.5, top + 1.5)
-        cmap = mcolors.ListedColormap([(0.85, 0.85, 0.85)] + list(_pyplot().get_cmap("tab20").colors))
-        return cmap, mcolors.BoundaryNorm(bounds, min(cmap.N, len(bounds) - 1), clip=True), np.arange(0, top + 1)
+        plt = _pyplot()
+        palette = [c for name in ("tab10", "tab20b", "tab20c") for c in plt.get_cmap(name).colors]
+        colours = [(0.85, 0.85, 0.85)] + [palette[i % len(palette)] for i in range(top)]
+        cmap = mcolors.ListedColormap(colours)
+        ticks = np.arange(0, top + 1) if top <= 12 else np.unique(np.linspace(0, top, 7).round().astype(int))
+        return cmap, mcolors.BoundaryNorm(bounds, cmap.N, clip=True), ticks
     if var in ("mle", "spectrum") and finite.size:
-        lo, hi = float(finite.min()), float(finite.max())
+        # A few runaway pixels (grazing twins) would wash the rest out: the colours span the
+        # 0.2-99.8 percentiles, and the colour bar's ends show what lies beyond.
+        lo, hi = (float(v) for v in np.percentile(finite, [0.2, 99.8]))
         if lo < 0 < hi:
             return "RdBu_r", mcolors.TwoSlopeNorm(vcenter=0.0, vmin=lo, vmax=hi), None
         bound = max(abs(lo), abs(hi)) or 1.0
         return "RdBu_r", mcolors.Normalize(-bound, bound), None
     return "viridis", None, None
+
+
+def _extend(norm, data: np.ndarray) -> str:
+    """Which ends of the colour bar stand for values beyond its range."""
+    if norm is None or not hasattr(norm, "vmin"):
+        return "neither"
+    finite = data[np.isfinite(data)]
+    low = finite.size and finite.min() < norm.vmin
+    high = finite.size and finite.max() > norm.vmax
+    return {(False, False): "neither", (True, False): "min", (False, True): "max"}.get((bool(low), bool(high)), "both")
 
 
 def _map(ds: xr.Dataset, var: str, ax, start: int) -> None:
@@ -115,7 +131,8 @@ def _map(ds: xr.Dataset, var: str, ax, start: int) -> None:
         data = np.where(data > 0, data, 0)
     cmap, norm, ticks = _colours(var, data)
     mesh = ax.pcolormesh(xs, ys, data, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
-    bar = ax.figure.colorbar(mesh, ax=ax, ticks=ticks)
+    bar = ax.figure.colorbar(mesh, ax=ax, ticks=ticks, extend="neither" if var in ("period", "attractors")
+                             else _extend(norm, data))
     bar.set_label(_label(ds, var) + (" (0: not periodic)" if var == "period" else ""))
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)

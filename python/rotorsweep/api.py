@@ -4,12 +4,14 @@ A model parameter given as a keyword is a `--set` (`mu=0.2`), or an axis when it
 (from, to, count) or "FROM:TO:COUNT" (`omega=(0.1, 1.0, 500)`; a map's first such keyword is
 its x axis, the second its y). Results come back as xarray Datasets (rotorsweep.load); with
 `out=` the folder stays, and a map there is resumable exactly as on the command line
-(`resume=True`)."""
+(`resume=True`). `progress=True` draws a tqdm bar (where tqdm is installed), a callable gets
+(lane-steps done, total); `verbose=True` prints the run's header and summary lines."""
 
 from __future__ import annotations
 
 import json
 import pathlib
+import sys
 import tempfile
 
 from .dataset import PARAMETERS, load
@@ -108,15 +110,20 @@ def _progress(progress):
     return update, bar
 
 
+def _note(line: str) -> None:
+    print(f"rotorsweep: {line}", file=sys.stderr)
+
+
 def _job(command: str, out, progress, options: dict):
     callback, bar = _progress(progress)
+    note = _note if options.pop("verbose", False) else None
     try:
         if out is not None:
             words = [command, *_words(options), "--out", str(out)]
-            _engine().run(words, callback)
+            _engine().run(words, callback, True, note)
             return load(out)
         with tempfile.TemporaryDirectory(prefix="rotorsweep-") as tmp:
-            _engine().run([command, *_words(options), "--out", str(pathlib.Path(tmp) / "run")], callback)
+            _engine().run([command, *_words(options), "--out", str(pathlib.Path(tmp) / "run")], callback, True, note)
             return load(pathlib.Path(tmp) / "run").load()
     finally:
         if bar is not None:

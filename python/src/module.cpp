@@ -13,18 +13,19 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/builtin_backends.hpp"
 #include "rotorsweep/error.hpp"
-#include "rotorsweep/params.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/params.hpp"
 
 namespace nb = nanobind;
 namespace cli = rotorsweep::cli;
 
 namespace {
 
-// Runs `words` as `rotorsweep WORDS...`. progress(done, total) is called with the GIL held;
-// an exception it raises stops the run. Exit 2 raises ValueError with the CLI's message,
-// 130 KeyboardInterrupt, 1 RuntimeError.
-int run(const std::vector<std::string>& words, nb::object progress, bool quiet) {
+// Runs `words` as `rotorsweep WORDS...`. progress(done, total) and note(line) (the run's
+// header, summary and resumed parts) are called with the GIL held; an exception they raise
+// stops the run. Exit 2 raises ValueError with the CLI's message, 130 KeyboardInterrupt, 1
+// RuntimeError.
+int run(const std::vector<std::string>& words, nb::object progress, bool quiet, nb::object note) {
   std::string error;
   // A callback's exception, kept as an object: the callback may run on a worker thread.
   std::optional<nb::python_error> failure;
@@ -33,6 +34,18 @@ int run(const std::vector<std::string>& words, nb::object progress, bool quiet) 
   h.quiet = quiet;
   h.error = [&](const std::string& line) { error = line; };
   h.progress = nullptr;
+  h.note = nullptr;
+  if (!note.is_none())
+    h.note = [&](const std::string& line) {
+      nb::gil_scoped_acquire gil;
+      if (failure) return;
+      try {
+        note(line);
+      } catch (nb::python_error& e) {
+        failure.emplace(e);
+        cli::stop_requested = true;
+      }
+    };
   if (!progress.is_none())
     h.progress = [&](double done, double total) {
       nb::gil_scoped_acquire gil;
@@ -52,9 +65,9 @@ int run(const std::vector<std::string>& words, nb::object progress, bool quiet) 
   h = cli::front_end{};
   cli::stop_requested = false;
   if (failure) throw nb::python_error(*failure);
-  const std::string message = error.rfind("error: ", 0) == 0 ? error.substr(7)
+  const std::string message = error.rfind("error: ", 0) == 0    ? error.substr(7)
                               : error.rfind("failed: ", 0) == 0 ? error.substr(8)
-                                                                 : error;
+                                                                : error;
   if (rc == 2) throw nb::value_error(message.c_str());
   if (rc == 130) {
     PyErr_SetNone(PyExc_KeyboardInterrupt);
@@ -111,7 +124,7 @@ nb::dict params(const std::string& preset_name) {
 NB_MODULE(_rotorsweep, m) {
   rotorsweep::register_builtin_backends();
   m.doc() = "rotorsweep's engine; use the functions of the rotorsweep package";
-  m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true,
+  m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true, nb::arg("note") = nb::none(),
         "Runs `rotorsweep WORDS...` in this process; raises ValueError on bad input.");
   m.def("version", [] { return rotorsweep::version(); });
   m.def("info", &info, "Version, backends usable here, the default backend and its instruction set.");

@@ -15,6 +15,9 @@ pytest.importorskip("matplotlib")
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 import rotorsweep  # noqa: E402
 
+# Where the package under test is, for the children that import it.
+PACKAGE_PATH = str(pathlib.Path(rotorsweep.__file__).parents[1])
+
 BIN = os.environ.get("ROTORSWEEP_BIN", str(ROOT / "build" / "rotorsweep"))
 SMALL = ["--transient", "10", "--steps-per-rev", "256"]
 JOBS = {
@@ -101,11 +104,11 @@ def test_bad_requests_are_clear_errors(folders, tmp_path):
         rotorsweep.load(tmp_path)
     cli = subprocess.run([sys.executable, "-m", "rotorsweep.plot", str(folders["map"]), "--var", "nope", "-o",
                           str(tmp_path / "x.png")], capture_output=True, text=True,
-                         env={**os.environ, "PYTHONPATH": str(ROOT / "python")})
+                         env={**os.environ, "PYTHONPATH": PACKAGE_PATH})
     assert cli.returncode == 2
     assert cli.stderr.count("\n") == 1 and "error" in cli.stderr
     ok = subprocess.run([sys.executable, "-m", "rotorsweep.plot", str(folders["map"]), "-o",
                          str(tmp_path / "m.pdf")], capture_output=True, text=True,
-                        env={**os.environ, "PYTHONPATH": str(ROOT / "python")})
+                        env={**os.environ, "PYTHONPATH": PACKAGE_PATH})
     assert ok.returncode == 0, ok.stderr
     assert (tmp_path / "m.pdf").exists()

@@ -4,7 +4,6 @@ CLI's message, progress callbacks, stops, and maps resumable with out=."""
 import os
 import pathlib
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -73,3 +72,37 @@ def test_a_map_with_out_is_kept_and_resumable(tmp_path):
     b = rotorsweep.map("omega=0.3:0.9:6", "y0=0.0100000048:0.0100002:4", sections=20, out=out, resume=True,
                        progress=False, **SMALL)
     assert a["mle"].values.tobytes() == b["mle"].values.tobytes()
+
+
+def test_parameter_keywords_are_axes_or_sets_and_give_the_same_bytes():
+    a = rotorsweep.map("omega=0.3:0.9:6", ("y0", 0.0100000048, 0.0100002, 4), sections=20, set={"mu": 0.2},
+                       progress=False, **SMALL)
+    b = rotorsweep.map(omega=(0.3, 0.9, 6), y0="0.0100000048:0.0100002:4", mu=0.2, sections=20, progress=False,
+                       **SMALL)
+    assert a["mle"].values.tobytes() == b["mle"].values.tobytes()
+    assert list(b["mle"].dims) == ["y0", "omega"]
+    with pytest.raises(ValueError, match="no free axis"):
+        rotorsweep.bifurcation("omega=0.3:0.9:5", mu=(0.1, 0.2, 3), progress=False)
+    with pytest.raises(ValueError, match="given twice"):
+        rotorsweep.bifurcation(omega=(0.3, 0.9, 5), mu=0.2, set={"mu": 0.1}, progress=False)
+    with pytest.raises(ValueError, match="y is missing"):
+        rotorsweep.map(omega=(0.3, 0.9, 5), progress=False)
+
+
+def test_info_and_params_are_the_cli_s():
+    info = rotorsweep.info()
+    assert info["version"] == rotorsweep.version() and info["default_backend"] in info["backends"]
+    assert "scalar" in info["backends"] and info["threads"] >= 1
+    params = rotorsweep.params()
+    assert params["k1"]["value"] == 15000 and params["k1"]["unit"] == "N/m" and params["xi"]["derived"]
+    assert rotorsweep.params("paper-exp")["exp_b"]["value"] == 10.36
+    with pytest.raises(ValueError, match="preset"):
+        rotorsweep.params("nope")
+
+
+def test_verbose_prints_the_cli_s_lines(capfd):
+    rotorsweep.bifurcation("omega=0.3:0.9:3", sections=3, progress=False, verbose=True, **SMALL)
+    err = capfd.readouterr().err
+    assert "rotorsweep: bifurcation omega: 3 samples" in err
+    rotorsweep.bifurcation("omega=0.3:0.9:3", sections=3, progress=False, **SMALL)
+    assert capfd.readouterr().err == ""

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <csignal>
+#include <cstdarg>
 #include <cstdio>
 #include <sstream>
 
@@ -56,6 +57,28 @@ progress_line::progress_line() : t0_(std::chrono::steady_clock::now()) {}
 front_end& hooks() {
   static front_end h;
   return h;
+}
+
+void note(const char* format, ...) {
+  if (hooks().quiet && !hooks().note) return;
+  va_list args;
+  va_start(args, format);
+  char small[512];
+  const int n = std::vsnprintf(small, sizeof small, format, args);
+  va_end(args);
+  std::string line = small;
+  if (n >= static_cast<int>(sizeof small)) {
+    line.resize(static_cast<std::size_t>(n) + 1);
+    va_start(args, format);
+    std::vsnprintf(line.data(), line.size(), format, args);
+    va_end(args);
+    line.resize(static_cast<std::size_t>(n));
+  }
+  if (!line.empty() && line.back() == '\n') line.pop_back();
+  if (hooks().note)
+    hooks().note(line);
+  else
+    std::fprintf(stderr, "%s: %s\n", prog, line.c_str());
 }
 
 void progress_line::operator()(double done, double total) {

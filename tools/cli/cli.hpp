@@ -3,10 +3,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <csignal>
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
@@ -42,14 +42,19 @@ std::unique_ptr<command> make_info_command();
 std::unique_ptr<command> make_params_command();
 
 /// What a front end other than the terminal (the Python module) takes from a run: its
-/// progress as (lane-steps done, total) and its error line; unset, they go to stderr.
-/// quiet keeps the progress and summary lines off stderr.
+/// progress as (lane-steps done, total), its error line and its notes (header, summary,
+/// resumed parts); unset, they go to stderr. quiet drops the notes and progress lines.
 struct front_end {
   std::function<void(double, double)> progress;
   std::function<void(const std::string&)> error;
+  std::function<void(const std::string&)> note;
   bool quiet = false;
 };
 front_end& hooks();
+
+/// A note of the run ("rotorsweep: " and the text on stderr), printf-formatted; a trailing
+/// newline is the line's end.
+void note(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
 /// One command line without the program's name: parsed, checked and run; the exit status
 /// (0, 1 failed, 2 bad input, 130 stopped). Errors go to hooks().error or stderr.
@@ -135,7 +140,8 @@ struct stop_signals {
   stop_signals& operator=(const stop_signals&) = delete;
 
  private:
-  struct sigaction old_int_{}, old_term_{};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 }  // namespace rotorsweep::cli

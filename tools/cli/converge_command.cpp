@@ -184,12 +184,10 @@ int run_converge(const std::vector<std::string>& words, command_line_runner run,
     sub.insert(sub.end(), {"--steps-per-rev", std::to_string(steps[k]), "--out", dirs.back().string()});
     // Continued where a run stopped; --overwrite instead recomputes every run.
     if (!has_word(sub, "--resume") && !has_word(sub, "--overwrite")) sub.push_back("--resume");
-    std::fprintf(stderr, "%s: converge: run %d of 3, N = %d -> %s\n", prog, k + 1, steps[k],
-                 dirs.back().c_str());
+    note("converge: run %d of 3, N = %d -> %s\n", k + 1, steps[k], dirs.back().c_str());
     const int rc = run(sub);
     if (rc != 0) {
-      if (rc == 130)
-        std::fprintf(stderr, "%s: converge: stopped; give the same command again to continue\n", prog);
+      if (rc == 130) note("converge: stopped; give the same command again to continue\n");
       return rc;
     }
   }

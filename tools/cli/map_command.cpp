@@ -35,7 +35,7 @@ class map_progress_printer {
     if (hooks().quiet) return;
     if (!pace_.due(p.batch_finished) && !(p.batch_finished && !pace_.tty)) return;
     if (!pace_.tty) {
-      std::fprintf(stderr, "%s: %s\n", prog, map_progress_text(p).c_str());
+      note("%s\n", map_progress_text(p).c_str());
       return;
     }
     std::fprintf(stderr, "\r%s   ", map_progress_text(p).c_str());
@@ -130,8 +130,7 @@ class map_command final : public command {
     const folder_lock lock(common_.out);
     auto nothing_to_do = [&] {
       remove_finished_tiles(common_.out);
-      std::fprintf(stderr, "%s: %s already holds this finished map; nothing to do\n", prog,
-                   common_.out.c_str());
+      note("%s already holds this finished map; nothing to do\n", common_.out.c_str());
       return 0;
     };
     // The folder is checked here too, so that its errors come before the header line.
@@ -148,16 +147,14 @@ class map_command final : public command {
     ro.progress = std::ref(printer);
     ro.log = [&](const std::string& m) {
       printer.end_line();
-      std::fprintf(stderr, "%s: %s\n", prog, input_error::render(m, true).c_str());
+      note("%s\n", input_error::render(m, true).c_str());
     };
     const double total = map_lane_steps(spec_);
-    std::fprintf(
-        stderr,
-        "%s: map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
-        prog, spec_.x.name.c_str(), spec_.y.name.c_str(), static_cast<long long>(spec_.x.count),
-        static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
-        spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
-        be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
+    note("map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
+         spec_.x.name.c_str(), spec_.y.name.c_str(), static_cast<long long>(spec_.x.count),
+         static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
+         spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
+         be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
     // The handler stays until the outputs are written (the guard's scope): a stop asked for
     // after the last tile lets them be written (a second signal still stops at once), rather
     // than killing the process silently between its tiles and its files.
@@ -166,10 +163,10 @@ class map_command final : public command {
     printer.end_line();
     if (outcome.status == map_status::already_complete) return nothing_to_do();
     if (outcome.status == map_status::interrupted) {
-      std::fprintf(stderr,
-                   "%s: interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
-                   "continue\n",
-                   prog, outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
+      note(
+          "interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
+          "continue\n",
+          outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
       return 130;
     }
     map_context ctx{inv.text(), common_.preset, log_};
@@ -177,11 +174,10 @@ class map_command final : public command {
     finish_map_dir(common_.out);
     std::size_t flagged = 0;
     for (double f : outcome.result.values[observable::flag]) flagged += f != 0;
-    std::fprintf(
-        stderr, "%s: map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
-        prog, outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
-        outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
-        flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
+    note("map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
+         outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
+         outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
+         flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
     return 0;
   }
 

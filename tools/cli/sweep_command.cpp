@@ -126,49 +126,43 @@ class sweep_command final : public command {
     const std::string job = sweep_job_json(spec, *be);
     const auto state = check_folder(common_.out, name, job, {resume_, common_.overwrite, true});
     if (state == folder_state::complete) {
-      std::fprintf(stderr, "%s: %s already holds this finished %s; nothing to do\n", prog,
-                   common_.out.c_str(), name.c_str());
+      note("%s already holds this finished %s; nothing to do\n", common_.out.c_str(), name.c_str());
       remove_sweep_parts(common_.out);
       return 0;
     }
     if (resume_ && state == folder_state::empty)
-      std::fprintf(stderr, "%s: --resume: no %s in %s yet; starting it\n", prog, name.c_str(),
-                   common_.out.c_str());
+      note("--resume: no %s in %s yet; starting it\n", name.c_str(), common_.out.c_str());
     begin_folder(common_.out, name, job, common_.overwrite);
 
-    std::fprintf(stderr, "%s: %s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", prog,
-                 name.c_str(), spec.axis.name.c_str(), static_cast<long long>(spec.axis.count),
-                 spec.start.starts, spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(),
-                 be->name().c_str(), be->instruction_set().c_str(), be->threads(),
-                 be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
+    note("%s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", name.c_str(),
+         spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
+         spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), be->name().c_str(),
+         be->instruction_set().c_str(), be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads",
+         to_string(spec.prec).c_str());
     progress_line progress;
     sweep_run_options ro;
     ro.dir = common_.out;
     ro.resume = resume_;
     ro.stop = &stop_requested;
-    ro.log = [&](const std::string& m) { std::fprintf(stderr, "%s: %s\n", prog, m.c_str()); };
+    ro.log = [&](const std::string& m) { note("%s\n", m.c_str()); };
     // Until the outputs are written, as for maps: a stop keeps the finished parts.
     const stop_signals guard;
     sweep_outcome outcome;
     auto result = run_bifurcation(spec, *be, std::ref(progress), ro, &outcome);
     if (resume_ && outcome.parts_resumed > 0)
-      std::fprintf(stderr, "%s: resumed %d of %d parts saved in %s\n", prog, outcome.parts_resumed,
-                   outcome.parts, common_.out.c_str());
+      note("resumed %d of %d parts saved in %s\n", outcome.parts_resumed, outcome.parts, common_.out.c_str());
     if (!outcome.complete) {
-      std::fprintf(
-          stderr,
-          "%s: interrupted: finished parts saved in %s; run the same command with --resume to continue\n",
-          prog, common_.out.c_str());
+      note("interrupted: finished parts saved in %s; run the same command with --resume to continue\n",
+           common_.out.c_str());
       return 130;
     }
     run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
     if (check_convergence_) {
-      std::fprintf(stderr, "%s: convergence check at N = %d\n", prog, fine.integ.steps_per_rev);
+      note("convergence check at N = %d\n", fine.integ.steps_per_rev);
       progress_line p2;
       const auto r2 = run_bifurcation(fine, *be, std::ref(p2));
       ctx.convergence_max_diff = max_scaled_difference(result, r2);
-      std::fprintf(stderr, "%s: largest section difference N vs 2N: %.3g (scaled state)\n", prog,
-                   ctx.convergence_max_diff);
+      note("largest section difference N vs 2N: %.3g (scaled state)\n", ctx.convergence_max_diff);
     }
     if (lyapunov_)
       write_lyapunov_outputs(common_.out, spec, result, *be, ctx);
@@ -178,15 +172,14 @@ class sweep_command final : public command {
     remove_sweep_parts(common_.out);
     std::size_t flagged = 0;
     for (double f : result.values[observable::flag]) flagged += f != 0;
-    std::fprintf(stderr,
-                 "%s: %s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
-                 "%d threads)%s -> %s\n",
-                 prog, name.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count),
-                 result.starts, human(outcome.lane_steps_run).c_str(), result.wall_seconds,
-                 human(outcome.lane_steps_run / std::max(result.wall_seconds, 1e-9)).c_str(),
-                 be->name().c_str(), to_string(spec.prec).c_str(), be->threads(),
-                 flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "",
-                 common_.out.c_str());
+    note(
+        "%s %s: %lld samples x %d starts, %s lane-steps in %.2f s (%s lane-steps/s, %s %s, "
+        "%d threads)%s -> %s\n",
+        name.c_str(), spec.axis.name.c_str(), static_cast<long long>(result.count), result.starts,
+        human(outcome.lane_steps_run).c_str(), result.wall_seconds,
+        human(outcome.lane_steps_run / std::max(result.wall_seconds, 1e-9)).c_str(), be->name().c_str(),
+        to_string(spec.prec).c_str(), be->threads(),
+        flagged ? (", " + std::to_string(flagged) + " lanes flagged").c_str() : "", common_.out.c_str());
     return 0;
   }
 
