@@ -19,10 +19,10 @@ from . import _landmarks
 from ._paper_figures import FIGURES
 from .api import _engine, bifurcation, lyapunov, map
 
-# Every job: the function, its axes and options at each size, and whether it is a
-# continuation (one serial chain: a CPU core runs it faster than a GPU thread).
-# Sizes: paper = the paper's own settings where it states them; quick = about a tenth of the
-# work; tiny = seconds, for the tests.
+# Every job: the function and its options at each size (a continuation is one serial chain,
+# which a CPU core runs faster than a GPU thread: _backend_for). Sizes: paper = the paper's own
+# settings where it states them; quick = a quarter of every axis and shorter averages; tiny =
+# seconds, for the tests.
 LAMBDA = dict(steps_per_rev=1024, contact_steps="split", transient=100)
 
 
@@ -35,7 +35,9 @@ def _jobs(size: str) -> dict:
     small = dict(transient=5, steps_per_rev=256) if s == 0 else {}
     lam = dict(LAMBDA, transient=5, steps_per_rev=256) if s == 0 else LAMBDA
     sections = 8 if s == 0 else 100
-    periods = lambda p: 10 if s == 0 else p  # noqa: E731
+    def periods(paper: int) -> int:
+        return 10 if s == 0 else paper if s == 1 else max(500, int(paper * s))
+
     fig5 = dict(sweep=("omega", 0.1, 1.0, n(1000, 6)), continuation=True, sections=sections, **small)
     return {
         "fig2c": (bifurcation, dict(sweep=("omega", 0.1, 1.0, n(5000, 8)), continuation=True,
@@ -60,12 +62,12 @@ def _jobs(size: str) -> dict:
     }
 
 
-def _pilot_options(options: dict) -> dict:
-    """The same lanes for a few revolutions: the job's rate at a small fraction of its work."""
-    pilot = dict(options, transient=2)
+def _pilot_options(options: dict, recorded: int) -> dict:
+    """The same lanes for 1 + `recorded` revolutions: the job's rate at a small part of its work."""
+    pilot = dict(options, transient=1)
     for key in ("sections", "periods"):
         if key in pilot:
-            pilot[key] = 6
+            pilot[key] = recorded
     return pilot
 
 
@@ -90,13 +92,21 @@ def _clock(seconds: float) -> str:
 
 
 def _estimate(jobs: dict, backend: str, scratch: pathlib.Path) -> dict:
-    """Seconds per job: a pilot of a few revolutions timed, scaled by the revolutions."""
+    """Seconds per job: two pilots of 3 and 9 revolutions timed, their line (a fixed cost and a
+    cost per revolution) carried to the job's revolutions."""
     estimate = {}
     for name, (fn, options) in jobs.items():
-        pilot = _pilot_options(options)
-        t0 = time.perf_counter()
-        _run(fn, pilot, scratch / name, backend)
-        estimate[name] = (time.perf_counter() - t0) * _revolutions(options) / _revolutions(pilot)
+        times = []
+        for recorded in (2, 8):
+            t0 = time.perf_counter()
+            _run(fn, _pilot_options(options, recorded), scratch / f"{name}-{recorded}", backend)
+            times.append(time.perf_counter() - t0)
+        per_rev = (times[1] - times[0]) / 6
+        if per_rev <= 0:  # too short to tell the fixed cost apart
+            per_rev, fixed = times[1] / 9, 0.0
+        else:
+            fixed = max(0.0, times[0] - 3 * per_rev)
+        estimate[name] = fixed + per_rev * _revolutions(options)
     return estimate
 
 
@@ -149,8 +159,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rotorsweep.paper", description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--out", default="docs/figures", help="folder for the figures (default docs/figures)")
     parser.add_argument("--size", default="paper", choices=["paper", "quick", "tiny"],
-                        help="paper: the paper's settings (about 10 min on 2 CPU cores); quick: a quarter of "
-                             "each axis; tiny: seconds, a smoke test")
+                        help="paper: the paper's settings (13 min on 2 CPU cores); quick: a quarter of "
+                             "each axis, shorter averages (1.5 min); tiny: seconds, a smoke test")
     parser.add_argument("--backend", default="auto", help="auto | scalar | simd | cuda (auto: the best per job)")
     parser.add_argument("--runs", help="keep the runs' output folders here; a rerun reuses finished ones")
     parser.add_argument("--only", help="comma-separated figures: " + ", ".join(FIGURES))
