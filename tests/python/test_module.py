@@ -4,6 +4,7 @@ CLI's message, progress callbacks, stops, and maps resumable with out=."""
 import os
 import pathlib
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -106,3 +107,27 @@ def test_verbose_prints_the_cli_s_lines(capfd):
     assert "rotorsweep: bifurcation omega: 3 samples" in err
     rotorsweep.bifurcation("omega=0.3:0.9:3", sections=3, progress=False, **SMALL)
     assert capfd.readouterr().err == ""
+
+
+def test_the_gil_is_released_while_a_job_integrates():
+    import threading
+
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(1)
+            time.sleep(0.001)
+
+    counter = threading.Thread(target=count)
+    seen = []
+    counter.start()
+    try:
+        rotorsweep.bifurcation("omega=0.3:0.9:64", sections=200, steps_per_rev=2048, threads=1,
+                               progress=lambda d, t: seen.append(len(ticks)))
+    finally:
+        done.set()
+        counter.join()
+    # The other thread went on between the job's progress reports.
+    assert len(seen) >= 2 and seen[-1] - seen[0] > 20
