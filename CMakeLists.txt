@@ -23,7 +23,8 @@ option(ROTORSWEEP_ENABLE_CUDA_FAST_FLOAT "CUDA float kernels with fast division 
 # dispatcher would pick), so a build from source spends no time on code its CPU never runs;
 # ON compiles every one, for binaries that move between machines and for CI's coverage.
 option(ROTORSWEEP_ENABLE_ALL_SIMD_ISAS "Compile every SIMD instruction set, not only those this CPU runs" OFF)
-option(ROTORSWEEP_ENABLE_MPI "Build MPI partitioning" OFF)
+# MPI (mpirun -np R rotorsweep map ...: tiles handed to ranks), where an MPI library is found.
+option(ROTORSWEEP_ENABLE_MPI "Share maps among MPI ranks (where MPI is found)" ON)
 # AddressSanitizer and UndefinedBehaviorSanitizer over everything built (CI runs the suite so);
 # nvcc does not take them, so CUDA must be off.
 option(ROTORSWEEP_ENABLE_SANITIZERS "Build with AddressSanitizer and UBSan (CUDA off)" OFF)
@@ -227,6 +228,16 @@ target_link_libraries(rotorsweep_cli PUBLIC rotorsweep::backends CLI11::CLI11 to
                                      PRIVATE rotorsweep::warnings rotorsweep::light)
 # CLI11 is header-only and large: parsed once for every subcommand's unit.
 target_precompile_headers(rotorsweep_cli PRIVATE <CLI/CLI.hpp>)
+if(ROTORSWEEP_ENABLE_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    target_link_libraries(rotorsweep_cli PUBLIC MPI::MPI_CXX)
+    target_compile_definitions(rotorsweep_cli PRIVATE ROTORSWEEP_HAVE_MPI)
+  else()
+    message(STATUS "no MPI found (apt-get install libopenmpi-dev openmpi-bin): building without it")
+    set(ROTORSWEEP_ENABLE_MPI OFF)
+  endif()
+endif()
 add_executable(rotorsweep tools/cli/main.cpp)
 target_link_libraries(rotorsweep PRIVATE rotorsweep::cli rotorsweep::warnings)
 

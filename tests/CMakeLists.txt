@@ -12,7 +12,7 @@ gtest_discover_tests(rotorsweep_tests DISCOVERY_TIMEOUT 60)
 
 # End to end through the CLI binary.
 add_executable(rotorsweep_cli_tests tools/test_cli.cpp tools/test_cli_bytes.cpp tools/test_cli_converge.cpp tools/test_cli_folders.cpp
-                                     tools/test_cli_inputs.cpp)
+                                     tools/test_cli_inputs.cpp tools/test_cli_cluster.cpp)
 target_link_libraries(rotorsweep_cli_tests PRIVATE rotorsweep::warnings rotorsweep::light GTest::gtest GTest::gtest_main)
 target_compile_definitions(rotorsweep_cli_tests PRIVATE
   ROTORSWEEP_BIN="$<TARGET_FILE:rotorsweep>"

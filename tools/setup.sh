@@ -9,7 +9,7 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build libxsimd-dev libeigen3-dev libgtest-dev libbenchmark-dev \
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpng-dev libboost-dev python3 python3-numpy python3-venv \
-  python3-dev >/dev/null
+  python3-dev libopenmpi-dev openmpi-bin >/dev/null
 # The NPY check runs numpy through the python3 on PATH; give it numpy if it lacks it.
 if ! python3 -c 'import numpy' 2>/dev/null; then
   python3 -m pip install -q numpy || echo "setup: numpy unavailable for $(command -v python3); the NPY check will skip"

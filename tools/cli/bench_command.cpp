@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
@@ -115,6 +116,7 @@ class info_command final : public command {
     const auto kinds = registered_backends();
     for (auto it = kinds.rbegin(); it != kinds.rend(); ++it)
       for (const auto& line : it->describe()) std::printf("%s\n", line.c_str());
+    std::printf("%s\n", mpi_description().c_str());
     return 0;
   }
 };

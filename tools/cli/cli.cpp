@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdarg>
 #include <cstdio>
 #include <sstream>
 
+#include "cluster.hpp"
+#include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
 
 namespace rotorsweep::cli {
@@ -198,6 +201,15 @@ std::unique_ptr<backend> backend_from(const common_opts& c) {
   auto opts = backend_named(c.backend, c.threads);
   opts.simd_arch = c.simd_arch;
   opts.gpus = c.gpus;
+  // Ranks of an MPI job on one node share it: each takes its GPU by local rank, or its part
+  // of the cores, unless told otherwise.
+  const auto& mpi = cluster();
+  if (mpi.active()) {
+    const auto gpus = cuda_devices();
+    if (opts.gpus.empty() && !gpus.empty() && (c.backend == "auto" || c.backend == "cuda"))
+      opts.gpus = {gpus[std::size_t(mpi.local_rank) % gpus.size()].index};
+    if (c.threads == 0) opts.threads = std::max(1, resolve_threads(0) / std::max(1, mpi.local_size));
+  }
   return make_backend(opts);
 }
 

@@ -15,6 +15,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/params.hpp"
+#include "rotorsweep/work_share.hpp"
 
 namespace rotorsweep::cli {
 
@@ -40,6 +41,7 @@ std::unique_ptr<command> make_map_command();
 std::unique_ptr<command> make_bench_command();
 std::unique_ptr<command> make_info_command();
 std::unique_ptr<command> make_params_command();
+std::unique_ptr<command> make_merge_command();
 
 /// What a front end other than the terminal (the Python module) takes from a run: its
 /// progress as (lane-steps done, total), its error line and its notes (header, summary,
@@ -68,6 +70,27 @@ using command_line_runner = int (*)(const std::vector<std::string>&);
 using command_line_expander = std::vector<std::string> (*)(const std::vector<std::string>&);
 int run_converge(const std::vector<std::string>& words, command_line_runner run,
                  command_line_expander expand);
+
+/// --shard I/N of a job with `units` tiles or parts (empty text: the whole job).
+shard_spec parse_shard(const std::string& text, int units);
+
+/// The words of a job's command line (subcommand first), the job file's options inlined and
+/// the folder's own options (--out, --shard, --resume, --overwrite, --config) left out.
+std::vector<std::string> job_words(const invocation& inv);
+
+/// What `rotorsweep merge` asks of the map command it runs: the shards' folders, whose tiles
+/// it takes in, the backend identity their tiles were computed with, and the shards' command.
+struct merge_job {
+  std::vector<std::string> dirs;
+  std::string backend;
+  std::string command_line;
+  bool active() const { return !dirs.empty(); }
+};
+merge_job& merge_request();
+
+/// A backend that stands for the one recorded in a job's identity ("simd/avx2"): it names it
+/// for the outputs and never integrates.
+std::unique_ptr<backend> recorded_backend(const std::string& identity);
 
 std::string human(double v);       // %.3g
 std::string clock_text(double s);  // m:ss or h:mm:ss, --:-- when unknown

@@ -158,6 +158,7 @@ int run_subcommand(const std::vector<std::string>& words) {
   commands.push_back(rs::cli::make_bench_command());
   commands.push_back(rs::cli::make_info_command());
   commands.push_back(rs::cli::make_params_command());
+  commands.push_back(rs::cli::make_merge_command());
   std::vector<CLI::App*> subcommands;
   for (auto& c : commands) subcommands.push_back(c->add(app));
   // Listed for --help and for suggestions; run by run_converge before any parsing.

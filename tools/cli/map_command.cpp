@@ -4,9 +4,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <functional>
+#include <optional>
 
 #include "cli.hpp"
+#include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/meta.hpp"
@@ -104,11 +107,79 @@ class map_command final : public command {
     map->add_flag("--resume", resume_,
                   "continue the map in --out, skipping its saved tiles (settings must match)");
     map->add_flag("--log", log_, "log colour scale for amplitude, max_force and contact_fraction images");
+    map->add_option(
+        "--shard", shard_text_,
+        "I/N: compute only shard I of N (every N-th tile) into --out; rotorsweep merge assembles the "
+        "shards' folders into the map");
     add_common(map, common_, true);
     return map;
   }
 
   int run(const invocation& inv) override {
+    const auto& mpi = cluster();
+    const bool merging = merge_request().active();
+    std::optional<folder_lock> lock;
+    std::unique_ptr<backend> be;
+    // Every rank checks the job, rank 0 the folder too; under MPI they agree before any work
+    // (an error anywhere stops every rank, and one rank says why).
+    int verdict = 0;
+    std::exception_ptr error;
+    try {
+      be = prepare(lock);
+      if (!be) verdict = finished_verdict;
+    } catch (const input_error&) {
+      error = std::current_exception();
+      verdict = 2;
+    }
+    verdict = agree_to_start(verdict);
+    if (error) std::rethrow_exception(error);
+    if (verdict == finished_verdict) return mpi.rank == 0 ? nothing_to_do() : 0;
+    if (verdict != 0) return verdict;
+    if (mpi.rank != 0) hooks().quiet = true;
+
+    map_progress_printer printer;
+    map_run_options ro;
+    ro.resume = resume_ || merging;
+    ro.overwrite = common_.overwrite;
+    ro.batch_lanes = static_cast<std::size_t>(batch_);
+    ro.stop = &stop_requested;
+    ro.progress = std::ref(printer);
+    ro.log = [&](const std::string& m) {
+      printer.end_line();
+      note("%s\n", input_error::render(m, true).c_str());
+    };
+    ro.share.shard = shard_;
+    ro.compute = !merging;
+    ro.import_tiles = merge_request().dirs;
+    const auto share = make_tile_share(common_.out, &stop_requested);
+    if (share) {
+      ro.share.claims = share->claims();
+      ro.share.worker = mpi.rank != 0;
+    }
+    if (!merging) header(*be);
+    // The handler stays until the outputs are written (the guard's scope): a stop asked for
+    // after the last tile lets them be written (a second signal still stops at once), rather
+    // than killing the process silently between its tiles and its files.
+    const stop_signals guard;
+    map_outcome outcome;
+    try {
+      outcome = run_map(spec_, *be, common_.out, ro);
+    } catch (const std::exception& e) {
+      if (share && mpi.rank != 0) share->fail(e.what());
+      if (share && mpi.rank == 0) share->leave();
+      throw;
+    }
+    if (share) share->leave();
+    printer.end_line();
+    return finish(inv, *be, outcome);
+  }
+
+ private:
+  static constexpr int finished_verdict = 3;  // the folder holds this finished map
+
+  // The job checked and its backend made; rank 0 also locks and checks the folder. Null
+  // when the folder already holds this finished map.
+  std::unique_ptr<backend> prepare(std::optional<folder_lock>& lock) {
     if (batch_ < 0) throw input_error("--batch-lanes must be >= 0 (0 = automatic)");
     spec_.params = model_from(common_);
     spec_.x = parse_axis(x_);
@@ -123,57 +194,72 @@ class map_command final : public command {
     spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
     apply_run_options(run_, spec_.start, spec_.integ);
     check_map_spec(spec_);
-    auto be = backend_from(common_);
+    shard_ = parse_shard(shard_text_, spec_.tile_count());
+    if (shard_.active() && cluster().active())
+      throw input_error(
+          "--shard: an MPI run shares the tiles among its ranks itself; give --shard without mpirun");
+    auto be = merge_request().active() ? recorded_backend(merge_request().backend) : backend_from(common_);
     check_table_fits(*be, spec_.integ.steps_per_rev, spec_.params.base.blades);
+    if (cluster().rank != 0) return be;
     ensure_writable_dir(common_.out);
     // Held until the outputs are written: one run at a time writes a folder.
-    const folder_lock lock(common_.out);
-    auto nothing_to_do = [&] {
-      remove_finished_tiles(common_.out);
-      note("%s already holds this finished map; nothing to do\n", common_.out.c_str());
-      return 0;
-    };
+    lock.emplace(common_.out);
     // The folder is checked here too, so that its errors come before the header line.
-    if (check_folder(common_.out, "map", map_job_json(spec_, *be), {resume_, common_.overwrite, true}) ==
+    const auto job = map_job_json(spec_, *be);
+    if (check_folder(common_.out, "map", shard_.active() ? sharded_job(job, shard_) : job,
+                     {resume_ || merge_request().active(), common_.overwrite, true}) ==
         folder_state::complete)
-      return nothing_to_do();
+      return nullptr;
+    return be;
+  }
 
-    map_progress_printer printer;
-    map_run_options ro;
-    ro.resume = resume_;
-    ro.overwrite = common_.overwrite;
-    ro.batch_lanes = static_cast<std::size_t>(batch_);
-    ro.stop = &stop_requested;
-    ro.progress = std::ref(printer);
-    ro.log = [&](const std::string& m) {
-      printer.end_line();
-      note("%s\n", input_error::render(m, true).c_str());
-    };
-    const double total = map_lane_steps(spec_);
-    note("map %s x %s: %lld x %lld pixels x %d start%s, %d tiles, %s lane-steps on %s (%s, %d %s, %s)\n",
+  int nothing_to_do() {
+    remove_finished_tiles(common_.out);
+    note("%s already holds this finished map; nothing to do\n", common_.out.c_str());
+    return 0;
+  }
+
+  void header(const backend& be) {
+    const auto& mpi = cluster();
+    const std::string where = mpi.active() ? " on " + std::to_string(mpi.size) + " MPI ranks, each" : "";
+    const std::string part = shard_.active() ? ", shard " + shard_.text() : "";
+    note("map %s x %s: %lld x %lld pixels x %d start%s, %d tiles%s, %s lane-steps%s on %s (%s, %d %s, %s)\n",
          spec_.x.name.c_str(), spec_.y.name.c_str(), static_cast<long long>(spec_.x.count),
          static_cast<long long>(spec_.y.count), spec_.start.starts, spec_.start.starts > 1 ? "s" : "",
-         spec_.tile_count(), human(total).c_str(), be->name().c_str(), be->instruction_set().c_str(),
-         be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
-    // The handler stays until the outputs are written (the guard's scope): a stop asked for
-    // after the last tile lets them be written (a second signal still stops at once), rather
-    // than killing the process silently between its tiles and its files.
-    const stop_signals guard;
-    auto outcome = run_map(spec_, *be, common_.out, ro);
-    printer.end_line();
+         spec_.tile_count(), part.c_str(), human(map_lane_steps(spec_)).c_str(), where.c_str(),
+         be.name().c_str(), be.instruction_set().c_str(), be.threads(),
+         be.name() == "cuda" ? "GPU(s)" : "threads", to_string(spec_.prec).c_str());
+  }
+
+  // The outputs, or why there are none yet.
+  int finish(const invocation& inv, const backend& be, map_outcome& outcome) {
     if (outcome.status == map_status::already_complete) return nothing_to_do();
     if (outcome.status == map_status::interrupted) {
-      note(
-          "interrupted: %d of %d tiles saved in %s; run the same command with --resume to "
-          "continue\n",
-          outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
+      note("interrupted: %d of %d tiles saved in %s; run the same command with --resume to continue\n",
+           outcome.tiles_done, outcome.tiles_total, common_.out.c_str());
       return 130;
     }
-    map_context ctx{inv.text(), common_.preset, log_};
-    write_map_outputs(common_.out, spec_, outcome, *be, ctx);
+    if (outcome.status == map_status::share_done) {
+      // A shard's folder says how it was made, for merge (the job file's options inlined).
+      if (shard_.active()) record_invocation(common_.out, job_words(inv), outcome.tiles_total);
+      if (shard_.active())
+        note(
+            "shard %s done: %d of its tiles saved in %s; when every shard is done: rotorsweep merge "
+            "SHARD_DIR... --out DIR\n",
+            shard_.text().c_str(), outcome.tiles_done + outcome.tiles_resumed, common_.out.c_str());
+      return 0;
+    }
+    const bool merging = merge_request().active();
+    map_context ctx{merging ? merge_request().command_line : inv.text(), common_.preset, log_};
+    write_map_outputs(common_.out, spec_, outcome, be, ctx);
     finish_map_dir(common_.out);
     std::size_t flagged = 0;
     for (double f : outcome.result.values[observable::flag]) flagged += f != 0;
+    if (merging) {
+      note("merge done: %d tiles from %zu shards -> %s\n", outcome.tiles_total, merge_request().dirs.size(),
+           common_.out.c_str());
+      return 0;
+    }
     note("map done: %d tiles (%d resumed), %s lane-steps in %.2f s (%s lane-steps/s)%s -> %s\n",
          outcome.tiles_total, outcome.tiles_resumed, human(outcome.lane_steps_run).c_str(),
          outcome.wall_seconds, human(outcome.lane_steps_run / std::max(outcome.wall_seconds, 1e-9)).c_str(),
@@ -181,7 +267,6 @@ class map_command final : public command {
     return 0;
   }
 
- private:
   common_opts common_;
   run_opts run_;
   map_spec spec_;
@@ -190,6 +275,8 @@ class map_command final : public command {
   long long batch_ = 0;
   double eps_ = 1e-9;
   std::string method_ = "twin";
+  std::string shard_text_;
+  shard_spec shard_;
 };
 
 }  // namespace

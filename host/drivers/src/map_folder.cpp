@@ -22,6 +22,12 @@ namespace fs = std::filesystem;
 
 using detail::fnv1a;
 
+std::string sharded_job(const std::string& job, const shard_spec& shard) {
+  auto j = nlohmann::ordered_json::parse(job);
+  j["shard"] = shard.text();
+  return j.dump();
+}
+
 std::string map_job_json(const map_spec& s, const backend& be) {
   using detail::axis_json;
   using detail::number_text;

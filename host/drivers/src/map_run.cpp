@@ -39,6 +39,15 @@ struct runner {
   double elapsed() const { return std::chrono::duration<double>(clock_type::now() - t0).count(); }
 
   void report(bool batch_finished) {
+    // Tiles the other ranks saved count for the whole job's progress and rate.
+    if (opts.share.claims.saved_elsewhere)
+      for (int t : opts.share.claims.saved_elsewhere()) {
+        const double steps = total * double(L.rows(t)) / double(s.y.count);
+        done += steps;
+        run_steps += steps;
+        ++tiles_done;
+        batch_finished = true;
+      }
     if (!opts.progress) return;
     map_progress p;
     p.tiles_done = tiles_done;
@@ -320,6 +329,21 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
   }
 }
 
+// Another folder's tiles (a shard's), linked where the file system allows, else copied; the
+// scan after checks every one as it would its own.
+void import_tiles(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(from, ec)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("tile_", 0) != 0 || e.path().extension() != ".bin" || fs::exists(to / name)) continue;
+    fs::create_hard_link(e.path(), to / name, ec);
+    if (!ec) continue;
+    const auto part = to / (name + ".part");  // a copy cut short never looks like a tile
+    fs::copy_file(e.path(), part, fs::copy_options::overwrite_existing);
+    fs::rename(part, to / name);
+  }
+}
+
 }  // namespace
 
 map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text,
@@ -333,26 +357,40 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   map_outcome outcome;
   outcome.tiles_total = L.tiles;
 
-  const auto state = check_folder(dir_text, "map", job, {opts.resume, opts.overwrite, true});
-  const bool has_manifest = state != folder_state::empty;
-  if (state == folder_state::complete) {
-    outcome.status = map_status::already_complete;
-    return outcome;
+  const auto& share = opts.share;
+  // A shard's folder is its own shard's: its manifest names the shard; its tiles, the job.
+  const std::string manifest_job = share.shard.active() ? sharded_job(job, share.shard) : job;
+  bool has_manifest = false;
+  if (!share.worker) {
+    const auto state = check_folder(dir_text, "map", manifest_job, {opts.resume, opts.overwrite, true});
+    has_manifest = state != folder_state::empty;
+    if (state == folder_state::complete) {
+      outcome.status = map_status::already_complete;
+      return outcome;
+    }
+    if (opts.resume && opts.compute && !has_manifest && opts.log) {
+      std::string note = field("resume");
+      note += ": no map in " + dir_text + " yet; starting it";
+      opts.log(note);
+    }
+    begin_folder(dir_text, "map", manifest_job, opts.overwrite);
   }
-  if (opts.resume && !has_manifest && opts.log) {
-    std::string note = field("resume");
-    note += ": no map in " + dir_text + " yet; starting it";
-    opts.log(note);
-  }
-  begin_folder(dir_text, "map", job, opts.overwrite);
-  fs::create_directories(dir / "tiles");
+  // A worker's tiles go into the folder rank 0 made before it handed out any.
+  if (!share.worker) fs::create_directories(dir / "tiles");
+  for (const auto& from : opts.import_tiles) import_tiles(fs::path(from) / "tiles", dir / "tiles");
 
+  // 1: saved (or not this process's to compute); 0: to compute.
   std::vector<char> finished(L.tiles, 0);
+  for (int t = 0; t < L.tiles; ++t) finished[t] = !share.shard.owns(t);
   runner run{spec, L, be, opts};
   run.box = spec.start.box.value_or(default_start_box(row_params(spec, 0).front()));
   run.total = map_lane_steps(spec);
   auto tile_steps = [&](int t) { return run.total * double(L.rows(t)) / double(spec.y.count); };
-  for (int t = 0; t < (opts.resume ? L.tiles : 0); ++t) {
+  auto tile_lanes = [&](int t) {
+    return spec.continuation_x ? std::size_t(L.rows(t)) * spec.start.starts : L.lanes(t);
+  };
+  for (int t = 0; t < (opts.resume && !share.worker ? L.tiles : 0); ++t) {
+    if (finished[t]) continue;
     std::string why;
     const auto saved = check_tile(dir, L, hash, t, &why);
     if (saved == tile_state::valid) {
@@ -370,8 +408,20 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   if (opts.resume && opts.log && has_manifest)
     opts.log("resuming: " + std::to_string(outcome.tiles_resumed) + " of " + std::to_string(L.tiles) +
              " tiles already saved");
+  std::vector<int> pending;
+  std::vector<std::size_t> pending_lanes;
+  for (int t = 0; t < L.tiles; ++t)
+    if (!finished[t]) pending.push_back(t), pending_lanes.push_back(tile_lanes(t));
+  if (!opts.compute && !pending.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < pending.size() && i < 8; ++i)
+      list += (i ? ", " : "") + std::to_string(pending[i]);
+    throw input_error(std::to_string(pending.size()) + " of " + std::to_string(L.tiles) +
+                      " tiles are missing (" + list + (pending.size() > 8 ? ", ..." : "") + ")");
+  }
+  if (share.claims.announce && !share.worker) share.claims.announce(pending, pending_lanes);
 
-  if (opts.calibrate && run.done < run.total) {
+  if (opts.calibrate && !share.worker && run.done < run.total) {
     double rate = 0;
     outcome.estimate_seconds =
         spec.prec == precision::float64 ? run.calibrate<double>(rate) : run.calibrate<float>(rate);
@@ -400,21 +450,21 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
     const double batches = std::ceil(outcome.estimate_seconds / 30);
     want = std::min(want, std::max<std::size_t>(1, std::size_t(std::ceil(double(left) / batches))));
   }
+  // The next batch: consecutive unsaved tiles of this process, or the coordinator's claim.
   int t = 0;
-  while (t < L.tiles) {
-    if (finished[t]) {
-      ++t;
-      continue;
-    }
+  auto next_batch = [&] {
+    if (share.claims.claim) return share.claims.claim(want);
     std::vector<int> batch;
+    while (t < L.tiles && finished[t]) ++t;
     std::size_t lanes = 0;
     while (t < L.tiles && !finished[t]) {
-      const std::size_t l = spec.continuation_x ? std::size_t(L.rows(t)) * spec.start.starts : L.lanes(t);
-      if (!batch.empty() && lanes + l > want) break;
+      if (!batch.empty() && lanes + tile_lanes(t) > want) break;
       batch.push_back(t);
-      lanes += l;
-      ++t;
+      lanes += tile_lanes(t++);
     }
+    return batch;
+  };
+  for (auto batch = next_batch(); !batch.empty(); batch = next_batch()) {
     std::vector<tile_data> data;
     const bool ok = spec.prec == precision::float64 ? run.run_batch<double>(batch, data)
                                                     : run.run_batch<float>(batch, data);
@@ -429,15 +479,22 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
     }
     run.report(true);
     if (run.stopping()) {
-      outcome.status = std::count(finished.begin(), finished.end(), 1) == L.tiles ? map_status::complete
-                                                                                  : map_status::interrupted;
+      const bool all = std::count(finished.begin(), finished.end(), 1) == L.tiles && !share.claims.claim;
+      outcome.status = all ? map_status::complete : map_status::interrupted;
       break;
     }
   }
   outcome.tiles_done = run.tiles_done;
   outcome.wall_seconds = run.elapsed();
   outcome.lane_steps_run = run.run_steps;
+  // Claimed tiles stop coming when a stop was asked for: some may be left.
+  if (share.claims.claim && run.stopping()) outcome.status = map_status::interrupted;
   if (outcome.status == map_status::interrupted) return outcome;
+  if (share.worker || share.shard.active()) {
+    outcome.status = map_status::share_done;
+    return outcome;
+  }
+  if (share.claims.wait_saved) share.claims.wait_saved();
 
   assemble_from_tiles(spec, L, dir, hash, outcome.result);
   return outcome;

@@ -211,4 +211,13 @@ void finish_folder(const std::string& dir_text) {
   write_manifest(dir, m);
 }
 
+void record_invocation(const std::string& dir_text, const std::vector<std::string>& words, int units) {
+  const fs::path dir(dir_text);
+  json m;
+  if (!read_manifest(dir, m)) throw std::runtime_error("the manifest of " + dir_text + " went missing");
+  m["invocation"] = words;
+  m["units"] = units;
+  write_manifest(dir, m);
+}
+
 }  // namespace rotorsweep

@@ -16,6 +16,7 @@
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/observables.hpp"
+#include "rotorsweep/work_share.hpp"
 
 namespace rotorsweep {
 
@@ -105,10 +106,15 @@ struct map_run_options {
   std::function<void(const map_progress&)> progress;
   std::function<void(const std::string&)> log;  // one-line notes (resume, calibration)
   bool calibrate = true;
-  std::size_t batch_lanes = 0;  // lanes per backend call (0 = the backend's preferred_lanes())
+  std::size_t batch_lanes = 0;            // lanes per backend call (0 = the backend's preferred_lanes())
+  work_share share;                       // a shard, or tiles claimed from a coordinator (MPI)
+  bool compute = true;                    // false (merge): every tile must be saved already
+  std::vector<std::string> import_tiles;  // folders whose saved tiles are taken in first (merge)
 };
 
-enum class map_status { complete, already_complete, interrupted };
+// share_done: this process's tiles are saved; the outputs are another's (a shard's merge, the
+// coordinator's rank).
+enum class map_status { complete, already_complete, interrupted, share_done };
 
 struct map_outcome {
   map_status status = map_status::complete;

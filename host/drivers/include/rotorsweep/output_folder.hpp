@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace rotorsweep {
 
@@ -57,5 +58,9 @@ void begin_folder(const std::string& dir, const std::string& command, const std:
 
 /// After the last output: the manifest lists the files the run wrote and is marked complete.
 void finish_folder(const std::string& dir);
+
+/// Records in the manifest the command line that made the folder's job and the number of its
+/// units (tiles): what merge needs of a finished shard.
+void record_invocation(const std::string& dir, const std::vector<std::string>& words, int units);
 
 }  // namespace rotorsweep
