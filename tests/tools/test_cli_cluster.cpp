@@ -164,3 +164,28 @@ TEST(cli_cluster, a_killed_rank_leaves_a_folder_that_resumes_with_any_rank_count
   EXPECT_NE(resumed.err.find("of 16 tiles already saved"), std::string::npos) << resumed.err;
   expect_same_outputs(ref, dir);
 }
+
+TEST(cli_cluster, mpi_sweeps_share_their_parts_and_a_continuation_runs_on_rank_0) {
+  if (const auto why = no_mpi(); !why.empty()) GTEST_SKIP() << why;
+  // Enough samples for several parts (about 4096 sample-starts each).
+  const std::string sweeps[] = {
+      "lyapunov --sweep omega=0.3:0.9:5000 --periods 20 --steps-per-rev 64 --transient 5 --starts 2 "
+      "--method variational",
+      "bifurcation --sweep omega=0.3:0.9:9000 --sections 8 --steps-per-rev 64 --transient 5",
+      "bifurcation --sweep omega=0.3:0.9:300 --sections 8 --steps-per-rev 64 --transient 5 --continuation"};
+  int i = 0;
+  for (const auto& sweep : sweeps) {
+    SCOPED_TRACE(sweep);
+    const auto ref = work() / ("sweep_ref" + std::to_string(i)),
+               dir = work() / ("sweep_mpi" + std::to_string(i));
+    ++i;
+    fs::remove_all(ref);
+    fs::remove_all(dir);
+    ASSERT_EQ(run(sweep + " --out " + ref.string()).code, 0);
+    const auto r = shell(mpirun(3) + sweep + " --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const bool chain = sweep.find("--continuation") != std::string::npos;
+    EXPECT_NE(r.err.find(chain ? "rank 0 alone" : "on 3 MPI ranks"), std::string::npos) << r.err;
+    expect_same_outputs(ref, dir, 8);
+  }
+}

@@ -54,7 +54,10 @@ std::string mpi_description() {
 }
 int agree_to_start(int status) { return status; }
 void abort_job(int status) { std::exit(status); }
-std::unique_ptr<tile_share> make_tile_share(const std::string&, const std::atomic<bool>*) { return nullptr; }
+std::unique_ptr<tile_share> make_tile_share(const std::string&, const std::atomic<bool>*,
+                                            const std::string&) {
+  return nullptr;
+}
 
 #else
 
@@ -68,7 +71,8 @@ enum : int { ask = 0, leaving = 1, failing = 2 };
 // ranks (the only thread that calls MPI while it runs: MPI_THREAD_SERIALIZED).
 class coordinator final : public tile_share {
  public:
-  coordinator(std::string dir, const std::atomic<bool>* stop) : dir_(std::move(dir)), stop_(stop) {}
+  coordinator(std::string dir, const std::atomic<bool>* stop, std::string unit)
+      : dir_(std::move(dir)), stop_(stop), unit_(std::move(unit)) {}
   ~coordinator() override { leave(); }
 
   unit_claims claims() override {
@@ -94,11 +98,11 @@ class coordinator final : public tile_share {
       join();
       if (!failure_.empty()) throw std::runtime_error(failure_);
       for (const auto& [tile, rank] : owner_) {
-        char name[32];
-        std::snprintf(name, sizeof name, "tile_%06d.bin", tile);
-        const auto path = std::filesystem::path(dir_) / "tiles" / name;
+        char name[48];
+        std::snprintf(name, sizeof name, "%s_%06d.bin", unit_.c_str(), tile);
+        const auto path = std::filesystem::path(dir_) / (unit_ + "s") / name;
         if (rank != 0 && !std::filesystem::exists(path))
-          throw std::runtime_error("tile " + std::to_string(tile) + ", saved by rank " +
+          throw std::runtime_error(unit_ + " " + std::to_string(tile) + ", saved by rank " +
                                    std::to_string(rank) + ", is not in " + dir_ +
                                    ": an MPI run needs --out on a file system that every rank shares");
       }
@@ -120,6 +124,14 @@ class coordinator final : public tile_share {
     join();
   }
   void fail(const std::string&) override {}
+  std::string balance() const override {
+    std::vector<int> count(std::size_t(info().size), 0);
+    for (const auto& [tile, rank] : owner_) ++count[std::size_t(rank)];
+    std::string out;
+    for (std::size_t r = 0; r < count.size(); ++r)
+      out += (r ? " " : "") + std::to_string(r) + ":" + std::to_string(count[r]);
+    return out;
+  }
 
  private:
   // Consecutive tiles from the front of the queue, about `want` lanes but no more than a
@@ -185,6 +197,7 @@ class coordinator final : public tile_share {
 
   std::string dir_;
   const std::atomic<bool>* stop_;
+  std::string unit_;
   std::mutex m_;
   std::deque<int> queue_;
   std::vector<std::pair<int, int> > owner_;          // tile, rank
@@ -284,9 +297,10 @@ void abort_job(int status) {
   std::exit(status);
 }
 
-std::unique_ptr<tile_share> make_tile_share(const std::string& dir, const std::atomic<bool>* stop) {
+std::unique_ptr<tile_share> make_tile_share(const std::string& dir, const std::atomic<bool>* stop,
+                                            const std::string& unit) {
   if (!info().active()) return nullptr;
-  if (info().rank == 0) return std::make_unique<coordinator>(dir, stop);
+  if (info().rank == 0) return std::make_unique<coordinator>(dir, stop, unit);
   return std::make_unique<worker>();
 }
 

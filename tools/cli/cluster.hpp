@@ -51,9 +51,14 @@ class tile_share {
   virtual void leave() = 0;
   /// A worker's failure, for rank 0's message before it ends the job.
   virtual void fail(const std::string& message) = 0;
+  /// Rank 0: the tiles each rank computed ("0:6 1:5 2:5"), the load balance.
+  virtual std::string balance() const { return ""; }
 };
 
-/// The share for this rank; `stop` (a signal) makes rank 0 hand out no more tiles.
-std::unique_ptr<tile_share> make_tile_share(const std::string& dir, const std::atomic<bool>* stop);
+/// The share for this rank of the units (`unit`: "tile" for maps, "part" for sweeps, saved as
+/// DIR/<unit>s/<unit>_NNNNNN.bin); `stop` (a signal) makes rank 0 hand out no more. Null
+/// without an MPI job.
+std::unique_ptr<tile_share> make_tile_share(const std::string& dir, const std::atomic<bool>* stop,
+                                            const std::string& unit = "tile");
 
 }  // namespace rotorsweep::cli

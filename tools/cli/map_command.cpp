@@ -171,7 +171,9 @@ class map_command final : public command {
     }
     if (share) share->leave();
     printer.end_line();
-    return finish(inv, *be, outcome);
+    const int status = finish(inv, *be, outcome);
+    if (share && mpi.rank == 0 && status == 0) note("tiles per rank: %s\n", share->balance().c_str());
+    return status;
   }
 
  private:

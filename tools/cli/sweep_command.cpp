@@ -2,8 +2,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <optional>
 
 #include "cli.hpp"
+#include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
 #include "rotorsweep/output.hpp"
@@ -118,37 +121,80 @@ class sweep_command final : public command {
                           std::to_string(fine.integ.steps_per_rev) + ": " + e.message());
       }
     }
-    auto be = backend_from(common_);
-    check_table_fits(*be, (check_convergence_ ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
-    ensure_writable_dir(common_.out);
-    // Held until the outputs are written: one run at a time writes a folder.
-    const folder_lock lock(common_.out);
-    const std::string job = sweep_job_json(spec, *be);
-    const auto state = check_folder(common_.out, name, job, {resume_, common_.overwrite, true});
-    if (state == folder_state::complete) {
+    // Under MPI every rank checks the job, rank 0 owns the folder; they agree before any work.
+    const auto& mpi = cluster();
+    std::unique_ptr<backend> be;
+    std::optional<folder_lock> lock;
+    auto state = folder_state::empty;
+    int verdict = 0;
+    std::exception_ptr error;
+    try {
+      be = backend_from(common_);
+      check_table_fits(*be, (check_convergence_ ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
+      if (mpi.rank == 0) {
+        ensure_writable_dir(common_.out);
+        // Held until the outputs are written: one run at a time writes a folder.
+        lock.emplace(common_.out);
+        state =
+            check_folder(common_.out, name, sweep_job_json(spec, *be), {resume_, common_.overwrite, true});
+      }
+    } catch (const input_error&) {
+      error = std::current_exception();
+      verdict = 2;
+    }
+    constexpr int finished = 3;
+    verdict = agree_to_start(verdict == 0 && state == folder_state::complete ? finished : verdict);
+    if (error) std::rethrow_exception(error);
+    if (verdict == finished) {
+      if (mpi.rank != 0) return 0;
       note("%s already holds this finished %s; nothing to do\n", common_.out.c_str(), name.c_str());
       remove_sweep_parts(common_.out);
       return 0;
     }
-    if (resume_ && state == folder_state::empty)
-      note("--resume: no %s in %s yet; starting it\n", name.c_str(), common_.out.c_str());
-    begin_folder(common_.out, name, job, common_.overwrite);
-
-    note("%s %s: %lld samples x %d start%s, %s lane-steps on %s (%s, %d %s, %s)\n", name.c_str(),
+    if (verdict != 0) return verdict;
+    // Independent samples are shared among the ranks part by part; a continuation is one
+    // chain (per start), which rank 0 runs alone.
+    const bool shared = mpi.active() && !spec.continuation && !check_convergence_;
+    if (mpi.rank != 0 && !shared) return 0;
+    if (mpi.rank != 0) hooks().quiet = true;
+    if (mpi.rank == 0) {
+      if (resume_ && state == folder_state::empty)
+        note("--resume: no %s in %s yet; starting it\n", name.c_str(), common_.out.c_str());
+      begin_folder(common_.out, name, sweep_job_json(spec, *be), common_.overwrite);
+      if (mpi.active() && !shared)
+        note("%s on %d MPI ranks: %s runs on rank 0 alone, the others have nothing to do\n", name.c_str(),
+             mpi.size, spec.continuation ? "a continuation is one chain per start" : "--check-convergence");
+    }
+    const std::string where = shared ? " on " + std::to_string(mpi.size) + " MPI ranks, each" : "";
+    note("%s %s: %lld samples x %d start%s, %s lane-steps%s on %s (%s, %d %s, %s)\n", name.c_str(),
          spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
-         spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), be->name().c_str(),
-         be->instruction_set().c_str(), be->threads(), be->name() == "cuda" ? "GPU(s)" : "threads",
-         to_string(spec.prec).c_str());
+         spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), where.c_str(),
+         be->name().c_str(), be->instruction_set().c_str(), be->threads(),
+         be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
     progress_line progress;
     sweep_run_options ro;
     ro.dir = common_.out;
     ro.resume = resume_;
     ro.stop = &stop_requested;
     ro.log = [&](const std::string& m) { note("%s\n", m.c_str()); };
+    const auto share = shared ? make_tile_share(common_.out, &stop_requested, "part") : nullptr;
+    if (share) {
+      ro.share.claims = share->claims();
+      ro.share.worker = mpi.rank != 0;
+    }
     // Until the outputs are written, as for maps: a stop keeps the finished parts.
     const stop_signals guard;
     sweep_outcome outcome;
-    auto result = run_bifurcation(spec, *be, std::ref(progress), ro, &outcome);
+    bifurcation_result result;
+    try {
+      result = run_bifurcation(spec, *be, std::ref(progress), ro, &outcome);
+    } catch (const std::exception& e) {
+      if (share && mpi.rank != 0) share->fail(e.what());
+      if (share && mpi.rank == 0) share->leave();
+      throw;
+    }
+    if (share) share->leave();
+    if (outcome.share_done) return 0;
     if (resume_ && outcome.parts_resumed > 0)
       note("resumed %d of %d parts saved in %s\n", outcome.parts_resumed, outcome.parts, common_.out.c_str());
     if (!outcome.complete) {

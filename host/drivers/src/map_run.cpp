@@ -494,7 +494,12 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
     outcome.status = map_status::share_done;
     return outcome;
   }
-  if (share.claims.wait_saved) share.claims.wait_saved();
+  if (share.claims.wait_saved) {
+    share.claims.wait_saved();
+    run.report(true);  // the last tiles the others saved
+    outcome.tiles_done = run.tiles_done;
+    outcome.lane_steps_run = run.run_steps;
+  }
 
   assemble_from_tiles(spec, L, dir, hash, outcome.result);
   return outcome;

@@ -65,6 +65,10 @@ struct sweep_runner {
         [&](double steps) {
           done += steps;
           outcome.lane_steps_run += steps;
+          // Parts the other ranks saved count for the whole job's progress.
+          if (opts.share.claims.saved_elsewhere)
+            for (int p : opts.share.claims.saved_elsewhere())
+              done += part_steps(p), outcome.lane_steps_run += part_steps(p);
           if (progress) progress(done, total);
         });
   }
@@ -88,12 +92,59 @@ struct sweep_runner {
     return true;
   }
 
+  // Parts p0..p1-1 integrated together and saved. False when stopped.
+  bool run_parts(std::int64_t p0, std::int64_t p1) {
+    std::size_t lanes = 0;
+    for (std::int64_t q = p0; q < p1; ++q) lanes += static_cast<std::size_t>(plan.count(q)) * K();
+    const std::size_t out0 = static_cast<std::size_t>(plan.first(p0)) * K();
+    auto e = make_ensemble(lanes);
+    for (std::size_t l = 0; l < lanes; ++l) {
+      e.set_params(l, r.samples[(out0 + l) / K()]);
+      e.set_state(l, start_of((out0 + l) / K(), int((out0 + l) % K())));
+    }
+    e.fill_padding();
+    if (!pass(e)) return false;
+    for (std::size_t l = 0; l < lanes; ++l) gather(e, l, out0 + l, spec, r);
+    for (std::int64_t q = p0; q < p1; ++q) save(q);
+    return !stopping();
+  }
+
   // Independent samples: consecutive unfinished parts batched up to the backend's preferred
-  // lanes; lanes never affect each other, so the batches change no byte.
+  // lanes (or as a coordinator hands them out); lanes never affect each other, so the
+  // batches change no byte.
   bool run_independent() {
+    const auto& share = opts.share;
     std::vector<char> finished(static_cast<std::size_t>(plan.parts), 0);
-    for (std::int64_t p = 0; p < plan.parts; ++p) finished[p] = reuse(p);
+    for (std::int64_t p = 0; p < plan.parts && !share.worker; ++p) finished[p] = reuse(p);
     const std::size_t want = std::max<std::size_t>(1, be.preferred_lanes());
+    if (share.claims.claim) {
+      if (share.claims.announce && !share.worker) {
+        std::vector<int> pending;
+        std::vector<std::size_t> lanes;
+        for (std::int64_t p = 0; p < plan.parts; ++p)
+          if (!finished[p]) pending.push_back(int(p)), lanes.push_back(std::size_t(plan.count(p)) * K());
+        share.claims.announce(pending, lanes);
+      }
+      for (auto batch = share.claims.claim(want); !batch.empty(); batch = share.claims.claim(want)) {
+        if (!run_parts(batch.front(), batch.back() + 1)) return false;
+        for (int p : batch) finished[p] = 2;
+      }
+      if (stopping()) return false;
+      if (share.worker) return outcome.share_done = true;
+      share.claims.wait_saved();
+      if (share.claims.saved_elsewhere)  // the last parts the others saved
+        for (int p : share.claims.saved_elsewhere())
+          done += part_steps(p), outcome.lane_steps_run += part_steps(p);
+      // The other ranks' parts, from the files they saved.
+      for (std::int64_t p = 0; p < plan.parts; ++p) {
+        std::string why;
+        if (!finished[p] &&
+            detail::read_part(opts.dir, job, plan, p, spec, r, &why) != detail::part_state::valid)
+          throw std::runtime_error("part " + std::to_string(p) + " of the sweep is not readable in " +
+                                   opts.dir + (why.empty() ? "" : " (" + why + ")"));
+      }
+      return true;
+    }
     for (std::int64_t p = 0; p < plan.parts;) {
       if (finished[p]) {
         ++p;
@@ -103,17 +154,7 @@ struct sweep_runner {
       std::size_t lanes = 0;
       while (p < plan.parts && !finished[p] && (p == p0 || lanes + plan.count(p) * K() <= want))
         lanes += static_cast<std::size_t>(plan.count(p++)) * K();
-      const std::size_t out0 = static_cast<std::size_t>(plan.first(p0)) * K();
-      auto e = make_ensemble(lanes);
-      for (std::size_t l = 0; l < lanes; ++l) {
-        e.set_params(l, r.samples[(out0 + l) / K()]);
-        e.set_state(l, start_of((out0 + l) / K(), int((out0 + l) % K())));
-      }
-      e.fill_padding();
-      if (!pass(e)) return false;
-      for (std::size_t l = 0; l < lanes; ++l) gather(e, l, out0 + l, spec, r);
-      for (std::int64_t q = p0; q < p; ++q) save(q);
-      if (stopping()) return false;
+      if (!run_parts(p0, p)) return false;
     }
     return true;
   }

@@ -16,6 +16,7 @@
 #include "rotorsweep/observables.hpp"
 #include "rotorsweep/params.hpp"
 #include "rotorsweep/sweep.hpp"
+#include "rotorsweep/work_share.hpp"
 
 namespace rotorsweep {
 
@@ -142,10 +143,12 @@ struct sweep_run_options {
   bool resume = false;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;
+  work_share share;  // parts claimed from a coordinator (MPI; independent samples only)
 };
 
 struct sweep_outcome {
-  bool complete = true;  // false: stopped; the result is partial and the parts are kept
+  bool complete = true;     // false: stopped; the result is partial and the parts are kept
+  bool share_done = false;  // a worker's parts saved; the result is the coordinator's
   int parts = 0, parts_resumed = 0, parts_damaged = 0;
   double lane_steps_run = 0;  // integrated by this process (resumed parts excluded)
 };
