@@ -189,3 +189,28 @@ TEST(cli_cluster, mpi_sweeps_share_their_parts_and_a_continuation_runs_on_rank_0
     expect_same_outputs(ref, dir, 8);
   }
 }
+
+TEST(cli_cluster, sweep_shards_merged_give_the_bytes_of_one_process) {
+  const std::string sweep =
+      "lyapunov --sweep omega=0.3:0.9:200 --periods 20 --steps-per-rev 64 --transient 5 --starts 2 "
+      "--method variational";
+  const auto ref = work() / "sweep_shard_ref";
+  fs::remove_all(ref);
+  ASSERT_EQ(run(sweep + " --out " + ref.string()).code, 0);
+  std::string dirs;
+  for (int i = 1; i <= 3; ++i) {
+    const auto dir = work() / ("sweep_shard" + std::to_string(i));
+    fs::remove_all(dir);
+    const auto r = run(sweep + " --shard " + std::to_string(i) + "/3 --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    dirs += " " + dir.string();
+  }
+  const auto out = work() / "sweep_merged";
+  fs::remove_all(out);
+  const auto m = run("merge" + dirs + " --out " + out.string());
+  ASSERT_EQ(m.code, 0) << m.err;
+  expect_same_outputs(ref, out, 8);
+  expect_refused({{"a continuation", "bifurcation --sweep omega=0.3:0.9:50 --continuation --shard 1/2"},
+                  {"more shards than parts", "bifurcation --sweep omega=0.3:0.9:50 --shard 1/17"}},
+                 "bad_sweep_shard");
+}

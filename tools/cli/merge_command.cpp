@@ -110,17 +110,18 @@ shard_folder read_shard(const std::string& dir) {
     throw input_error(dir + " (shard " + text + ") is not done: run it again with --resume, then merge");
   f.words = m["invocation"].get<std::vector<std::string>>();
   f.units = m.value("units", 0);
-  // Every tile of the shard there (whether intact, the map's scan checks).
+  // Every unit of the shard there (whether intact, the job's scan checks).
+  const std::string unit = f.command == "map" ? "tile" : "part";
   std::string lacking;
   int n = 0;
   for (int t = f.shard.index; t < f.units; t += f.shard.count) {
-    char name[32];
-    std::snprintf(name, sizeof name, "tile_%06d.bin", t);
-    if (fs::exists(fs::path(dir) / "tiles" / name)) continue;
+    char name[48];
+    std::snprintf(name, sizeof name, "%s_%06d.bin", unit.c_str(), t);
+    if (fs::exists(fs::path(dir) / (unit + "s") / name)) continue;
     if (n++ < 8) lacking += (lacking.empty() ? "" : ", ") + std::to_string(t);
   }
   if (n > 0)
-    throw input_error(dir + " (shard " + text + ") lacks tiles " + lacking + (n > 8 ? ", ..." : "") +
+    throw input_error(dir + " (shard " + text + ") lacks " + unit + "s " + lacking + (n > 8 ? ", ..." : "") +
                       ": run it again with --resume, then merge");
   return f;
 }
@@ -151,9 +152,9 @@ class merge_command final : public command {
  public:
   CLI::App* add(CLI::App& app) override {
     auto* sc =
-        app.add_subcommand("merge", "assemble the folders of a map's shards (--shard I/N) into the map");
-    sc->add_option("shards", dirs_, "the folders of every shard of one map")->required();
-    sc->add_option("--out", out_, "the map's folder: new, empty, or rotorsweep's own of this map")
+        app.add_subcommand("merge", "assemble the folders of a job's shards (--shard I/N) into its outputs");
+    sc->add_option("shards", dirs_, "the folders of every shard of one map or sweep")->required();
+    sc->add_option("--out", out_, "the job's folder: new, empty, or rotorsweep's own of this job")
         ->required();
     sc->add_flag("--overwrite", overwrite_, "replace rotorsweep's own outputs in --out");
     sc->footer(
@@ -170,9 +171,9 @@ class merge_command final : public command {
     for (const auto& d : dirs_) shards.push_back(read_shard(d));
     check_shards(shards);
     auto words = shards.front().words;
-    if (words.empty() || words.front() != "map")
-      throw input_error(shards.front().dir + ": merge assembles maps; its job is a " +
-                        shards.front().command);
+    if (words.empty() || words.front() != shards.front().command)
+      throw input_error(shards.front().dir + ": its manifest names a " + shards.front().command +
+                        " but records another command");
     words.insert(words.end(), {"--out", out_});
     if (overwrite_) words.push_back("--overwrite");
     std::string line = "rotorsweep";
@@ -183,7 +184,7 @@ class merge_command final : public command {
     struct reset {
       ~reset() { merge_request() = {}; }
     } on_exit;
-    note("merge: %zu shards of a map -> %s\n", shards.size(), out_.c_str());
+    note("merge: %zu shards of a %s -> %s\n", shards.size(), shards.front().command.c_str(), out_.c_str());
     return run_command_line(words);
   }
 

@@ -65,6 +65,10 @@ class sweep_command final : public command {
     add_common(sc, common_, true);
     sc->add_flag("--resume", resume_,
                  "continue the sweep in --out, reusing its saved parts (settings must match)");
+    sc->add_option(
+        "--shard", shard_text_,
+        "I/N: compute only shard I of N (every N-th part) into --out; rotorsweep merge assembles the "
+        "shards' folders into the sweep");
     if (lyapunov_) {
       sc->add_option("--periods,--sections", periods_, "revolutions averaged after the transient")
           ->capture_default_str();
@@ -123,20 +127,29 @@ class sweep_command final : public command {
     }
     // Under MPI every rank checks the job, rank 0 owns the folder; they agree before any work.
     const auto& mpi = cluster();
+    const bool merging = merge_request().active();
+    shard_ = parse_shard(shard_text_, sweep_parts(spec));
+    if (shard_.active() && spec.continuation)
+      throw input_error("--shard: a continuation is one chain (per start) and cannot be cut into shards");
+    if (shard_.active() && check_convergence_)
+      throw input_error("--shard and --check-convergence exclude each other");
+    if (shard_.active() && mpi.active())
+      throw input_error(
+          "--shard: an MPI run shares the parts among its ranks itself; give --shard without mpirun");
     std::unique_ptr<backend> be;
     std::optional<folder_lock> lock;
     auto state = folder_state::empty;
     int verdict = 0;
     std::exception_ptr error;
     try {
-      be = backend_from(common_);
+      be = merging ? recorded_backend(merge_request().backend) : backend_from(common_);
       check_table_fits(*be, (check_convergence_ ? fine : spec).integ.steps_per_rev, spec.params.base.blades);
       if (mpi.rank == 0) {
         ensure_writable_dir(common_.out);
         // Held until the outputs are written: one run at a time writes a folder.
         lock.emplace(common_.out);
         state =
-            check_folder(common_.out, name, sweep_job_json(spec, *be), {resume_, common_.overwrite, true});
+            check_folder(common_.out, name, manifest_job(*be), {resume_ || merging, common_.overwrite, true});
       }
     } catch (const input_error&) {
       error = std::current_exception();
@@ -160,23 +173,29 @@ class sweep_command final : public command {
     if (mpi.rank == 0) {
       if (resume_ && state == folder_state::empty)
         note("--resume: no %s in %s yet; starting it\n", name.c_str(), common_.out.c_str());
-      begin_folder(common_.out, name, sweep_job_json(spec, *be), common_.overwrite);
+      begin_folder(common_.out, name, manifest_job(*be), common_.overwrite);
       if (mpi.active() && !shared)
         note("%s on %d MPI ranks: %s runs on rank 0 alone, the others have nothing to do\n", name.c_str(),
              mpi.size, spec.continuation ? "a continuation is one chain per start" : "--check-convergence");
     }
-    const std::string where = shared ? " on " + std::to_string(mpi.size) + " MPI ranks, each" : "";
-    note("%s %s: %lld samples x %d start%s, %s lane-steps%s on %s (%s, %d %s, %s)\n", name.c_str(),
-         spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
-         spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), where.c_str(),
-         be->name().c_str(), be->instruction_set().c_str(), be->threads(),
-         be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
+    const std::string where = shared            ? " on " + std::to_string(mpi.size) + " MPI ranks, each"
+                              : shard_.active() ? ", shard " + shard_.text() + ","
+                                                : "";
+    if (!merging)
+      note("%s %s: %lld samples x %d start%s, %s lane-steps%s on %s (%s, %d %s, %s)\n", name.c_str(),
+           spec.axis.name.c_str(), static_cast<long long>(spec.axis.count), spec.start.starts,
+           spec.start.starts > 1 ? "s" : "", human(planned_lane_steps(spec)).c_str(), where.c_str(),
+           be->name().c_str(), be->instruction_set().c_str(), be->threads(),
+           be->name() == "cuda" ? "GPU(s)" : "threads", to_string(spec.prec).c_str());
     progress_line progress;
     sweep_run_options ro;
     ro.dir = common_.out;
-    ro.resume = resume_;
+    ro.resume = resume_ || merging;
     ro.stop = &stop_requested;
     ro.log = [&](const std::string& m) { note("%s\n", m.c_str()); };
+    ro.share.shard = shard_;
+    ro.compute = !merging;
+    ro.import_parts = merge_request().dirs;
     const auto share = shared ? make_tile_share(common_.out, &stop_requested, "part") : nullptr;
     if (share) {
       ro.share.claims = share->claims();
@@ -194,15 +213,24 @@ class sweep_command final : public command {
       throw;
     }
     if (share) share->leave();
+    if (outcome.share_done && shard_.active()) {
+      // A shard's folder says how it was made, for merge (the job file's options inlined).
+      record_invocation(common_.out, job_words(inv), outcome.parts);
+      note(
+          "shard %s done: its parts saved in %s; when every shard is done: rotorsweep merge SHARD_DIR... "
+          "--out DIR\n",
+          shard_.text().c_str(), common_.out.c_str());
+    }
     if (outcome.share_done) return 0;
-    if (resume_ && outcome.parts_resumed > 0)
+    if (resume_ && !merging && outcome.parts_resumed > 0)
       note("resumed %d of %d parts saved in %s\n", outcome.parts_resumed, outcome.parts, common_.out.c_str());
     if (!outcome.complete) {
       note("interrupted: finished parts saved in %s; run the same command with --resume to continue\n",
            common_.out.c_str());
       return 130;
     }
-    run_context ctx{name, inv.text(), common_.preset, to_string(coord)};
+    run_context ctx{name, merging ? merge_request().command_line : inv.text(), common_.preset,
+                    to_string(coord)};
     if (check_convergence_) {
       note("convergence check at N = %d\n", fine.integ.steps_per_rev);
       progress_line p2;
@@ -216,6 +244,11 @@ class sweep_command final : public command {
       write_bifurcation_outputs(common_.out, spec, result, *be, ctx, coord);
     finish_folder(common_.out);
     remove_sweep_parts(common_.out);
+    if (merging) {
+      note("merge done: %d parts from %zu shards -> %s\n", outcome.parts, merge_request().dirs.size(),
+           common_.out.c_str());
+      return 0;
+    }
     std::size_t flagged = 0;
     for (double f : result.values[observable::flag]) flagged += f != 0;
     note(
@@ -241,6 +274,14 @@ class sweep_command final : public command {
   int periods_ = 10000;
   double eps_ = 1e-9;
   std::string method_ = "twin";
+  std::string shard_text_;
+  shard_spec shard_;
+
+  // The manifest's identity: the job's, with the shard where it is one.
+  std::string manifest_job(const backend& be) const {
+    const auto job = sweep_job_json(spec_, be);
+    return shard_.active() ? sharded_job(job, shard_) : job;
+  }
 };
 
 }  // namespace

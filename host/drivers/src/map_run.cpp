@@ -329,21 +329,6 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
   }
 }
 
-// Another folder's tiles (a shard's), linked where the file system allows, else copied; the
-// scan after checks every one as it would its own.
-void import_tiles(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(from, ec)) {
-    const auto name = e.path().filename().string();
-    if (name.rfind("tile_", 0) != 0 || e.path().extension() != ".bin" || fs::exists(to / name)) continue;
-    fs::create_hard_link(e.path(), to / name, ec);
-    if (!ec) continue;
-    const auto part = to / (name + ".part");  // a copy cut short never looks like a tile
-    fs::copy_file(e.path(), part, fs::copy_options::overwrite_existing);
-    fs::rename(part, to / name);
-  }
-}
-
 }  // namespace
 
 map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text,
@@ -377,7 +362,7 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   }
   // A worker's tiles go into the folder rank 0 made before it handed out any.
   if (!share.worker) fs::create_directories(dir / "tiles");
-  for (const auto& from : opts.import_tiles) import_tiles(fs::path(from) / "tiles", dir / "tiles");
+  for (const auto& from : opts.import_tiles) import_saved_units(from, dir_text, "tiles");
 
   // 1: saved (or not this process's to compute); 0: to compute.
   std::vector<char> finished(L.tiles, 0);

@@ -211,6 +211,23 @@ void finish_folder(const std::string& dir_text) {
   write_manifest(dir, m);
 }
 
+void import_saved_units(const std::string& from_dir, const std::string& to_dir, const std::string& units) {
+  const fs::path from = fs::path(from_dir) / units, to = fs::path(to_dir) / units;
+  fs::create_directories(to);
+  const std::string prefix = units.substr(0, units.size() - 1) + "_";
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(from, ec)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || e.path().extension() != ".bin" || fs::exists(to / name)) continue;
+    std::error_code link;
+    fs::create_hard_link(e.path(), to / name, link);
+    if (!link) continue;
+    const auto part = to / (name + ".part");  // a copy cut short never looks like a saved unit
+    fs::copy_file(e.path(), part, fs::copy_options::overwrite_existing);
+    fs::rename(part, to / name);
+  }
+}
+
 void record_invocation(const std::string& dir_text, const std::vector<std::string>& words, int units) {
   const fs::path dir(dir_text);
   json m;

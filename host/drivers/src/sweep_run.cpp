@@ -9,6 +9,8 @@
 #include "job_identity.hpp"
 #include "pass.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/error.hpp"
+#include "rotorsweep/output_folder.hpp"
 #include "sweep_parts.hpp"
 
 namespace rotorsweep {
@@ -114,8 +116,20 @@ struct sweep_runner {
   // batches change no byte.
   bool run_independent() {
     const auto& share = opts.share;
+    for (const auto& from : opts.import_parts) import_saved_units(from, opts.dir, "parts");
+    // 1: saved (or not this shard's), 0: to compute.
     std::vector<char> finished(static_cast<std::size_t>(plan.parts), 0);
-    for (std::int64_t p = 0; p < plan.parts && !share.worker; ++p) finished[p] = reuse(p);
+    for (std::int64_t p = 0; p < plan.parts && !share.worker; ++p)
+      finished[p] = !share.shard.owns(p) || reuse(p);
+    if (!opts.compute) {
+      std::string list;
+      int missing = 0;
+      for (std::int64_t p = 0; p < plan.parts; ++p)
+        if (!finished[p] && missing++ < 8) list += (list.empty() ? "" : ", ") + std::to_string(p);
+      if (missing)
+        throw input_error(std::to_string(missing) + " of " + std::to_string(plan.parts) +
+                          " parts are missing (" + list + (missing > 8 ? ", ..." : "") + ")");
+    }
     const std::size_t want = std::max<std::size_t>(1, be.preferred_lanes());
     if (share.claims.claim) {
       if (share.claims.announce && !share.worker) {
@@ -156,6 +170,7 @@ struct sweep_runner {
         lanes += static_cast<std::size_t>(plan.count(p++)) * K();
       if (!run_parts(p0, p)) return false;
     }
+    if (share.shard.active()) outcome.share_done = true;
     return true;
   }
 
@@ -236,6 +251,8 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   }
   return r;
 }
+
+int sweep_parts(const bifurcation_spec& spec) { return static_cast<int>(detail::part_plan(spec).parts); }
 
 void remove_sweep_parts(const std::string& dir) {
   std::error_code ec;

@@ -143,8 +143,13 @@ struct sweep_run_options {
   bool resume = false;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> log;
-  work_share share;  // parts claimed from a coordinator (MPI; independent samples only)
+  work_share share;     // a shard, or parts claimed from a coordinator (MPI); independent samples only
+  bool compute = true;  // false (merge): every part must be saved already
+  std::vector<std::string> import_parts;  // folders whose saved parts are taken in first (merge)
 };
+
+/// The parts a sweep is saved in (the units of --shard and MPI).
+int sweep_parts(const bifurcation_spec& spec);
 
 struct sweep_outcome {
   bool complete = true;     // false: stopped; the result is partial and the parts are kept

@@ -59,6 +59,11 @@ void begin_folder(const std::string& dir, const std::string& command, const std:
 /// After the last output: the manifest lists the files the run wrote and is marked complete.
 void finish_folder(const std::string& dir);
 
+/// Takes in the saved units of another folder of the same job (a shard's tiles or parts:
+/// `units` is "tiles" or "parts"), linked where the file system allows, else copied; the
+/// run's scan checks each as it would its own.
+void import_saved_units(const std::string& from_dir, const std::string& to_dir, const std::string& units);
+
 /// Records in the manifest the command line that made the folder's job and the number of its
 /// units (tiles): what merge needs of a finished shard.
 void record_invocation(const std::string& dir, const std::vector<std::string>& words, int units);
