@@ -149,6 +149,8 @@ int run_subcommand(const std::vector<std::string>& words) {
       "omy0\n"
       "  rotorsweep converge map --x omega=0.3:0.9:64 --y y0=0.0100000048:0.0100002:64 --steps-per-rev 512 "
       "--out conv\n"
+      "  mpirun -np 4 rotorsweep map --x omega=0.3:0.9:1024 --y y0=0.0100000048:0.0100002:1024 --out omy0\n"
+      "  rotorsweep map ... --shard 2/8 --out part2;  rotorsweep merge part1 ... part8 --out map\n"
       "  rotorsweep info\n"
       "Run 'rotorsweep SUBCOMMAND --help' for the options of each subcommand.");
   std::vector<std::unique_ptr<rs::cli::command>> commands;
