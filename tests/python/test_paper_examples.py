@@ -75,6 +75,8 @@ def test_each_example_runs_and_writes_its_files(tmp_path, script, outputs):
 def test_ctrl_c_stops_a_run_keeps_python_s_handler_and_the_map_resumes(tmp_path):
     child = textwrap.dedent(f"""
         import signal, sys, rotorsweep
+        # Python's own handler, as in a notebook (a shell's background job starts with SIGINT ignored).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         started = []
         def progress(done, total):
             if not started:
