@@ -10,6 +10,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -157,7 +158,14 @@ class coordinator final : public tile_share {
     int active = info().size - 1;
     while (active > 0) {
       MPI_Status st;
-      MPI_Probe(MPI_ANY_SOURCE, tag_request, MPI_COMM_WORLD, &st);
+      // Polled, not a blocking probe: Open MPI's blocking calls spin, and this thread shares
+      // rank 0's cores with its integration. A request waits at most a millisecond.
+      int arrived = 0;
+      MPI_Iprobe(MPI_ANY_SOURCE, tag_request, MPI_COMM_WORLD, &arrived, &st);
+      if (!arrived) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        continue;
+      }
       int n = 0;
       MPI_Get_count(&st, MPI_INT, &n);
       std::vector<int> msg(static_cast<std::size_t>(std::max(n, 2)));
