@@ -51,7 +51,7 @@ cluster_session::cluster_session() {
 }
 cluster_session::~cluster_session() = default;
 std::string mpi_description() {
-  return "MPI: not built (configure with -DROTORSWEEP_ENABLE_MPI=ON where libopenmpi-dev is installed)";
+  return "MPI: not in this build (none was found when it was configured; docs/cluster.md says how)";
 }
 int agree_to_start(int status) { return status; }
 void abort_job(int status) { std::exit(status); }
