@@ -431,7 +431,7 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   if (!opts.batch_lanes && outcome.estimate_seconds > 30) {
     std::size_t left = 0;
     for (int u = 0; u < L.tiles; ++u)
-      if (!finished[u]) left += spec.continuation_x ? std::size_t(L.rows(u)) * spec.start.starts : L.lanes(u);
+      if (!finished[u]) left += tile_lanes(u);
     const double batches = std::ceil(outcome.estimate_seconds / 30);
     want = std::min(want, std::max<std::size_t>(1, std::size_t(std::ceil(double(left) / batches))));
   }
