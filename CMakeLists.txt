@@ -82,11 +82,13 @@ configure_file(host/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rotorsw
 # kernels: header-only maths, written once for every T: core/ (no model, no backend) and
 # rotor/ (the bladed rotor).
 add_library(rotorsweep_kernels INTERFACE)
-target_include_directories(rotorsweep_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/kernels/include)
+target_include_directories(rotorsweep_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/kernels/include
+                                                     ${CMAKE_CURRENT_SOURCE_DIR}/examples/models)
 add_library(rotorsweep::kernels ALIAS rotorsweep_kernels)
 
 # runtime: ensembles, the backend interface and its registry.
 add_library(rotorsweep_runtime STATIC host/runtime/src/ensemble.cpp host/runtime/src/backend.cpp
+                                      host/runtime/src/models.cpp
                                       host/runtime/src/registry.cpp)
 target_include_directories(rotorsweep_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/runtime/include)
 target_link_libraries(rotorsweep_runtime PUBLIC rotorsweep::kernels Threads::Threads

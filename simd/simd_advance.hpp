@@ -6,6 +6,7 @@
 
 #include "lane_sink.hpp"
 #include "rotorsweep/backend.hpp"
+#include "rotorsweep/kernels/models/model_list.hpp"
 #include "rotorsweep/kernels/rotor/advance_lane.hpp"
 #include "simd_table.hpp"
 
@@ -175,12 +176,67 @@ void advance_batches(ensemble<T>& e, const trig_table<T>& t, const advance_reque
   }
 }
 
+/// A plain model's lanes in batches of W: kernels::integrate_plain_sections on xsimd batches.
+template <class Arch, class M, kernels::lyapunov_mode Mode, class T>
+void advance_plain_batches(ensemble<T>& e, const advance_request& req, std::size_t begin, std::size_t end) {
+  using P = xsimd::batch<T, Arch>;
+  constexpr std::size_t W = P::size;
+  constexpr int D = M::dim, V = kernels::plain_tangents<M>(Mode);
+  constexpr int Q = kernels::plain_first_param + kernels::max_plain_params;
+  std::vector<T>* const rows[4] = {&e.x, &e.y, &e.vx, &e.vy};
+  std::vector<T>* const twin_rows[4] = {&e.tx, &e.ty, &e.tvx, &e.tvy};
+  alignas(64) T sc[W], sok[W], comp[4][W];
+  for (auto& c : comp)
+    for (auto& v : c) v = T(0);
+  const auto out = detail::outputs_of(e, req);
+  const P eps(static_cast<T>(req.eps));
+  for (std::size_t i = begin; i < end; i += W) {
+    P q[Q];
+    for (int c = 0; c < Q; ++c) q[c] = P::load_unaligned(e.coeffs[c].data() + i);
+    P x[D], w[D], y[V > 0 ? V : 1][D];
+    for (int c = 0; c < D; ++c) x[c] = P::load_unaligned(rows[c]->data() + i);
+    if constexpr (Mode == kernels::lyapunov_mode::twin)
+      for (int c = 0; c < D; ++c) w[c] = P::load_unaligned(twin_rows[c]->data() + i);
+    for (int v = 0; v < V; ++v)
+      for (int c = 0; c < D; ++c) y[v][c] = P::load_unaligned(e.tangent[4 * v + c].data() + i);
+    lane_log_sum<P> logs[V > 0 ? V : 1];
+    if constexpr (Mode == kernels::lyapunov_mode::twin) logs[0].sum = e.log_sum.data() + i;
+    for (int v = 0; v < V; ++v) logs[v].sum = e.log_r[v].data() + i;
+    kernels::plain_observers<P> ob{P::load_unaligned(e.max_force_h.data() + i),
+                                   P::load_unaligned(e.max_r2.data() + i), P(T(0))};
+    auto sink = [&](int r, const P* s, const kernels::plain_observers<P>& o, const auto& ok) {
+      for (int c = 0; c < D; ++c) s[c].store_aligned(comp[c]);
+      o.contact.store_aligned(sc);
+      xsimd::select(ok, P(T(1)), P(T(0))).store_aligned(sok);
+      for (std::size_t j = 0; j < W; ++j)
+        out.record(static_cast<long long>(i + j), r, comp[0][j], comp[1][j], comp[2][j], comp[3][j], sc[j],
+                   sok[j] != T(0));
+    };
+    kernels::integrate_plain_sections<M, Mode>(q, e.steps_per_rev, req.revs, x, w, y, logs, ob, eps, sink);
+    for (int c = 0; c < D; ++c) x[c].store_unaligned(rows[c]->data() + i);
+    if constexpr (Mode == kernels::lyapunov_mode::twin)
+      for (int c = 0; c < D; ++c) w[c].store_unaligned(twin_rows[c]->data() + i);
+    for (int v = 0; v < V; ++v)
+      for (int c = 0; c < D; ++c) y[v][c].store_unaligned(e.tangent[4 * v + c].data() + i);
+    ob.max_force.store_unaligned(e.max_force_h.data() + i);
+    ob.max_amplitude2.store_unaligned(e.max_r2.data() + i);
+  }
+}
+
 template <class Arch, class T>
 void advance(ensemble<T>& e, const trig_table<T>& t, const advance_request& req, int threads) {
   constexpr std::size_t W = xsimd::batch<T, Arch>::size;
   static_assert(lane_padding % W == 0, "lanes are padded to whole lane groups");
   // Whole batches up to the last real lane; the rest of the padding is never computed.
   detail::parallel_ranges((e.lanes + W - 1) / W * W, W, threads, [&](std::size_t b, std::size_t en) {
+    if (e.model != kernels::rotor_model) {
+      kernels::dispatch_plain_model(e.model, [&](auto m) {
+        kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
+          advance_plain_batches<Arch, decltype(m), std::decay_t<decltype(mode)>::value>(e, req, b, en);
+        });
+      });
+      return;
+    }
     kernels::dispatch_model(e.law, e.blades, [&](auto law, auto blades) {
       kernels::dispatch_lyapunov(req.lyapunov, [&](auto mode) {
         constexpr auto L = std::decay_t<decltype(law)>::value;

@@ -27,6 +27,7 @@ struct kernel_launch {
   T eps;
   std::size_t lanes;
   bool split = false;  // --contact-steps split: the kernels that split crossing steps
+  int model = 0;       // kernels/models/model_list.hpp: 0 the rotor, else a plain model
 };
 
 /// Launches the kernels of mode Mode for every lane of d (defined per precision and mode).

@@ -168,7 +168,8 @@ class range_runner {
                         0,
                         static_cast<T>(req_.eps),
                         p.m,
-                        e_.stepping == kernels::contact_steps::split};
+                        e_.stepping == kernels::contact_steps::split,
+                        e_.model};
     // At least one launch: a call of no revolutions still goes through its kernel.
     int r0 = 0;
     do {

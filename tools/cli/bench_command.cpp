@@ -9,6 +9,7 @@
 #include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/throughput.hpp"
 
@@ -26,12 +27,18 @@ class bench_command final : public command {
         "Examples:\n"
         "  rotorsweep bench\n"
         "  rotorsweep bench --lanes 4096,65536 --precision float --backends simd,cuda\n"
-        "  rotorsweep bench --modes plain,twin,variational --json bench.json");
-    bench->add_option("--lanes", lanes_, "lane counts (comma-separated)")
+        "  rotorsweep bench --modes plain,twin,variational --json bench.json\n"
+        "  rotorsweep bench --model lorenz --backends cuda   # the GPU ensemble solvers' protocol");
+    bench->add_option("--model", model_,
+                      "time this model instead of the rotor's reference case (lorenz: rho 0..21, RK4 "
+                      "steps of 0.01; defaults then 786432,8388608 lanes, 1000 steps)")
+        ->capture_default_str();
+    lanes_opt_ = bench->add_option("--lanes", lanes_, "lane counts (comma-separated)")
         ->delimiter(',')
         ->capture_default_str()
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-    bench->add_option("--steps-per-rev", steps_, "RK4 steps per revolution")->capture_default_str();
+    steps_opt_ =
+        bench->add_option("--steps-per-rev", steps_, "RK4 steps per revolution")->capture_default_str();
     bench->add_option("--revs", revs_, "timed revolutions per row")->capture_default_str();
     bench->add_option("--precision", precision_, "double | float | both")->capture_default_str();
     bench->add_option("--json", json_, "also write the table as JSON to FILE");
@@ -49,6 +56,11 @@ class bench_command final : public command {
   }
 
   int run(const invocation&) override {
+    const auto& m = model_named(model_);
+    if (m.plain()) {
+      if (lanes_opt_->count() == 0) lanes_ = {786432, 8388608};
+      if (steps_opt_->count() == 0) steps_ = 1000;
+    }
     std::vector<precision> precs;
     if (precision_ == "both")
       precs = {precision::float64, precision::float32};
@@ -78,12 +90,16 @@ class bench_command final : public command {
     std::vector<kernels::lyapunov_mode> modes;
     for (const auto& m : modes_) modes.push_back(parse_bench_mode(m));
     const auto rows =
-        throughput_table(lanes_, steps_, revs_, precs, ::isatty(STDERR_FILENO), backends_, modes);
-    std::printf(
-        "reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 "
-        "revolutions\n%s",
-        steps_, revs_, format_table(rows).c_str());
-    if (!json_.empty()) write_file_atomic(json_, table_json(rows, steps_, revs_));
+        throughput_table(lanes_, steps_, revs_, precs, ::isatty(STDERR_FILENO), backends_, modes, m.id);
+    if (m.plain())
+      std::printf("%s; %d section(s) per row, transfers included (kernel only beside)\n%s",
+                  bench_case(m.id, steps_).c_str(), revs_, format_table(rows).c_str());
+    else
+      std::printf(
+          "reference case, N = %d, %d revolution(s) per row, Omega spread 0.3..0.9, settled 20 "
+          "revolutions\n%s",
+          steps_, revs_, format_table(rows).c_str());
+    if (!json_.empty()) write_file_atomic(json_, table_json(rows, steps_, revs_, m.id));
     return 0;
   }
 
@@ -93,6 +109,9 @@ class bench_command final : public command {
   std::string precision_ = "both", json_;
   std::vector<std::string> backends_;
   std::vector<std::string> modes_{"plain"};
+  std::string model_ = "rotor";
+  CLI::Option* lanes_opt_ = nullptr;
+  CLI::Option* steps_opt_ = nullptr;
 };
 
 class info_command final : public command {
@@ -105,7 +124,8 @@ class info_command final : public command {
   }
   int run(const invocation&) override {
     std::printf("rotorsweep %s\n", version().c_str());
-    std::printf("model: Jeffcott rotor with rigid blades rubbing an outer ring (Thiery & Aidanpaa 2012)\n");
+    for (const auto& m : model_table())
+      std::printf("model %s: %s%s\n", m.name.c_str(), m.title.c_str(), m.plain() ? "" : " (default)");
     std::string names;
     for (const auto& n : available_backends()) names += (names.empty() ? "" : ", ") + n;
     std::printf("backends: %s\n", names.c_str());

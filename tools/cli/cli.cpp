@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include "rotorsweep/models.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -109,7 +111,11 @@ void add_common(CLI::App* sc, common_opts& c, bool needs_out) {
                  "CUDA devices to use, e.g. 0,1 (default: all); lanes are split across them")
       ->delimiter(',')
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
-  sc->add_option("--preset", c.preset, "parameter preset: paper (linear law) | paper-exp")
+  sc->add_option("--model", c.model,
+                 "the system: " + model_names() +
+                     " (`rotorsweep params --model NAME` lists its parameters; docs/models.md)")
+      ->capture_default_str();
+  sc->add_option("--preset", c.preset, "parameter preset of the rotor: paper (linear law) | paper-exp")
       ->capture_default_str();
   sc->add_option("--set", c.sets, "model parameter NAME=VALUE (repeatable), e.g. --set y0=0.01000002")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -140,44 +146,61 @@ void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& s
                  "a step that crosses the ring's edge or turns a friction is split there, fourth "
                  "order, a map's time 1.7x on the CPU, 4.5x on a GPU (docs/accuracy.md)")
       ->capture_default_str();
-  sc->add_option("--initial", r.initial, "initial state x,y,vx,vy [m, m, m/s, m/s] (default 0,0,0,0)");
+  sc->add_option("--initial", r.initial,
+                 "initial state, one number per component: x,y,vx,vy [m, m, m/s, m/s] of the rotor "
+                 "(default 0,0,0,0); another model's own (default: its table's, `rotorsweep params`)");
   sc->add_option("--starts", start.starts,
                  "initial states per " + what +
                      ": the first is --initial, the rest are drawn from --start-box" +
                      (what == "pixel" ? "; attractors.npy counts distinct ones" : ""))
       ->capture_default_str();
   sc->add_option("--start-box", r.box,
-                 "half widths dx,dy,dvx,dvy of the start box (default delta,delta,delta*w_n,delta*w_n)");
+                 "half widths of the start box, one per component (rotor default delta,delta,delta*w_n,"
+                 "delta*w_n; another model's: 1 each)");
   sc->add_option("--seed", r.seed, "seed of the start draws")->capture_default_str();
 }
 
 namespace {
-std::array<double, 4> parse4(const std::string& text, const char* what) {
+// `dim` comma-separated numbers, the rest of the four zero.
+std::array<double, 4> parse_state(const std::string& text, const char* what, const model_info& m) {
   std::array<double, 4> v{};
   std::stringstream ss(text);
   std::string item;
   int n = 0;
+  auto wrong = [&] {
+    std::string names;
+    for (const auto& c : m.state) names += (names.empty() ? "" : ",") + std::string(c.name);
+    return input_error(std::string(what) + ": expected " + std::to_string(m.dim) +
+                       " comma-separated numbers (" + names + ") for model " + m.name + ", got '" + text + "'");
+  };
   while (std::getline(ss, item, ',')) {
-    if (n == 4)
-      throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+    if (n == m.dim) throw wrong();
     v[n++] = parse_double(item, what);
   }
-  if (n != 4)
-    throw input_error(std::string(what) + ": expected 4 comma-separated numbers, got '" + text + "'");
+  if (n != m.dim) throw wrong();
   return v;
 }
 }  // namespace
 
-void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ) {
+void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ,
+                       const param_set& params) {
+  const auto& m = model_of(params.base);
   integ.contact_steps = parse_contact_steps(r.contact_steps);
-  if (!r.initial.empty()) st.initial = parse4(r.initial, "--initial");
-  if (!r.box.empty()) st.box = parse4(r.box, "--start-box");
+  if (m.plain() && integ.contact_steps != kernels::contact_steps::fixed)
+    throw input_error("--contact-steps is the bladed rotor's; model " + m.name + " takes plain RK4 steps");
+  st.initial = m.initial;
+  if (!r.initial.empty()) st.initial = parse_state(r.initial, "--initial", m);
+  if (!r.box.empty()) st.box = parse_state(r.box, "--start-box", m);
   if (r.seed < 0) throw input_error("--seed must be >= 0");
   st.seed = static_cast<std::uint64_t>(r.seed);
 }
 
 param_set model_from(const common_opts& c) {
-  param_set ps = preset(c.preset);
+  const auto& m = model_named(c.model);
+  if (m.plain() && c.preset != "paper")
+    throw input_error("--preset sets the rotor's parameters; model " + m.name +
+                      " starts from its own defaults (`rotorsweep params --model " + m.name + "`)");
+  param_set ps = m.plain() ? model_preset(c.model) : preset(c.preset);
   for (const auto& s : c.sets) apply_assignment(ps, s);
   return ps;
 }

@@ -124,6 +124,7 @@ struct common_opts {
   int threads = 0;
   std::string simd_arch;
   std::vector<int> gpus;
+  std::string model = "rotor";
   std::string preset = "paper";
   std::vector<std::string> sets;
   std::string config;
@@ -140,8 +141,10 @@ struct run_opts {
 void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& start, run_opts& r,
                      const std::string& what);
 /// --initial, --start-box and --seed into the start settings (K is set by its own option),
-/// --contact-steps into the integrator's.
-void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ);
+/// --contact-steps into the integrator's; `params` says the model (its state's components,
+/// its default initial state).
+void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ,
+                       const param_set& params);
 
 param_set model_from(const common_opts& c);
 /// input_error when a --set names a swept parameter (or pins the derived name of one: xi

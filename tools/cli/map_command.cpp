@@ -184,8 +184,8 @@ class map_command final : public command {
   std::unique_ptr<backend> prepare(std::optional<folder_lock>& lock) {
     if (batch_ < 0) throw input_error("--batch-lanes must be >= 0 (0 = automatic)");
     spec_.params = model_from(common_);
-    spec_.x = parse_axis(x_);
-    spec_.y = parse_axis(y_);
+    spec_.x = parse_axis(x_, spec_.params.base.model);
+    spec_.y = parse_axis(y_, spec_.params.base.model);
     check_sets_not_swept(common_, {spec_.x.name, spec_.y.name});
     spec_.observables = parse_observables(observables_);
     if (!continuation_.empty() && continuation_ != "x")
@@ -194,7 +194,7 @@ class map_command final : public command {
     spec_.continuation_x = continuation_ == "x";
     spec_.prec = parse_precision(common_.precision);
     spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
-    apply_run_options(run_, spec_.start, spec_.integ);
+    apply_run_options(run_, spec_.start, spec_.integ, spec_.params);
     check_map_spec(spec_);
     shard_ = parse_shard(shard_text_, spec_.tile_count());
     if (shard_.active() && cluster().active())

@@ -107,10 +107,10 @@ class sweep_command final : public command {
       spec.lyapunov = {true, lyapunov_method, eps_};
     }
     spec.params = model_from(common_);
-    spec.axis = parse_axis(sweep_);
+    spec.axis = parse_axis(sweep_, spec.params.base.model);
     check_sets_not_swept(common_, {spec.axis.name});
     spec.prec = parse_precision(common_.precision);
-    apply_run_options(run_, spec.start, spec.integ);
+    apply_run_options(run_, spec.start, spec.integ, spec.params);
     const auto coord = parse_plot_coord(plot_);
     spec.period = {period_tol_, period_max_};
     check_spec(spec);

@@ -7,9 +7,14 @@
 
 namespace rotorsweep {
 
-int detect_period(const double* sec, int count, const model_params& p, const period_settings& s) {
+std::array<double, 4> section_scale(const model_params& p) {
+  if (p.model != kernels::rotor_model) return {1, 1, 1, 1};
   const double d = p.R - p.L;
-  const double scale[4] = {d, d, d * p.omega_n(), d * p.omega_n()};
+  return {d, d, d * p.omega_n(), d * p.omega_n()};
+}
+
+int detect_period(const double* sec, int count, const model_params& p, const period_settings& s) {
+  const auto scale = section_scale(p);
   for (int i = 0; i < 4 * count; ++i)
     if (!std::isfinite(sec[i])) return 0;
   for (int per = 1; per <= s.max_period && 2 * per <= count; ++per) {
@@ -37,8 +42,7 @@ std::vector<std::int32_t> detect_periods(const std::vector<double>& sections, in
 
 int count_attractors(const double* sec, int M, const std::int32_t* periods, const std::uint8_t* flags, int K,
                      const model_params& p, double tol) {
-  const double d = p.R - p.L;
-  const double scale[4] = {d, d, d * p.omega_n(), d * p.omega_n()};
+  const auto scale = section_scale(p);
   auto at = [&](int k, int i, int c) { return sec[(std::size_t(k) * M + i) * 4 + c] / scale[c]; };
   auto same = [&](int a, int b) {
     if (periods[a] != periods[b]) return false;

@@ -1,5 +1,7 @@
 #include "rotorsweep/bifurcation.hpp"
 
+#include "rotorsweep/models.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -83,16 +85,23 @@ double start_draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start,
 }
 
 std::array<double, 4> default_start_box(const model_params& p) {
+  if (p.model != kernels::rotor_model) {
+    // A plain model's state has no natural scale: unit half widths in its own units.
+    std::array<double, 4> box{0, 0, 0, 0};
+    for (int c = 0; c < model_of(p).dim; ++c) box[c] = 1.0;
+    return box;
+  }
   const double d = p.R - p.L;
   return {d, d, d * p.omega_n(), d * p.omega_n()};
 }
 
 std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box,
-                                  std::uint64_t sample, int k) {
+                                  std::uint64_t sample, int k, const model_params* p) {
   std::array<double, 4> out{};
   for (int c = 0; c < 4; ++c) {
     const double u = k == 0 ? 0.5 : start_draw(s.seed, sample, static_cast<std::uint64_t>(k), c);
-    out[c] = s.initial[c] + box[c] * (2.0 * u - 1.0);
+    const double centre = p && std::isfinite(p->initial[c]) ? p->initial[c] : s.initial[c];
+    out[c] = centre + box[c] * (2.0 * u - 1.0);
   }
   return out;
 }
@@ -172,7 +181,7 @@ std::vector<double> start_states(const bifurcation_spec& spec, const std::vector
   std::vector<double> out(count * K * 4);
   for (std::size_t i = 0; i < count; ++i)
     for (int k = 0; k < K; ++k) {
-      const auto st = start_state(spec.start, box, spec.continuation ? 0 : i, k);
+      const auto st = start_state(spec.start, box, spec.continuation ? 0 : i, k, &samples[spec.continuation ? 0 : i]);
       std::copy(st.begin(), st.end(), out.begin() + (i * K + k) * 4);
     }
   return out;

@@ -1,9 +1,11 @@
 // A job's identity: the settings that change its bytes, for the manifests of sweeps and maps.
 #include "job_identity.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "rotorsweep/backend.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
@@ -30,6 +32,15 @@ nlohmann::ordered_json axis_json(const axis_spec& a) {
 
 nlohmann::ordered_json params_identity(const param_set& s) {
   nlohmann::ordered_json p;
+  const auto& m = model_of(s.base);
+  for (int c = 0; c < m.dim; ++c)
+    if (std::isfinite(s.base.initial[c])) p[std::string("state.") + m.state[c].name] = number_text(s.base.initial[c]);
+  if (m.plain()) {
+    p["model"] = m.name;
+    for (const auto& info : param_table(m.id))
+      if (!info.derived) p[info.name] = number_text(get_param(s.base, info.name));
+    return p;
+  }
   for (const auto& info : param_table())
     if (!info.derived) p[info.name] = number_text(get_param(s.base, info.name));
   p["contact"] = to_string(s.base.contact);

@@ -5,6 +5,7 @@
 #include "rotorsweep/colormap.hpp"
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/observables.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/plot.hpp"
@@ -46,9 +47,10 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
   const int K = r.starts;
   std::vector<std::int64_t> shape{r.ny, r.nx};
   if (K > 1) shape.push_back(K);
-  auto with4 = [&] {
+  const int dim = model_of(spec.params.base).dim;
+  auto with_state = [&] {
     auto s = shape;
-    s.push_back(4);
+    s.push_back(dim);
     return s;
   };
   write_array(d, "x", r.x_values, {r.nx});
@@ -83,14 +85,14 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     if (info.needs == observable_needs::lyapunov) {
       title += " (" + to_string(spec.lyapunov.method) + ", " + std::to_string(spec.integ.sections) + " rev)";
       if (spec.lyapunov.method == lyapunov_method::variational)
-        write_array(d, "spectrum", r.spectrum, with4(), float32 ? npy_dtype::f4 : npy_dtype::f8);
+        write_array(d, "spectrum", state_columns(r.spectrum, dim), with_state(), float32 ? npy_dtype::f4 : npy_dtype::f8);
     }
     auto m = image(start0(r.values[id]), info.image_label, title);
     apply_look(m, info, ctx.log_scale);
     write_png(d / (std::string(info.name) + ".png"), map_image(m));
   }
   if (K > 1) {
-    write_array(d, "starts", r.initial_states, with4());
+    write_array(d, "starts", state_columns(r.initial_states, dim), with_state());
     const std::vector<double> a(r.attractors.begin(), r.attractors.end());
     auto m =
         image(a, "attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid);

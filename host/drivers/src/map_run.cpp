@@ -122,8 +122,7 @@ struct runner {
   template <class T>
   ensemble<T> make_ensemble(std::size_t lanes, const model_params& p0, int sections = -1) const {
     ensemble<T> e;
-    e.blades = p0.blades;
-    e.law = p0.contact;
+    e.configure(p0);
     e.resize(lanes, sections >= 0 ? sections : L.period ? s.window() : 0, s.integ.steps_per_rev);
     e.stepping = s.integ.contact_steps;
     return e;
@@ -150,7 +149,7 @@ struct runner {
           for (int k = 0; k < K; ++k) {
             const std::size_t lane = first_lane(row, c) + k;
             e.set_params(lane, rows[row][c]);
-            starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k);
+            starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k, &rows[row][c]);
             e.set_state(lane, starts[lane]);
           }
     e.fill_padding();
@@ -185,8 +184,8 @@ struct runner {
     const std::size_t chains = rows.size() * K;
     auto e = make_ensemble<T>(chains, rows.front().front());
     for (std::size_t i = 0; i < tiles.size(); ++i) L.allocate(out[i], tiles[i]);
-    auto start_of = [&](std::size_t row, int k) {
-      return start_state(s.start, box, std::uint64_t(first_row + row) * NX, k);
+    auto start_of = [&](std::size_t row, std::size_t c, int k) {
+      return start_state(s.start, box, std::uint64_t(first_row + row) * NX, k, &rows[row][c]);
     };
     for (std::size_t c = 0; c < NX; ++c) {
       std::vector<std::array<double, 4>> initial(chains);
@@ -194,7 +193,7 @@ struct runner {
         for (int k = 0; k < K; ++k) {
           const std::size_t l = row * K + k;
           e.set_params(l, rows[row][c]);
-          if (c == 0 || e.flag[l]) e.set_state(l, start_of(row, k));
+          if (c == 0 || e.flag[l]) e.set_state(l, start_of(row, c, k));
           e.flag[l] = 0;
           initial[l] = e.state(l);
         }
@@ -243,8 +242,9 @@ struct runner {
       param_set ps = s.params;
       set_param(ps, s.y.name, yv[pix / NX]);
       set_param(ps, s.x.name, xv[pix % NX]);
-      e.set_params(l, resolve(ps));
-      e.set_state(l, start_state(s.start, box, pix, 0));
+      const auto p = resolve(ps);
+      e.set_params(l, p);
+      e.set_state(l, start_state(s.start, box, pix, 0, &p));
     }
     e.fill_padding();
     const auto table = trig_table<T>::make(s.integ.steps_per_rev, first.blades);

@@ -8,6 +8,7 @@
 #include "pass.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
@@ -82,6 +83,11 @@ void check_map_spec(const map_spec& s) {
   if (s.start.starts > 4096)
     throw input_error(field("starts") + " must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error(field("observables") + ": name at least one");
+  if (const auto& m = model_of(s.params.base); !m.has_force)
+    for (auto o : {observable::max_force, observable::contact_fraction})
+      if (s.observes(o))
+        throw input_error(field("observables") + ": " + to_string(o) + " needs a contact force, which model " +
+                          m.name + " has not");
   if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))
     throw input_error(field("period_tol") + " must be a positive number");
   if (s.period.max_period < 1) throw input_error(field("period_max") + " must be >= 1");

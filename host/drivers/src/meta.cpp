@@ -1,9 +1,11 @@
 #include "rotorsweep/meta.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <nlohmann/json.hpp>
 
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/observables.hpp"
 #include "rotorsweep/version.hpp"
 
@@ -15,6 +17,15 @@ namespace {
 
 nlohmann::ordered_json params_json(const model_params& p) {
   nlohmann::ordered_json j;
+  const auto& m = model_of(p);
+  for (int c = 0; c < m.dim; ++c)
+    if (std::isfinite(p.initial[c])) j[std::string("state.") + m.state[c].name] = p.initial[c];
+  if (m.plain()) {
+    for (const auto& info : param_table(p.model))
+      if (!info.derived) j[info.name] = get_param(p, info.name);
+    j["section_time"] = section_time(p);
+    return j;
+  }
   for (const auto& info : param_table())
     if (!info.derived) j[info.name] = get_param(p, info.name);
   j["contact"] = to_string(p.contact);
@@ -24,6 +35,14 @@ nlohmann::ordered_json params_json(const model_params& p) {
                   {"delta", get_param(p, "delta")},
                   {"omega_n", p.omega_n()}};
   return j;
+}
+
+// The model's name and its state's components (the last axis of poincare.npy and starts.npy).
+nlohmann::ordered_json model_json(const model_params& p) {
+  const auto& m = model_of(p);
+  nlohmann::ordered_json state = nlohmann::ordered_json::array();
+  for (const auto& c : m.state) state.push_back({{"name", c.name}, {"unit", c.unit}});
+  return {{"name", m.name}, {"title", m.title}, {"state", state}};
 }
 
 // The start settings; `box_of` says whose delta the default box uses.
@@ -78,6 +97,7 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   j["command"] = ctx.command;
   j["command_line"] = ctx.command_line;
   j["created_utc"] = utc_now();
+  j["model"] = model_json(r.samples.front());
   j["preset"] = ctx.preset;
   // Base parameters with the swept one at its first value; per-sample values in "grid".
   j["parameters"] = params_json(r.samples.front());
@@ -89,6 +109,7 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   axis["file"] = "axis.npy";
   // A derived name is recorded as the base parameters it resolves to, per sample.
   for (const char* base : {"c", "k1", "R"}) {
+    if (model_of(r.samples.front()).plain()) break;
     bool varies = false;
     for (const auto& p : r.samples)
       if (get_param(p, base) != get_param(r.samples.front(), base)) varies = true;
@@ -149,6 +170,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
   j["command"] = "map";
   j["command_line"] = ctx.command_line;
   j["created_utc"] = utc_now();
+  j["model"] = model_json(spec.params.base);
   j["preset"] = ctx.preset;
   // The parameters of pixel (0, 0): both swept ones at their first values.
   param_set first = spec.params;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
@@ -31,10 +32,34 @@ const numeric_field* find_base(std::string_view name) {
   return nullptr;
 }
 
-std::string known_names() {
+std::string known_names(int model) {
   std::string s;
-  for (const auto& p : param_table()) s += (s.empty() ? "" : ", ") + p.name;
-  return s + ", contact, blades";
+  for (const auto& p : param_table(model)) s += (s.empty() ? "" : ", ") + p.name;
+  return model == kernels::rotor_model ? s + ", contact, blades" : s;
+}
+
+// The index of a plain model's parameter, or -1.
+int plain_index(const model_info& m, std::string_view name) {
+  for (std::size_t k = 0; k < m.params.size(); ++k)
+    if (name == m.params[k].name) return static_cast<int>(k);
+  return -1;
+}
+
+// The component of a `state.NAME` parameter, or -1.
+int state_index(const model_info& m, std::string_view name) {
+  if (name.substr(0, 6) != "state.") return -1;
+  for (int c = 0; c < m.dim; ++c)
+    if (name.substr(6) == m.state[c].name) return c;
+  return -1;
+}
+
+std::vector<param_info> state_rows(const model_info& m) {
+  std::vector<param_info> rows;
+  for (int c = 0; c < m.dim; ++c)
+    rows.push_back({std::string("state.") + m.state[c].name, m.state[c].unit,
+                    std::string("initial ") + m.state[c].name + " (an axis of a basin map; default: --initial)",
+                    true});
+  return rows;
 }
 
 }  // namespace
@@ -61,10 +86,34 @@ const std::vector<param_info>& param_table() {
   return table;
 }
 
-bool is_sweepable(std::string_view name) {
-  for (const auto& p : param_table())
+const std::vector<param_info>& param_table(int model) {
+  static const std::vector<std::vector<param_info>> tables = [] {
+    std::vector<std::vector<param_info>> t;
+    for (const auto& m : model_table()) {
+      std::vector<param_info> rows;
+      if (m.plain())
+        for (const auto& p : m.params) rows.push_back({p.name, p.unit, p.meaning, false});
+      else
+        rows = param_table();
+      for (auto& r : state_rows(m)) rows.push_back(std::move(r));
+      t.push_back(std::move(rows));
+    }
+    return t;
+  }();
+  return tables.at(static_cast<std::size_t>(model));
+}
+
+bool is_sweepable(std::string_view name, int model) {
+  for (const auto& p : param_table(model))
     if (p.name == name) return true;
   return false;
+}
+
+param_set model_preset(std::string_view model) {
+  const auto& m = model_named(model);
+  param_set ps;
+  if (m.plain()) ps.base = default_params(m);
+  return ps;
 }
 
 param_set preset(std::string_view name) {
@@ -82,7 +131,16 @@ std::vector<std::string> preset_names() { return {"paper", "paper-exp"}; }
 void set_param(param_set& ps, std::string_view name, double value) {
   if (!std::isfinite(value))
     throw input_error("parameter " + std::string(name) + " must be finite, got " + format_number(value));
-  if (name == "xi") {
+  const auto& m = model_of(ps.base);
+  if (const int c = state_index(m, name); c >= 0) {
+    ps.base.initial[c] = value;
+  } else if (m.plain()) {
+    const int k = plain_index(m, name);
+    if (k < 0)
+      throw input_error("unknown parameter '" + std::string(name) + "' of model " + m.name +
+                        " (known: " + known_names(m.id) + ")");
+    ps.base.values[k] = value;
+  } else if (name == "xi") {
     ps.xi = value;
   } else if (name == "k1_over_k") {
     ps.k1_over_k = value;
@@ -94,18 +152,24 @@ void set_param(param_set& ps, std::string_view name, double value) {
     if (name == "k1") ps.k1_over_k.reset();
     if (name == "R") ps.delta.reset();
   } else {
-    throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names() + ")");
+    throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names(0) + ")");
   }
 }
 
 void set_param_text(param_set& ps, std::string_view name, std::string_view value) {
-  if (name == "contact") {
+  const int model = ps.base.model;
+  if (model != kernels::rotor_model) {
+    if (!is_sweepable(name, model))
+      throw input_error("unknown parameter '" + std::string(name) + "' of model " + model_of(model).name +
+                        " (known: " + known_names(model) + ")");
+    set_param(ps, name, parse_double(value, name));
+  } else if (name == "contact") {
     ps.base.contact = parse_contact_law(value);
   } else if (name == "blades") {
     ps.base.blades = static_cast<int>(parse_int(value, "blades", 1, 64));
   } else {
     if (!is_sweepable(name))
-      throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names() + ")");
+      throw input_error("unknown parameter '" + std::string(name) + "' (known: " + known_names(0) + ")");
     set_param(ps, name, parse_double(value, name));
   }
 }
@@ -118,6 +182,13 @@ void apply_assignment(param_set& ps, std::string_view a) {
 }
 
 double get_param(const model_params& p, std::string_view name) {
+  const auto& m = model_of(p);
+  if (const int c = state_index(m, name); c >= 0) return p.initial[c];
+  if (m.plain()) {
+    const int k = plain_index(m, name);
+    if (k < 0) throw input_error("unknown parameter '" + std::string(name) + "' of model " + m.name);
+    return p.values[k];
+  }
   if (name == "xi") return p.c / (2.0 * std::sqrt(p.k * p.m));
   if (name == "k1_over_k") return p.k1 / p.k;
   if (name == "delta") return p.R - p.L;
@@ -134,6 +205,17 @@ model_params resolve(const param_set& ps) {
 }
 
 void validate(const model_params& p) {
+  if (p.model != kernels::rotor_model) {
+    const auto& m = model_of(p);
+    for (std::size_t k = 0; k < m.params.size(); ++k)
+      if (!std::isfinite(p.values[k]))
+        throw input_error(std::string("parameter ") + m.params[k].name + " must be finite");
+    if (const std::string why = m.check(p.values.data()); !why.empty()) throw input_error(why);
+    const double t = m.section_time(p.values.data());
+    if (!(t > 0) || !std::isfinite(t))
+      throw input_error("the time between sections must be finite and > 0, got " + format_number(t));
+    return;
+  }
   for (const auto& f : base_fields)
     if (!std::isfinite(p.*(f.member)))
       throw input_error(std::string("parameter ") + f.name + " must be finite");

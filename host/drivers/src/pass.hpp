@@ -9,6 +9,7 @@
 
 #include "rotorsweep/backend.hpp"
 #include "rotorsweep/bifurcation.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/observables.hpp"
 
 namespace rotorsweep::detail {
@@ -97,12 +98,13 @@ lane_values observables_of(const ensemble<T>& e, std::size_t lane, const lyapuno
   v[int(observable::contact_fraction)] =
       bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
   if (ly.enabled) {
-    const double t = sections * 6.283185307179586 / p.spin();
+    const double t = sections * section_time(p);
     double& mle = v[int(observable::mle)];
     if (ly.method == lyapunov_method::variational) {
-      std::array<double, 4> sp;
-      for (int k = 0; k < 4; ++k) sp[k] = bad ? nan : e.log_r[k][lane] / t;
-      std::sort(sp.begin(), sp.end(), [](double a, double b) { return a > b; });
+      // A model of dimension D has D exponents; the rest of the row stays NaN.
+      std::array<double, 4> sp{nan, nan, nan, nan};
+      for (int k = 0; k < e.dim; ++k) sp[k] = bad ? nan : e.log_r[k][lane] / t;
+      std::sort(sp.begin(), sp.begin() + e.dim, [](double a, double b) { return a > b; });
       mle = sp[0];
       if (spectrum) *spectrum = sp;
     } else if (ly.method == lyapunov_method::tangent) {

@@ -18,15 +18,15 @@ std::vector<double> axis_spec::values() const {
   return v;
 }
 
-axis_spec parse_axis(std::string_view text) {
+axis_spec parse_axis(std::string_view text, int model) {
   const std::string t(text);
   const auto eq = t.find('=');
   if (eq == std::string::npos) throw input_error("sweep '" + t + "': expected NAME=FROM:TO:COUNT");
   axis_spec a;
   a.name = t.substr(0, eq);
-  if (!is_sweepable(a.name)) {
+  if (!is_sweepable(a.name, model)) {
     std::string known;
-    for (const auto& p : param_table()) known += (known.empty() ? "" : ", ") + p.name;
+    for (const auto& p : param_table(model)) known += (known.empty() ? "" : ", ") + p.name;
     throw input_error("sweep '" + t + "': unknown parameter '" + a.name + "' (sweepable: " + known + ")");
   }
   const std::string rest = t.substr(eq + 1);

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/observables.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/plot.hpp"
@@ -24,13 +25,14 @@ std::vector<std::int64_t> with_tail(std::vector<std::int64_t> s, std::initialize
 void write_lane_files(const std::filesystem::path& d, const bifurcation_spec& spec,
                       const bifurcation_result& r) {
   const auto lane_shape = lane_shape_of(r);
+  const int dim = model_of(r.samples.front()).dim;
   write_array(d, "axis", r.axis_values, {r.count});
-  write_array(d, "starts", r.initial_states, with_tail(lane_shape, {4}));
+  write_array(d, "starts", state_columns(r.initial_states, dim), with_tail(lane_shape, {dim}));
   for (const auto& o : observable_table())
     if (r.values.has(o.id))
       write_array(d, o.name, r.values[o.id], lane_shape, npy_type_of(o.id, spec.prec == precision::float32));
   if (spec.lyapunov.spectrum())
-    write_array(d, "spectrum", r.spectrum, with_tail(lane_shape, {4}),
+    write_array(d, "spectrum", state_columns(r.spectrum, dim), with_tail(lane_shape, {dim}),
                 spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4);
 }
 
@@ -41,14 +43,18 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
                                plot_coord coord) {
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
-  write_array(d, "poincare", r.sections_data, with_tail(lane_shape_of(r), {r.sections, 4}), dt);
+  const int dim = model_of(r.samples.front()).dim;
+  write_array(d, "poincare", state_columns(r.sections_data, dim), with_tail(lane_shape_of(r), {r.sections, dim}),
+              dt);
   write_lane_files(d, spec, r);
   const std::string title = "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
-                            to_string(r.samples.front().contact) +
-                            " contact, N = " + std::to_string(spec.integ.steps_per_rev) + ", " +
+                            (model_of(r.samples.front()).plain() ? model_of(r.samples.front()).name
+                                                                 : to_string(r.samples.front().contact) + " contact") +
+                            ", N = " + std::to_string(spec.integ.steps_per_rev) + ", " +
                             (spec.continuation ? "continuation" : "independent") + ")";
   write_png(d / "bifurcation.png", bifurcation_image(r, spec.axis.name, coord, title));
-  write_png(d / "max_force.png",
+  if (r.values.has(observable::max_force))
+    write_png(d / "max_force.png",
             curve_image(r.axis_values, r.values[observable::max_force], r.starts, spec.axis.name,
                         "max contact force [N]", "maximum contact force vs " + spec.axis.name, false));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));

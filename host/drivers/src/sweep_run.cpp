@@ -8,6 +8,7 @@
 
 #include "job_identity.hpp"
 #include "pass.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/output_folder.hpp"
@@ -55,8 +56,7 @@ struct sweep_runner {
   }
   ensemble<T> make_ensemble(std::size_t lanes) const {
     ensemble<T> e;
-    e.blades = r.samples[0].blades;
-    e.law = r.samples[0].contact;
+    e.configure(r.samples[0]);
     e.resize(lanes, spec.keep_sections ? spec.integ.sections : 0, spec.integ.steps_per_rev);
     e.stepping = spec.integ.contact_steps;
     return e;
@@ -226,8 +226,11 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   const std::size_t out = static_cast<std::size_t>(r.count) * r.starts;
   if (!spec.keep_sections) r.sections = 0;
   r.sections_data.assign(out * r.sections * 4, 0.0);
+  const bool force = model_of(spec.params.base).has_force;
   for (const auto& o : observable_table())
-    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections)) r.values.allocate(o.id, out);
+    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections) &&
+        (force || (o.id != observable::max_force && o.id != observable::contact_fraction)))
+      r.values.allocate(o.id, out);
   if (spec.lyapunov.spectrum()) r.spectrum.assign(out * 4, 0.0);
   r.initial_states = start_states(spec, r.samples);
   sweep_outcome local;

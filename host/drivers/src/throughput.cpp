@@ -9,12 +9,33 @@
 #include "pass.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/params.hpp"
 
 namespace rotorsweep {
 
 template <class T>
-ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs) {
+ensemble<T> plain_ensemble(const model_info& m, std::size_t lanes, int steps_per_rev) {
+  ensemble<T> e;
+  auto p = default_params(m);
+  e.configure(p);
+  e.resize(lanes, 1, steps_per_rev);
+  const auto b = m.bench.value_or(kernels::plain_bench{0, 0.9 * p.values[0], 1.1 * p.values[0], -1, 0, {}});
+  if (b.time >= 0) p.values[b.time] = b.step * steps_per_rev;
+  std::array<double, 4> start = m.initial;
+  if (m.bench) std::copy(std::begin(b.initial), std::end(b.initial), start.begin());
+  for (std::size_t i = 0; i < lanes; ++i) {
+    p.values[b.swept] = b.from + (b.to - b.from) * (lanes > 1 ? double(i) / double(lanes - 1) : 0.0);
+    e.set_params(i, p);
+    e.set_state(i, start);
+  }
+  e.fill_padding();
+  return e;
+}
+
+template <class T>
+ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs, int model) {
+  if (model != kernels::rotor_model) return plain_ensemble<T>(model_of(model), lanes, steps_per_rev);
   const std::size_t base = std::min<std::size_t>(lanes, 1024);
   auto fill = [&](ensemble<T>& e, std::size_t n) {
     e.resize(n, 1, steps_per_rev);
@@ -53,12 +74,23 @@ double time_revolutions(backend& be, ensemble<T>& e, const trig_table<T>& t, int
   return work / s;
 }
 
-template ensemble<double> reference_ensemble<double>(std::size_t, int, int);
-template ensemble<float> reference_ensemble<float>(std::size_t, int, int);
+template ensemble<double> reference_ensemble<double>(std::size_t, int, int, int);
+template ensemble<float> reference_ensemble<float>(std::size_t, int, int, int);
 template double time_revolutions<double>(backend&, ensemble<double>&, const trig_table<double>&, int, double*,
                                          kernels::lyapunov_mode);
 template double time_revolutions<float>(backend&, ensemble<float>&, const trig_table<float>&, int, double*,
                                         kernels::lyapunov_mode);
+
+std::string bench_case(int model, int N) {
+  const auto& m = model_of(model);
+  if (!m.bench) return m.name + " at its defaults, " + m.params.front().name + " spread by +-10 % across lanes";
+  const auto& b = *m.bench;
+  std::string start;
+  for (int c = 0; c < m.dim; ++c) start += (c ? ", " : "") + format_number(b.initial[c]);
+  return m.name + ", " + m.params[b.swept].name + " " + format_number(b.from) + ".." + format_number(b.to) +
+         " across lanes, RK4 steps of " + format_number(b.step) + " (" + std::to_string(N) +
+         " a section) from (" + start + ")";
+}
 
 std::string bench_mode_name(kernels::lyapunov_mode m) {
   switch (m) {
@@ -85,7 +117,7 @@ kernels::lyapunov_mode parse_bench_mode(const std::string& name) {
 std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int N, int revs,
                                              const std::vector<precision>& precisions, bool verbose,
                                              const std::vector<std::string>& only,
-                                             const std::vector<kernels::lyapunov_mode>& modes) {
+                                             const std::vector<kernels::lyapunov_mode>& modes, int model) {
   auto wanted = [&](const backend_variant& v) {
     if (v.test_only) return false;
     return only.empty() || std::find(only.begin(), only.end(), v.options.name) != only.end();
@@ -98,8 +130,10 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
   for (std::size_t lanes : lane_counts)
     for (precision pr : precisions) {
       // Settled once per lane count and precision; every row starts from a copy.
-      const auto ed = pr == precision::float64 ? reference_ensemble<double>(lanes, N) : ensemble<double>{};
-      const auto ef = pr == precision::float32 ? reference_ensemble<float>(lanes, N) : ensemble<float>{};
+      const auto ed =
+          pr == precision::float64 ? reference_ensemble<double>(lanes, N, 20, model) : ensemble<double>{};
+      const auto ef =
+          pr == precision::float32 ? reference_ensemble<float>(lanes, N, 20, model) : ensemble<float>{};
       const auto td = trig_table<double>::make(N, 3);
       const auto tf = trig_table<float>::make(N, 3);
       for (auto mode : modes)
@@ -132,7 +166,7 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
                            r.backend.c_str(), r.instruction_set.c_str(), r.precision.c_str(), r.mode.c_str(),
                            r.threads, lanes, r.lane_steps_per_s);
             rows.push_back(r);
-            if (kind->comparison_rate && mode == kernels::lyapunov_mode::none) {
+            if (kind->comparison_rate && mode == kernels::lyapunov_mode::none && model == kernels::rotor_model) {
               // The straightforward kernel beside it, kernel-only, same lanes and precision.
               throughput_row nb = r;
               nb.instruction_set = "baseline kernel (sincos)";
@@ -168,11 +202,15 @@ std::string format_table(const std::vector<throughput_row>& rows) {
   return out;
 }
 
-std::string table_json(const std::vector<throughput_row>& rows, int N, int revs) {
+std::string table_json(const std::vector<throughput_row>& rows, int N, int revs, int model) {
   nlohmann::ordered_json j;
   j["rotorsweep_version"] = version();
-  j["case"] = {
-      {"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
+  if (model == kernels::rotor_model)
+    j["case"] = {
+        {"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
+  else
+    j["case"] = {{"model", model_of(model).name}, {"case", bench_case(model, N)}, {"steps_per_section", N},
+                 {"sections", revs}};
   j["rows"] = nlohmann::ordered_json::array();
   for (const auto& r : rows)
     j["rows"].push_back({{"backend", r.backend},

@@ -5,6 +5,7 @@
 
 #include "rotorsweep/kernels/rotor/trig.hpp"
 #include "rotorsweep/lane_fields.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
@@ -27,8 +28,26 @@ void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_rev
 }
 
 template <class T>
+void ensemble<T>::configure(const kernels::model_params& p) {
+  blades = p.blades;
+  law = p.contact;
+  model = p.model;
+  dim = model_of(p).dim;
+}
+
+template <class T>
 void ensemble<T>::set_params(std::size_t i, const kernels::model_params& p) {
   coeff_version = 0;
+  if (p.model != kernels::rotor_model) {
+    const auto& m = model_of(p);
+    const double r = m.runaway_radius(p.values.data());
+    coeffs[kernels::plain_step][i] = static_cast<T>(section_time(p) / steps_per_rev);
+    coeffs[kernels::plain_inv_bound2][i] = static_cast<T>(1.0 / (r * r));
+    for (int k = 0; k < kernels::max_plain_params; ++k)
+      coeffs[kernels::plain_first_param + k][i] = static_cast<T>(p.values[k]);
+    force_scale[i] = 1.0;
+    return;
+  }
   const auto q = kernels::make_coeffs(p, steps_per_rev, stepping);
   int f = 0;
 #define ROTORSWEEP_STORE_FIELD(name) coeffs[f++][i] = static_cast<T>(q.name);
@@ -60,6 +79,18 @@ void ensemble<T>::reset_observers() {
 
 template <class T>
 void ensemble<T>::seed_twins(double eps) {
+  if (model != kernels::rotor_model) {
+    // Along (1, ..., 1) / sqrt(dim) in the model's own state.
+    std::vector<T>* base[4] = {&x, &y, &vx, &vy};
+    std::vector<T>* twin[4] = {&tx, &ty, &tvx, &tvy};
+    const double step = eps / std::sqrt(double(dim));
+    for (std::size_t i = 0; i < padded; ++i) {
+      for (int c = 0; c < 4; ++c)
+        (*twin[c])[i] = c < dim ? static_cast<T>(double((*base[c])[i]) + step) : (*base[c])[i];
+      log_sum[i] = 0.0;
+    }
+    return;
+  }
   const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
   const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
   for (std::size_t i = 0; i < padded; ++i) {
@@ -74,6 +105,14 @@ void ensemble<T>::seed_twins(double eps) {
 
 template <class T>
 void ensemble<T>::seed_tangents() {
+  if (model != kernels::rotor_model) {
+    for (std::size_t i = 0; i < padded; ++i)
+      for (int v = 0; v < 4; ++v) {
+        for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(v == c && v < dim ? 1 : 0);
+        log_r[v][i] = 0.0;
+      }
+    return;
+  }
   const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
   const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
   for (std::size_t i = 0; i < padded; ++i)

@@ -2,6 +2,7 @@
 /// Analysis of recorded Poincare sections (DESIGN 2 "Periods").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -11,9 +12,13 @@ namespace rotorsweep {
 
 /// Settings of period detection.
 struct period_settings {
-  double tol = 1e-6;  // in the scaled state x/delta, y/delta, vx/(delta w_n), vy/(delta w_n)
+  double tol = 1e-6;  // in the scaled state (section_scale)
   int max_period = 32;
 };
+
+/// The scale of each section component that periods and attractors compare in: delta,
+/// delta, delta w_n, delta w_n of the rotor; 1 for a plain model's own state.
+std::array<double, 4> section_scale(const model_params& p);
 
 /// The smallest p <= max_period (and <= sections / 2) such that every recorded section
 /// matches the one p revolutions later within tol (largest component of the scaled

@@ -48,12 +48,13 @@ struct start_settings {
 
 /// Uniform in [0, 1): a pure function of (seed, sample, start, component).
 double start_draw(std::uint64_t seed, std::uint64_t sample, std::uint64_t start, int component);
-/// delta, delta, delta w_n, delta w_n of p.
+/// delta, delta, delta w_n, delta w_n of the rotor p; 1 in each component of a plain model.
 std::array<double, 4> default_start_box(const model_params& p);
 /// Start k of `sample`: k = 0 is s.initial, the others initial + box * (2 u - 1) with u from
-/// start_draw (the same for any thread count or backend).
+/// start_draw (the same for any thread count or backend). Where p sets a component of the
+/// initial state by name (state.x=...), that component's centre is p's.
 std::array<double, 4> start_state(const start_settings& s, const std::array<double, 4>& box,
-                                  std::uint64_t sample, int k);
+                                  std::uint64_t sample, int k, const model_params* p = nullptr);
 
 /// Largest Lyapunov exponent by the paper's twin method: after the transient each lane gets
 /// a twin eps away (scaled state), renormalised at every section of the recorded revolutions.

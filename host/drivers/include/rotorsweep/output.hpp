@@ -77,6 +77,9 @@ void write_array(const std::filesystem::path& dir, const std::string& stem, std:
                  const std::vector<std::int64_t>& shape, npy_dtype type = npy_dtype::f8);
 
 /// Creates `dir` if needed and proves it writable; input_error otherwise.
+/// The first `dim` of every 4 values: a plain model's state out of the lanes' four rows.
+std::vector<double> state_columns(std::span<const double> rows_of_4, int dim);
+
 void ensure_writable_dir(const std::filesystem::path& dir);
 
 }  // namespace rotorsweep

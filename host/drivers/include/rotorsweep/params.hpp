@@ -31,11 +31,17 @@ struct param_info {
   bool derived;  // resolved into a base parameter before integration
 };
 
-/// Every sweepable (numeric) parameter, base and derived.
+/// Every sweepable (numeric) parameter of the rotor, base and derived.
 const std::vector<param_info>& param_table();
+/// Those of model `model` (models.hpp), then its initial state's components `state.NAME`
+/// (derived: they set a lane's start, not a coefficient).
+const std::vector<param_info>& param_table(int model);
 
-/// True for a name that `--sweep`, `--x` and `--y` accept.
-bool is_sweepable(std::string_view name);
+/// True for a name that `--sweep`, `--x` and `--y` accept for model `model`.
+bool is_sweepable(std::string_view name, int model = kernels::rotor_model);
+
+/// The parameters of model `model` (`--model`) at its defaults: the rotor's are preset("paper").
+param_set model_preset(std::string_view model);
 
 /// The paper's reference case with the inferred damping and eccentricity.
 param_set preset(std::string_view name);

@@ -26,7 +26,7 @@ struct axis_spec {
 
 /// Parses `NAME=FROM:TO:COUNT`; throws input_error on an unknown name, a non-finite end or
 /// COUNT < 1.
-axis_spec parse_axis(std::string_view text);
+axis_spec parse_axis(std::string_view text, int model = 0);
 
 /// Resolved and validated parameters for every value of the axis (input_error on the first
 /// invalid sample, naming it).

@@ -15,8 +15,12 @@ namespace rotorsweep {
 /// `lanes` rotors of the reference case with Omega spread over 0.3..0.9, settled on their
 /// attractors (settling is done once on at most 4096 lanes and tiled, so a million lanes cost
 /// no more to prepare than four thousand).
+/// With a plain model (models.hpp) instead: its bench ensemble (kernels::plain_bench), unsettled.
 template <class T>
-ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs = 20);
+ensemble<T> reference_ensemble(std::size_t lanes, int steps_per_rev, int settle_revs = 20, int model = 0);
+
+/// One line saying what a plain model's bench ensemble is.
+std::string bench_case(int model, int steps_per_section);
 
 /// Lane-steps per second of `revs` revolutions of e on be (wall clock), after one untimed
 /// warm-up revolution; kernel_rate receives the kernel-only rate where the backend has one.
@@ -49,10 +53,11 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
                                              int revs, const std::vector<precision>& precisions,
                                              bool verbose = false, const std::vector<std::string>& only = {},
                                              const std::vector<kernels::lyapunov_mode>& modes = {
-                                                 kernels::lyapunov_mode::none});
+                                                 kernels::lyapunov_mode::none},
+                                             int model = 0);
 
 /// The table as aligned text, and as JSON.
 std::string format_table(const std::vector<throughput_row>& rows);
-std::string table_json(const std::vector<throughput_row>& rows, int steps_per_rev, int revs);
+std::string table_json(const std::vector<throughput_row>& rows, int steps_per_rev, int revs, int model = 0);
 
 }  // namespace rotorsweep

@@ -24,6 +24,10 @@ struct ensemble {
   std::size_t lanes = 0;
   std::size_t padded = 0;
   int blades = 3;
+  // The model of every lane (models.hpp): 0, the rotor; another's state is its first `dim`
+  // state rows (x, y, vx, vy in order) and its coefficients the plain slots.
+  int model = 0;
+  int dim = 4;
   kernels::contact_law law = kernels::contact_law::linear;
   int sections = 0;       // recorded sections per lane
   int steps_per_rev = 0;  // N: the coefficients are scaled by the phase step
@@ -47,10 +51,12 @@ struct ensemble {
   // its own nonzero tag here and may skip the copy while the tag is unchanged.
   std::uint64_t coeff_version = 0;
 
+  /// Takes p's model, blades and contact law for every lane (before set_params).
+  void configure(const kernels::model_params& p);
   /// Allocates n lanes with `sections` recorded sections each, for N steps per revolution;
   /// everything zeroed.
   void resize(std::size_t n, int sections_per_lane, int steps_per_revolution);
-  /// Sets lane i's model (blades and law must match the ensemble's).
+  /// Sets lane i's model parameters (model, blades and law must match the ensemble's).
   void set_params(std::size_t i, const kernels::model_params& p);
   void set_state(std::size_t i, const std::array<double, 4>& s);
   std::array<double, 4> state(std::size_t i) const;

@@ -2,6 +2,7 @@
 // coefficients the integrator actually uses. No I/O, no allocation.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "rotorsweep/kernels/core/config.hpp"
@@ -14,6 +15,10 @@ enum class contact_law : int { linear = 0, exp = 1, exp0 = 2 };
 /// How a step in which a blade enters or leaves the ring (or its friction turns) is taken:
 /// as one RK4 step (fixed) or split at the crossings (split, kernels/rotor/split_step.hpp).
 enum class contact_steps : int { fixed = 0, split = 1 };
+
+/// The id of the bladed rotor among the models; plain model k of kernels/models/model_list.hpp
+/// is k + 1.
+inline constexpr int rotor_model = 0;
 
 /// Base (SI) parameters of one rotor. Derived names (xi, k1_over_k, delta) are resolved by
 /// the host before a value lands here.
@@ -33,6 +38,13 @@ struct model_params {
   double exp_d = -2012.0;  // exponential law d [1/m]
   contact_law contact = contact_law::linear;
   int blades = 3;
+  // The model these are parameters of (kernels/models/model_list.hpp): 0 is this rotor, whose
+  // fields are the above; another model's parameters are `values`, in its table's order.
+  int model = 0;
+  std::array<double, 20> values{};
+  // The initial state where a job sets it by name (state.x=..., a basin's axes); NaN: the
+  // job's initial state (--initial, --starts).
+  std::array<double, 4> initial{NAN, NAN, NAN, NAN};
 
   double omega_n() const { return std::sqrt(k / m); }
   double spin() const { return omega * omega_n(); }  // w [rad/s]
