@@ -1,5 +1,7 @@
 #include "rotorsweep/analysis.hpp"
 
+#include "rotorsweep/map.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -85,6 +87,52 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
   for (int a = 0; a < K; ++a)
     if (!flags[a] && find(a) == a) ++n;
   return n;
+}
+
+}  // namespace rotorsweep
+
+namespace rotorsweep {
+
+std::vector<std::int32_t> label_basins(const std::vector<double>& sig, const std::vector<double>& periods,
+                                       const std::vector<double>& flags, double tol,
+                                       const std::array<double, 4>& scale, std::vector<basin_attractor>& out) {
+  constexpr int S = 12;  // detail::signature_values
+  const std::size_t pixels = periods.size();
+  std::vector<std::int32_t> id(pixels, 0);
+  std::vector<std::size_t> reps;  // the first pixel of each attractor
+  out.clear();
+  auto same = [&](std::size_t a, std::size_t b) {
+    if (periods[a] != periods[b]) return false;
+    const double* x = sig.data() + a * S;
+    const double* y = sig.data() + b * S;
+    if (periods[a] > 0) {
+      double worst = 0;
+      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(x[c] - y[c]));
+      return worst < tol;
+    }
+    // As count_attractors: the same centre and spread in every component.
+    for (int c = 0; c < 4; ++c) {
+      const double big = std::max({x[8 + c], y[8 + c], tol}), small = std::max(std::min(x[8 + c], y[8 + c]), tol);
+      if (!(std::fabs(x[4 + c] - y[4 + c]) <= 0.35 * big && big <= 1.4 * small)) return false;
+    }
+    return true;
+  };
+  for (std::size_t p = 0; p < pixels; ++p) {
+    if (flags[p] != 0) continue;
+    std::size_t k = 0;
+    while (k < reps.size() && !same(reps[k], p)) ++k;
+    if (k == reps.size()) {
+      reps.push_back(p);
+      basin_attractor a;
+      a.period = static_cast<int>(periods[p]);
+      for (int c = 0; c < 4; ++c) a.point[c] = sig[p * S + (a.period > 0 ? c : 4 + c)] * scale[c];
+      a.first_pixel = static_cast<std::int64_t>(p);
+      out.push_back(a);
+    }
+    id[p] = static_cast<std::int32_t>(k + 1);
+    ++out[k].pixels;
+  }
+  return id;
 }
 
 }  // namespace rotorsweep

@@ -128,6 +128,7 @@ void layout::allocate(tile_data& d, int t) const {
     d.attractors.assign(pixels(t), 0);
     d.initial.assign(n * 4, 0.0);
   }
+  if (basin) d.signature.assign(pixels(t) * signature_values, 0.0);
 }
 
 std::size_t layout::file_bytes(int t) const {
@@ -136,7 +137,7 @@ std::size_t layout::file_bytes(int t) const {
   for (const auto& o : observable_table())
     if (computes(o.id)) per_lane += tile_value_bytes(o.id);
   return sizeof(tile_header) + n * per_lane + n * 8 * ((spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
-         (attractors ? pixels(t) * 4 : 0) + sizeof(std::uint64_t);
+         (attractors ? pixels(t) * 4 : 0) + (basin ? pixels(t) * 8 * signature_values : 0) + sizeof(std::uint64_t);
 }
 
 // A tile file: the header, the columns, then the FNV-1a hash of everything before it, so
@@ -155,6 +156,7 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
   h.has_spectrum = L.spectrum;
   h.has_period = L.period;
   h.has_attractors = L.attractors;
+  h.has_signature = L.basin;
   o.write(reinterpret_cast<const char*>(&h), sizeof h);
   for (const auto& ob : observable_table())
     if (L.computes(ob.id)) put_column(o, ob.id, d.values[ob.id]);
@@ -163,6 +165,7 @@ void write_tile(const fs::path& dir, const layout& L, std::uint64_t job, const t
     put(o, d.attractors);
     put(o, d.initial);
   }
+  if (L.basin) put(o, d.signature);
   write_checked(tile_path(dir, d.tile), o.str());
 }
 
@@ -196,6 +199,7 @@ tile_data read_tile(const fs::path& dir, const layout& L, int t) {
     if (L.computes(ob.id)) ok = ok && get_column(in, ob.id, d.values[ob.id]);
   if (L.spectrum) ok = ok && get(in, d.spectrum);
   if (L.attractors) ok = ok && get(in, d.attractors) && get(in, d.initial);
+  if (L.basin) ok = ok && get(in, d.signature);
   if (!ok) throw std::runtime_error("cannot read " + tile_path(dir, t).string());
   return d;
 }

@@ -104,6 +104,17 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     write_array(d, "attractors", a, {r.ny, r.nx}, npy_dtype::i4);
     write_png(d / "attractors.png", map_image(m));
   }
+  if (spec.basin()) {
+    const std::vector<double> a(r.attractors.begin(), r.attractors.end());
+    auto m = image(a, "attractor", "basins of attraction over " + grid + ": " +
+                                       std::to_string(r.basins.size()) + " attractors");
+    m.scale = map_scale::categorical;
+    m.flagged.clear();
+    m.zero_colour = nan_colour;
+    m.zero_label = "flagged";
+    write_array(d, "attractors", a, {r.ny, r.nx}, npy_dtype::i4);
+    write_png(d / "basins.png", map_image(m));
+  }
   write_file_atomic(d / "meta.json", map_meta_json(spec, o, be, ctx));
 }
 

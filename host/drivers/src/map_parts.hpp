@@ -23,14 +23,14 @@ double recorded_lanes(const map_spec& s);
 std::vector<model_params> row_params(const map_spec& s, std::int64_t r);
 
 // 02: the observables' columns in the table's order.
-inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '3'};
+inline constexpr char tile_magic[8] = {'R', 'S', 'T', 'I', 'L', 'E', '0', '4'};
 
 struct tile_header {
   char magic[8];
   std::uint64_t job;
   std::int32_t tile, row0, rows, nx, starts;
   std::int32_t has_mle, has_spectrum, has_period, has_attractors;
-  std::int32_t reserved;
+  std::int32_t has_signature;
 };
 
 /// One tile's results, [rows][NX][K] (attractors [rows][NX]).
@@ -39,13 +39,17 @@ struct tile_data {
   observable_columns values;
   std::vector<double> spectrum, initial;
   std::vector<std::int32_t> attractors;
+  std::vector<double> signature;  // basin maps: [rows][NX][signature_values]
 };
+
+/// Per pixel of a basin map: canonical point, mean and spread of its sections (scaled).
+inline constexpr int signature_values = 12;
 
 /// Which rows a tile holds and which results a tile file carries.
 struct layout {
   const map_spec& s;
   int rows_per_tile, tiles;
-  bool mle, spectrum, period, attractors;
+  bool mle, spectrum, period, attractors, basin;
   explicit layout(const map_spec& spec)
       : s(spec),
         rows_per_tile(spec.rows_per_tile()),
@@ -53,7 +57,8 @@ struct layout {
         mle(spec.observes(observable::mle)),
         spectrum(mle && spec.lyapunov.method == lyapunov_method::variational),
         period(spec.keeps_sections()),
-        attractors(spec.start.starts > 1) {}
+        attractors(spec.start.starts > 1),
+        basin(spec.basin()) {}
   int row0(int t) const { return t * rows_per_tile; }
   int rows(int t) const {
     return static_cast<int>(std::min<std::int64_t>(rows_per_tile, s.y.count - row0(t)));

@@ -88,8 +88,28 @@ struct runner {
       std::vector<double> sec(std::size_t(M) * 4);
       const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
       std::copy(src, src + M * 4, sec.begin());
-      d.values[observable::period][out] =
-          v[int(observable::flag)] != 0 ? 0 : detect_period(sec.data(), M, p, s.period);
+      const int per = v[int(observable::flag)] != 0 ? 0 : detect_period(sec.data(), M, p, s.period);
+      d.values[observable::period][out] = per;
+      if (L.basin) basin_signature(sec, M, per, p, d.signature.data() + out * signature_values);
+    }
+  }
+
+  // Canonical point (the orbit's section with the least scaled first component; NaN when not
+  // periodic), then mean and spread of the M sections, scaled.
+  static void basin_signature(const std::vector<double>& sec, int M, int per, const model_params& p, double* out) {
+    const auto scale = section_scale(p);
+    auto at = [&](int i, int c) { return sec[std::size_t(i) * 4 + c] / scale[c]; };
+    int best = M - 1;
+    for (int j = 1; j < per; ++j)
+      if (at(M - 1 - j, 0) < at(best, 0)) best = M - 1 - j;
+    for (int c = 0; c < 4; ++c) {
+      out[c] = per > 0 ? at(best, c) : std::nan("");
+      double mean = 0, var = 0;
+      for (int i = 0; i < M; ++i) mean += at(i, c);
+      mean /= M;
+      for (int i = 0; i < M; ++i) var += (at(i, c) - mean) * (at(i, c) - mean);
+      out[4 + c] = mean;
+      out[8 + c] = std::sqrt(var / M);
     }
   }
 
@@ -311,6 +331,7 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
     r.attractors.assign(NX * NY, 0);
     r.initial_states.assign(n * 4, 0.0);
   }
+  std::vector<double> signature(L.basin ? NX * NY * signature_values : 0);
   for (int tt = 0; tt < L.tiles; ++tt) {
     if (!tile_valid(dir, L, hash, tt))
       throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
@@ -326,7 +347,11 @@ void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& 
       std::copy(d.attractors.begin(), d.attractors.end(), r.attractors.begin() + std::size_t(d.row0) * NX);
       place(d.initial, r.initial_states, 4);
     }
+    if (L.basin) place(d.signature, signature, signature_values);
   }
+  if (L.basin)
+    r.attractors = label_basins(signature, r.values[observable::period], r.values[observable::flag],
+                                spec.attractor_tol, section_scale(resolve(spec.params)), r.basins);
 }
 
 }  // namespace

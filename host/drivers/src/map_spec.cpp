@@ -21,7 +21,9 @@ int map_spec::window() const {
   return std::max(1, std::min(integ.sections, m));
 }
 
-bool map_spec::keeps_sections() const { return observes(observable::period) || start.starts > 1; }
+bool map_spec::keeps_sections() const { return observes(observable::period) || start.starts > 1 || basin(); }
+
+bool map_spec::basin() const { return x.name.rfind("state.", 0) == 0 || y.name.rfind("state.", 0) == 0; }
 
 int map_spec::rows_per_tile() const {
   if (tile_rows > 0) return static_cast<int>(std::min<std::int64_t>(tile_rows, y.count));
@@ -83,6 +85,11 @@ void check_map_spec(const map_spec& s) {
   if (s.start.starts > 4096)
     throw input_error(field("starts") + " must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error(field("observables") + ": name at least one");
+  if (s.basin() && s.start.starts > 1)
+    throw input_error(field("starts") + ": a basin map (an axis of state." + "NAME) starts each pixel from its "
+                      "axes' state; give one start");
+  if (s.basin() && s.continuation_x)
+    throw input_error(field("continuation") + ": a basin map starts each pixel from its own state");
   if (const auto& m = model_of(s.params.base); !m.has_force)
     for (auto o : {observable::max_force, observable::contact_fraction})
       if (s.observes(o))

@@ -199,6 +199,27 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                         "distinct attractors among the unflagged starts of a pixel: periodic starts match "
                         "by period and section, others by the centre and spread of their section clouds"}};
   }
+  if (spec.basin()) {
+    const auto& m = model_of(spec.params.base);
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (std::size_t k = 0; k < o.result.basins.size(); ++k) {
+      const auto& a = o.result.basins[k];
+      nlohmann::ordered_json point;
+      for (int c = 0; c < m.dim; ++c) point[m.state[c].name] = a.point[c];
+      list.push_back({{"id", k + 1},
+                      {"period", a.period},
+                      {"point", point},
+                      {"pixels", a.pixels},
+                      {"first_pixel", {{"row", a.first_pixel / spec.x.count}, {"column", a.first_pixel % spec.x.count}}}});
+    }
+    j["basins"] = {{"file", "attractors.npy"},
+                   {"image", "basins.png"},
+                   {"tolerance_scaled", spec.attractor_tol},
+                   {"meaning",
+                    "attractor id per pixel, matched across the map (0: flagged): periodic pixels by period and "
+                    "section, others by the centre and spread of their section clouds"},
+                   {"attractors", list}};
+  }
   j["backend"] = backend_json(be, spec.prec);
   j["backend"]["result_identity"] = be.result_identity();
   observable_columns written;

@@ -4,6 +4,7 @@
 /// persisted as they finish so that a killed run resumes where it stopped.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -37,6 +38,9 @@ struct map_spec {
   int tile_rows = 0;  // rows per tile (0 = automatic)
 
   bool observes(observable o) const;
+  /// A basin map: an axis is a component of the initial state (`state.x`); every pixel is
+  /// labelled with the attractor it reaches, matched across the whole map.
+  bool basin() const;
   /// M after defaults: min(sections, max(2 max_period, 4 max_period)).
   int window() const;
   /// Whether sections must be kept (periods or attractors asked for).
@@ -52,6 +56,24 @@ void check_map_spec(const map_spec& spec);
 /// Lane-steps the whole map integrates; a Lyapunov twin counts as a lane of its own.
 double map_lane_steps(const map_spec& spec);
 
+/// An attractor of a basin map: its period (0: not periodic), a point of it (a periodic
+/// orbit's section with the least first component; a cloud's mean), the pixels it attracts
+/// and the first of them (row-major).
+struct basin_attractor {
+  int period = 0;
+  std::array<double, 4> point{};
+  std::int64_t pixels = 0, first_pixel = 0;
+};
+
+/// Labels every pixel with an attractor id, matched across the map (basin maps): `signature`
+/// holds per pixel its canonical point, section mean and spread (scaled, 12 values), periods
+/// and flags its period and flag; ids start at 1 in row-major order of first appearance, 0 is a
+/// flagged pixel. Periodic pixels match by period and canonical point within tol; others by
+/// their clouds' centre and spread, as count_attractors.
+std::vector<std::int32_t> label_basins(const std::vector<double>& signature, const std::vector<double>& periods,
+                                       const std::vector<double>& flags, double tol,
+                                       const std::array<double, 4>& scale, std::vector<basin_attractor>& out);
+
 /// Per-pixel results, [NY][NX][K] (attractors [NY][NX]); double whatever the precision.
 struct map_result {
   std::int64_t nx = 0, ny = 0;
@@ -61,7 +83,8 @@ struct map_result {
   // sections are kept, the observers always.
   observable_columns values;
   std::vector<double> spectrum;          // [..][4], variational mle only
-  std::vector<std::int32_t> attractors;  // [NY][NX]; K > 1 only
+  std::vector<std::int32_t> attractors;  // [NY][NX]; K > 1: distinct ones; a basin map: the id
+  std::vector<basin_attractor> basins;   // a basin map: attractor id k is basins[k - 1]
   std::vector<double> initial_states;    // [..][4]; K > 1 only
 };
 
