@@ -44,8 +44,14 @@ def _axis(value, what: str) -> str:
 _DISCRETE = ("contact", "blades")
 
 
-def _is_parameter(name: str) -> bool:
+def _is_parameter(name: str, model: str = "rotor") -> bool:
+    if model != "rotor":
+        return name in _model_parameters(model)
     return name in _DISCRETE or name in PARAMETERS
+
+
+def _model_parameters(model: str) -> dict:
+    return _engine().params("paper", model)
 
 
 def _is_axis_value(value) -> bool:
@@ -58,7 +64,8 @@ def _parameter_keywords(options: dict, axes_wanted: list[str]) -> dict:
     options = dict(options)
     sets = dict(options.pop("set", None) or {})
     free = [a for a in axes_wanted if options.get(a) is None]
-    for name in [k for k in options if _is_parameter(k)]:
+    model = options.get("model") or "rotor"
+    for name in [k for k in options if k != "model" and _is_parameter(k, model)]:
         value = options.pop(name)
         if _is_axis_value(value):
             if not free:
@@ -171,9 +178,10 @@ def info() -> dict:
     return _engine().info()
 
 
-def params(preset: str = "paper") -> dict:
-    """Every numeric model parameter: {name: {unit, value, meaning, derived}} for a preset."""
-    return _engine().params(preset)
+def params(preset: str = "paper", model: str = "rotor") -> dict:
+    """Every numeric parameter of a model (the rotor's in a preset): {name: {unit, value,
+    meaning, derived}}; `state.NAME` rows are the initial state's components."""
+    return _engine().params(preset, model)
 
 
 def version() -> str:

@@ -99,8 +99,18 @@ def _observables(ds: xr.Dataset, folder: pathlib.Path, lane_dims: list[str]) -> 
         )
 
 
-def _state_coord(ds: xr.Dataset) -> xr.Dataset:
-    return ds.assign_coords(state=xr.DataArray(STATE, dims=["state"], attrs={"units": "m, m, m/s, m/s"}))
+def _state_names(meta: dict) -> tuple[list[str], str]:
+    """The state's components and units of the run's model (meta.json's "model"; the rotor's
+    x, y, vx, vy where a folder predates it)."""
+    model = meta.get("model")
+    if not model:
+        return STATE, "m, m, m/s, m/s"
+    return [c["name"] for c in model["state"]], ", ".join(c["unit"] for c in model["state"])
+
+
+def _state_coord(ds: xr.Dataset, meta: dict) -> xr.Dataset:
+    names, units = _state_names(meta)
+    return ds.assign_coords(state=xr.DataArray(names, dims=["state"], attrs={"units": units}))
 
 
 def _sweep(folder: pathlib.Path, meta: dict, job: dict) -> xr.Dataset:
@@ -118,18 +128,18 @@ def _sweep(folder: pathlib.Path, meta: dict, job: dict) -> xr.Dataset:
         ds["poincare"] = xr.DataArray(
             sections,
             dims=lane_dims + ["section", "state"],
-            attrs={"long_name": "Poincaré sections (phase 2π)", "units": "m, m, m/s, m/s"},
+            attrs={"long_name": "Poincaré sections", "units": _state_names(meta)[1]},
         )
         ds = ds.assign_coords(
             section=xr.DataArray(np.arange(first, first + sections.shape[-2]), dims=["section"],
                                  attrs={"long_name": "revolution"}))
-    ds = _state_coord(ds)
+    ds = _state_coord(ds, meta)
     _observables(ds, folder, lane_dims)
     if "spectrum" in ds:
-        ds = ds.assign_coords(exponent=np.arange(1, 5))
+        ds = ds.assign_coords(exponent=np.arange(1, ds["spectrum"].shape[-1] + 1))
     if (folder / "starts.npy").exists():
         ds["initial_state"] = xr.DataArray(np.load(folder / "starts.npy"), dims=lane_dims + ["state"],
-                                           attrs={"long_name": "initial state", "units": "m, m, m/s, m/s"})
+                                           attrs={"long_name": "initial state", "units": _state_names(meta)[1]})
     return ds
 
 
@@ -143,16 +153,19 @@ def _map(folder: pathlib.Path, meta: dict, job: dict) -> xr.Dataset:
     ds = xr.Dataset(coords=coords, attrs=_attributes(meta, job))
     if starts > 1:
         ds = ds.assign_coords(start=np.arange(starts))
-    ds = _state_coord(ds)
+    ds = _state_coord(ds, meta)
     _observables(ds, folder, lane_dims)
     if "spectrum" in ds:
-        ds = ds.assign_coords(exponent=np.arange(1, 5))
+        ds = ds.assign_coords(exponent=np.arange(1, ds["spectrum"].shape[-1] + 1))
     if (folder / "attractors.npy").exists():
-        ds["attractors"] = xr.DataArray(np.load(folder / "attractors.npy"), dims=pixel_dims,
-                                        attrs={"long_name": "distinct attractors among the starts", "units": ""})
+        basin = "basins" in meta
+        ds["attractors"] = xr.DataArray(
+            np.load(folder / "attractors.npy"), dims=pixel_dims,
+            attrs={"long_name": "attractor id, matched across the map (0: flagged)" if basin
+                   else "distinct attractors among the starts", "units": ""})
     if (folder / "starts.npy").exists():
         ds["initial_state"] = xr.DataArray(np.load(folder / "starts.npy"), dims=lane_dims + ["state"],
-                                           attrs={"long_name": "initial state", "units": "m, m, m/s, m/s"})
+                                           attrs={"long_name": "initial state", "units": _state_names(meta)[1]})
     return ds
 
 

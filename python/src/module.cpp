@@ -14,6 +14,7 @@
 #include "rotorsweep/builtin_backends.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/params.hpp"
 
 namespace nb = nanobind;
@@ -101,11 +102,13 @@ nb::dict info() {
 }
 
 // The parameter table with a preset's values: name -> (unit, value, meaning, derived).
-nb::dict params(const std::string& preset_name) {
+nb::dict params(const std::string& preset_name, const std::string& model) {
   nb::dict d;
   try {
-    const auto p = rotorsweep::resolve(rotorsweep::preset(preset_name));
-    for (const auto& row : rotorsweep::param_table()) {
+    const auto& m = rotorsweep::model_named(model);
+    const auto p = rotorsweep::resolve(m.plain() ? rotorsweep::model_preset(model) : rotorsweep::preset(preset_name));
+    for (const auto& row : rotorsweep::param_table(m.id)) {
+      if (row.name.rfind("state.", 0) == 0) continue;
       nb::dict r;
       r["unit"] = row.unit;
       r["value"] = rotorsweep::get_param(p, row.name);
@@ -128,6 +131,6 @@ NB_MODULE(_rotorsweep, m) {
         "Runs `rotorsweep WORDS...` in this process; raises ValueError on bad input.");
   m.def("version", [] { return rotorsweep::version(); });
   m.def("info", &info, "Version, backends usable here, the default backend and its instruction set.");
-  m.def("params", &params, nb::arg("preset") = "paper",
+  m.def("params", &params, nb::arg("preset") = "paper", nb::arg("model") = "rotor",
         "Every numeric model parameter: unit, the preset's value, meaning, derived.");
 }
