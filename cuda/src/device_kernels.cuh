@@ -85,8 +85,7 @@ __global__ void __launch_bounds__(tuning.block_size, min_blocks<T, kernels::lyap
 // A plain model (kernels/core/plain_model.hpp): one thread per lane, its twin (twin mode) in
 // the same thread, the state and coefficients in registers for the launch's sections.
 template <class M, kernels::lyapunov_mode Mode, class T>
-__global__ void __launch_bounds__(tuning.block_size)
-    plain_kernel(device_lanes<T> d, int N, int revs, T eps) {
+__global__ void __launch_bounds__(tuning.block_size) plain_kernel(device_lanes<T> d, int N, int revs, T eps) {
   const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (i < d.lanes) kernels::advance_plain_lane<M, Mode>(d.soa, i, N, revs, d.out, eps);
 }
@@ -98,8 +97,8 @@ void launch_kernels(const device_lanes<T>& d, const kernel_launch<T>& k) {
   if (k.model != kernels::rotor_model) {
     const auto blocks = static_cast<unsigned>((k.lanes + tuning.block_size - 1) / tuning.block_size);
     kernels::dispatch_plain_model(k.model, [&](auto m) {
-      plain_kernel<decltype(m), Mode, T><<<blocks, tuning.block_size, 0, k.stream>>>(d, k.steps_per_rev, k.revs,
-                                                                                      k.eps);
+      plain_kernel<decltype(m), Mode, T>
+          <<<blocks, tuning.block_size, 0, k.stream>>>(d, k.steps_per_rev, k.revs, k.eps);
     });
     return;
   }

@@ -27,8 +27,8 @@ struct jeffcott_rub {
       {"rho", "-", 0.3, "unbalance eccentricity / clearance"},
       {"Omega", "-", 2.0, "rotation speed / natural frequency; a section every 2 pi / Omega"},
   };
-  static constexpr plain_component state[] = {{"x", "clearance"}, {"y", "clearance"},
-                                              {"vx", "clearance w_n"}, {"vy", "clearance w_n"}};
+  static constexpr plain_component state[] = {
+      {"x", "clearance"}, {"y", "clearance"}, {"vx", "clearance w_n"}, {"vy", "clearance w_n"}};
   static constexpr double initial[] = {0.0, 0.0, 0.0, 0.0};
 
   static double section_time(const double* p) { return 6.283185307179586476925286766559005768 / p[Omega]; }

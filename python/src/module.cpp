@@ -106,7 +106,8 @@ nb::dict params(const std::string& preset_name, const std::string& model) {
   nb::dict d;
   try {
     const auto& m = rotorsweep::model_named(model);
-    const auto p = rotorsweep::resolve(m.plain() ? rotorsweep::model_preset(model) : rotorsweep::preset(preset_name));
+    const auto p =
+        rotorsweep::resolve(m.plain() ? rotorsweep::model_preset(model) : rotorsweep::preset(preset_name));
     for (const auto& row : rotorsweep::param_table(m.id)) {
       if (row.name.rfind("state.", 0) == 0) continue;
       nb::dict r;
@@ -127,7 +128,8 @@ nb::dict params(const std::string& preset_name, const std::string& model) {
 NB_MODULE(_rotorsweep, m) {
   rotorsweep::register_builtin_backends();
   m.doc() = "rotorsweep's engine; use the functions of the rotorsweep package";
-  m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true, nb::arg("note") = nb::none(),
+  m.def("run", &run, nb::arg("words"), nb::arg("progress") = nb::none(), nb::arg("quiet") = true,
+        nb::arg("note") = nb::none(),
         "Runs `rotorsweep WORDS...` in this process; raises ValueError on bad input.");
   m.def("version", [] { return rotorsweep::version(); });
   m.def("info", &info, "Version, backends usable here, the default backend and its instruction set.");

@@ -165,3 +165,37 @@ TEST(cli_inputs, params_lists_the_model_and_each_help_has_its_own_examples) {
     EXPECT_NE(h.out.find("rotorsweep " + sub, ex), std::string::npos) << sub << "\n" << h.out;
   }
 }
+
+// Another model: its name in a job file's [model] table, its parameters as --set and axes,
+// and the mistakes a user makes with it told in one line, exit 2, before any work.
+TEST(cli_inputs, other_models_run_and_their_mistakes_are_one_line) {
+  const auto job = work() / "lorenz.toml";
+  std::ofstream(job) << "[model]\nname = \"lorenz\"\nsigma = 10\n[lyapunov]\nmethod = \"variational\"\n";
+  const auto dir = work() / "lorenz";
+  fs::remove_all(dir);
+  auto r = run("lyapunov --config " + job.string() +
+               " --sweep rho=20:30:3 --steps-per-rev 100 --transient 10 --periods 50 --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "meta.json").find("\"name\": \"lorenz\""), std::string::npos);
+  EXPECT_NE(slurp(dir / "meta.json").find("\"rho\": 20"), std::string::npos);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"bifurcation --model pendulum --sweep omega=0.3:0.9:3", "unknown model 'pendulum'"},
+      {"bifurcation --model lorenz --sweep omega=0.3:0.9:3", "unknown parameter 'omega'"},
+      {"bifurcation --model lorenz --preset paper-exp --sweep rho=1:2:3", "--preset sets the rotor's"},
+      {"bifurcation --model duffing --sweep gamma=0.1:0.5:3 --initial 1,2,3", "expected 2 comma-separated"},
+      {"bifurcation --model duffing --sweep gamma=0.1:0.5:3 --contact-steps split", "--contact-steps is the"},
+      {"bifurcation --model duffing --sweep gamma=0.1:0.5:3 --plot z", "unknown --plot coordinate 'z'"},
+      {"map --model lorenz --x rho=20:30:3 --y sigma=9:11:3 --observables max_force",
+       "needs a contact force"},
+      {"map --model duffing --x state.x=-1:1:4 --y state.v=-1:1:4 --starts 3", "a basin map"},
+  };
+  for (const auto& [args, message] : bad) {
+    const auto out = work() / "bad-model";
+    fs::remove_all(out);
+    const auto b = run(args + " --out " + out.string());
+    EXPECT_EQ(b.code, 2) << args;
+    EXPECT_NE(b.err.find(message), std::string::npos) << args << ": " << b.err;
+    EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << args << ": " << b.err;
+    EXPECT_FALSE(fs::exists(out / "meta.json")) << args;
+  }
+}

@@ -29,14 +29,15 @@ class bench_command final : public command {
         "  rotorsweep bench --lanes 4096,65536 --precision float --backends simd,cuda\n"
         "  rotorsweep bench --modes plain,twin,variational --json bench.json\n"
         "  rotorsweep bench --model lorenz --backends cuda   # the GPU ensemble solvers' protocol");
-    bench->add_option("--model", model_,
-                      "time this model instead of the rotor's reference case (lorenz: rho 0..21, RK4 "
-                      "steps of 0.01; defaults then 786432,8388608 lanes, 1000 steps)")
+    bench
+        ->add_option("--model", model_,
+                     "time this model instead of the rotor's reference case (lorenz: rho 0..21, RK4 "
+                     "steps of 0.01; defaults then 786432,8388608 lanes, 1000 steps)")
         ->capture_default_str();
     lanes_opt_ = bench->add_option("--lanes", lanes_, "lane counts (comma-separated)")
-        ->delimiter(',')
-        ->capture_default_str()
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+                     ->delimiter(',')
+                     ->capture_default_str()
+                     ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     steps_opt_ =
         bench->add_option("--steps-per-rev", steps_, "RK4 steps per revolution")->capture_default_str();
     bench->add_option("--revs", revs_, "timed revolutions per row")->capture_default_str();

@@ -1,7 +1,5 @@
 #include "cli.hpp"
 
-#include "rotorsweep/models.hpp"
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include "cluster.hpp"
 #include "rotorsweep/cuda_backend.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep::cli {
 
@@ -171,7 +170,8 @@ std::array<double, 4> parse_state(const std::string& text, const char* what, con
     std::string names;
     for (const auto& c : m.state) names += (names.empty() ? "" : ",") + std::string(c.name);
     return input_error(std::string(what) + ": expected " + std::to_string(m.dim) +
-                       " comma-separated numbers (" + names + ") for model " + m.name + ", got '" + text + "'");
+                       " comma-separated numbers (" + names + ") for model " + m.name + ", got '" + text +
+                       "'");
   };
   while (std::getline(ss, item, ',')) {
     if (n == m.dim) throw wrong();

@@ -88,6 +88,10 @@ std::vector<std::string> config_tokens(const std::string& path, const std::strin
       for (auto&& [mk, mv] : t) {
         if (mv.is_table())
           throw input_error(where(mv, std::string(mk.str())) + ": nested tables are not allowed in [model]");
+        if (mk.str() == "name") {  // which model: `--model` (a key `model` would clash with the table)
+          out.insert(out.end(), {"--model", scalar_text(mv, where(mv, "name"))});
+          continue;
+        }
         out.push_back("--set");
         out.push_back(std::string(mk.str()) + "=" + scalar_text(mv, where(mv, std::string(mk.str()))));
       }

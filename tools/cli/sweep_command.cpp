@@ -9,6 +9,7 @@
 #include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/output_folder.hpp"
 #include "rotorsweep/plot.hpp"
@@ -21,10 +22,9 @@ double max_scaled_difference(const bifurcation_result& a, const bifurcation_resu
   double worst = 0;
   const std::size_t per = std::size_t(a.starts) * a.sections * 4;
   for (std::int64_t i = 0; i < a.count; ++i) {
-    const auto& p = a.samples[i];
-    const double d = p.R - p.L, v = d * p.omega_n();
+    const auto scales = section_scale(a.samples[i]);
     for (std::size_t k = 0; k < per; ++k) {
-      const double scale = (k % 4) < 2 ? d : v;
+      const double scale = scales[k % 4];
       const double diff = std::fabs(a.sections_data[i * per + k] - b.sections_data[i * per + k]) / scale;
       if (std::isfinite(diff)) worst = std::max(worst, diff);
     }
@@ -82,8 +82,9 @@ class sweep_command final : public command {
     } else {
       sc->add_option("--sections", spec_.integ.sections, "recorded Poincare sections (phase 2 pi)")
           ->capture_default_str();
-      sc->add_option("--plot", plot_, "coordinate up the diagram: x | y | vx | vy | r")
-          ->capture_default_str();
+      sc->add_option("--plot", plot_,
+                     "coordinate up the diagram: x | y | vx | vy | r (default y; another model: its "
+                     "components' names or r, default its first)");
       sc->add_option("--period-tol", period_tol_,
                      "period detection tolerance in the scaled state (x/delta, v/(delta w_n))")
           ->capture_default_str();
@@ -111,7 +112,9 @@ class sweep_command final : public command {
     check_sets_not_swept(common_, {spec.axis.name});
     spec.prec = parse_precision(common_.precision);
     apply_run_options(run_, spec.start, spec.integ, spec.params);
-    const auto coord = parse_plot_coord(plot_);
+    const auto& model = model_of(spec.params.base);
+    const auto coord =
+        parse_plot_coord(plot_.empty() ? (model.plain() ? model.state[0].name : "y") : plot_, model.id);
     spec.period = {period_tol_, period_max_};
     check_spec(spec);
     // The convergence run at 2N is checked now, not after the first run has taken its time.
@@ -267,7 +270,7 @@ class sweep_command final : public command {
   common_opts common_;
   run_opts run_;
   bifurcation_spec spec_;
-  std::string sweep_, plot_ = "y";
+  std::string sweep_, plot_;  // empty: y of the rotor, a plain model's first component
   bool check_convergence_ = false, resume_ = false;
   double period_tol_ = 1e-6;
   int period_max_ = 32;

@@ -1,11 +1,11 @@
 #include "rotorsweep/analysis.hpp"
 
-#include "rotorsweep/map.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <vector>
+
+#include "rotorsweep/map.hpp"
 
 namespace rotorsweep {
 
@@ -95,7 +95,8 @@ namespace rotorsweep {
 
 std::vector<std::int32_t> label_basins(const std::vector<double>& sig, const std::vector<double>& periods,
                                        const std::vector<double>& flags, double tol,
-                                       const std::array<double, 4>& scale, std::vector<basin_attractor>& out) {
+                                       const std::array<double, 4>& scale,
+                                       std::vector<basin_attractor>& out) {
   constexpr int S = 12;  // detail::signature_values
   const std::size_t pixels = periods.size();
   std::vector<std::int32_t> id(pixels, 0);
@@ -112,7 +113,8 @@ std::vector<std::int32_t> label_basins(const std::vector<double>& sig, const std
     }
     // As count_attractors: the same centre and spread in every component.
     for (int c = 0; c < 4; ++c) {
-      const double big = std::max({x[8 + c], y[8 + c], tol}), small = std::max(std::min(x[8 + c], y[8 + c]), tol);
+      const double big = std::max({x[8 + c], y[8 + c], tol}),
+                   small = std::max(std::min(x[8 + c], y[8 + c]), tol);
       if (!(std::fabs(x[4 + c] - y[4 + c]) <= 0.35 * big && big <= 1.4 * small)) return false;
     }
     return true;

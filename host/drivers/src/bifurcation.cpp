@@ -1,7 +1,5 @@
 #include "rotorsweep/bifurcation.hpp"
 
-#include "rotorsweep/models.hpp"
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 
 #include "pass.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
@@ -181,7 +180,8 @@ std::vector<double> start_states(const bifurcation_spec& spec, const std::vector
   std::vector<double> out(count * K * 4);
   for (std::size_t i = 0; i < count; ++i)
     for (int k = 0; k < K; ++k) {
-      const auto st = start_state(spec.start, box, spec.continuation ? 0 : i, k, &samples[spec.continuation ? 0 : i]);
+      const auto st =
+          start_state(spec.start, box, spec.continuation ? 0 : i, k, &samples[spec.continuation ? 0 : i]);
       std::copy(st.begin(), st.end(), out.begin() + (i * K + k) * 4);
     }
   return out;

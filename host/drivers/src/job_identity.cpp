@@ -34,7 +34,8 @@ nlohmann::ordered_json params_identity(const param_set& s) {
   nlohmann::ordered_json p;
   const auto& m = model_of(s.base);
   for (int c = 0; c < m.dim; ++c)
-    if (std::isfinite(s.base.initial[c])) p[std::string("state.") + m.state[c].name] = number_text(s.base.initial[c]);
+    if (std::isfinite(s.base.initial[c]))
+      p[std::string("state.") + m.state[c].name] = number_text(s.base.initial[c]);
   if (m.plain()) {
     p["model"] = m.name;
     for (const auto& info : param_table(m.id))

@@ -137,7 +137,8 @@ std::size_t layout::file_bytes(int t) const {
   for (const auto& o : observable_table())
     if (computes(o.id)) per_lane += tile_value_bytes(o.id);
   return sizeof(tile_header) + n * per_lane + n * 8 * ((spectrum ? 4 : 0) + (attractors ? 4 : 0)) +
-         (attractors ? pixels(t) * 4 : 0) + (basin ? pixels(t) * 8 * signature_values : 0) + sizeof(std::uint64_t);
+         (attractors ? pixels(t) * 4 : 0) + (basin ? pixels(t) * 8 * signature_values : 0) +
+         sizeof(std::uint64_t);
 }
 
 // A tile file: the header, the columns, then the FNV-1a hash of everything before it, so

@@ -85,7 +85,8 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     if (info.needs == observable_needs::lyapunov) {
       title += " (" + to_string(spec.lyapunov.method) + ", " + std::to_string(spec.integ.sections) + " rev)";
       if (spec.lyapunov.method == lyapunov_method::variational)
-        write_array(d, "spectrum", state_columns(r.spectrum, dim), with_state(), float32 ? npy_dtype::f4 : npy_dtype::f8);
+        write_array(d, "spectrum", state_columns(r.spectrum, dim), with_state(),
+                    float32 ? npy_dtype::f4 : npy_dtype::f8);
     }
     auto m = image(start0(r.values[id]), info.image_label, title);
     apply_look(m, info, ctx.log_scale);
@@ -106,8 +107,9 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
   }
   if (spec.basin()) {
     const std::vector<double> a(r.attractors.begin(), r.attractors.end());
-    auto m = image(a, "attractor", "basins of attraction over " + grid + ": " +
-                                       std::to_string(r.basins.size()) + " attractors");
+    auto m =
+        image(a, "attractor",
+              "basins of attraction over " + grid + ": " + std::to_string(r.basins.size()) + " attractors");
     m.scale = map_scale::categorical;
     m.flagged.clear();
     m.zero_colour = nan_colour;

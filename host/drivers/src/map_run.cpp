@@ -96,7 +96,8 @@ struct runner {
 
   // Canonical point (the orbit's section with the least scaled first component; NaN when not
   // periodic), then mean and spread of the M sections, scaled.
-  static void basin_signature(const std::vector<double>& sec, int M, int per, const model_params& p, double* out) {
+  static void basin_signature(const std::vector<double>& sec, int M, int per, const model_params& p,
+                              double* out) {
     const auto scale = section_scale(p);
     auto at = [&](int i, int c) { return sec[std::size_t(i) * 4 + c] / scale[c]; };
     int best = M - 1;

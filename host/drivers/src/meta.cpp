@@ -210,15 +210,17 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
                       {"period", a.period},
                       {"point", point},
                       {"pixels", a.pixels},
-                      {"first_pixel", {{"row", a.first_pixel / spec.x.count}, {"column", a.first_pixel % spec.x.count}}}});
+                      {"first_pixel",
+                       {{"row", a.first_pixel / spec.x.count}, {"column", a.first_pixel % spec.x.count}}}});
     }
-    j["basins"] = {{"file", "attractors.npy"},
-                   {"image", "basins.png"},
-                   {"tolerance_scaled", spec.attractor_tol},
-                   {"meaning",
-                    "attractor id per pixel, matched across the map (0: flagged): periodic pixels by period and "
-                    "section, others by the centre and spread of their section clouds"},
-                   {"attractors", list}};
+    j["basins"] = {
+        {"file", "attractors.npy"},
+        {"image", "basins.png"},
+        {"tolerance_scaled", spec.attractor_tol},
+        {"meaning",
+         "attractor id per pixel, matched across the map (0: flagged): periodic pixels by period and "
+         "section, others by the centre and spread of their section clouds"},
+        {"attractors", list}};
   }
   j["backend"] = backend_json(be, spec.prec);
   j["backend"]["result_identity"] = be.result_identity();

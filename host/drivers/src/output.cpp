@@ -208,7 +208,8 @@ std::vector<double> state_columns(std::span<const double> v, int dim) {
   if (dim == 4) return {v.begin(), v.end()};
   std::vector<double> out;
   out.reserve(v.size() / 4 * dim);
-  for (std::size_t i = 0; i + 4 <= v.size(); i += 4) out.insert(out.end(), v.begin() + i, v.begin() + i + dim);
+  for (std::size_t i = 0; i + 4 <= v.size(); i += 4)
+    out.insert(out.end(), v.begin() + i, v.begin() + i + dim);
   return out;
 }
 

@@ -56,9 +56,9 @@ int state_index(const model_info& m, std::string_view name) {
 std::vector<param_info> state_rows(const model_info& m) {
   std::vector<param_info> rows;
   for (int c = 0; c < m.dim; ++c)
-    rows.push_back({std::string("state.") + m.state[c].name, m.state[c].unit,
-                    std::string("initial ") + m.state[c].name + " (an axis of a basin map; default: --initial)",
-                    true});
+    rows.push_back(
+        {std::string("state.") + m.state[c].name, m.state[c].unit,
+         std::string("initial ") + m.state[c].name + " (an axis of a basin map; default: --initial)", true});
   return rows;
 }
 

@@ -98,7 +98,7 @@ lane_values observables_of(const ensemble<T>& e, std::size_t lane, const lyapuno
   v[int(observable::contact_fraction)] =
       bad ? nan : (e.observed_steps[lane] > 0 ? e.contact_steps[lane] / e.observed_steps[lane] : 0.0);
   if (ly.enabled) {
-    const double t = sections * section_time(p);
+    const double t = recorded_time(p, sections);
     double& mle = v[int(observable::mle)];
     if (ly.method == lyapunov_method::variational) {
       // A model of dimension D has D exponents; the rest of the row stays NaN.

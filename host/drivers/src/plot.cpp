@@ -7,12 +7,40 @@
 #include "plot_frame.hpp"
 #include "rotorsweep/colormap.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/models.hpp"
 
 namespace rotorsweep {
 
 using namespace detail;
 
-plot_coord parse_plot_coord(std::string_view t) {
+namespace {
+
+// A coordinate's name and unit in the run's model.
+std::string coord_name(const bifurcation_result& r, plot_coord c) {
+  const auto& m = model_of(r.samples.front());
+  if (!m.plain() || c == plot_coord::r) return to_string(c);
+  return m.state[static_cast<int>(c)].name;
+}
+
+std::string coord_units(const bifurcation_result& r, plot_coord c) {
+  const auto& m = model_of(r.samples.front());
+  if (!m.plain()) return coord_unit(c);
+  return m.state[c == plot_coord::r ? 0 : static_cast<int>(c)].unit;
+}
+
+}  // namespace
+
+plot_coord parse_plot_coord(std::string_view t, int model) {
+  const auto& m = model_of(model);
+  if (m.plain()) {
+    for (int c = 0; c < m.dim; ++c)
+      if (t == m.state[c].name) return static_cast<plot_coord>(c);
+    if (t == "r" && m.dim >= 2) return plot_coord::r;
+    std::string known;
+    for (const auto& c : m.state) known += std::string(c.name) + ", ";
+    throw input_error("unknown " + field("plot") + " coordinate '" + std::string(t) + "' of model " + m.name +
+                      " (known: " + known + "r)");
+  }
   if (t == "x") return plot_coord::x;
   if (t == "y") return plot_coord::y;
   if (t == "vx") return plot_coord::vx;
@@ -167,7 +195,9 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
     }
 
   draw_axes(img, {left, right, top, bottom, xlo, xhi, ylo, yhi}, axis_name,
-            to_string(coord) + " [" + coord_unit(coord) + "] at phase 2 pi", title);
+            coord_name(r, coord) + " [" + coord_units(r, coord) + "] at " +
+                (model_of(r.samples.front()).plain() ? "the sections" : "phase 2 pi"),
+            title);
 
   // Legend strip with the ranges and the density scale.
   const int ly = H - 66;
@@ -176,7 +206,7 @@ rgb_image bifurcation_image(const bifurcation_result& r, const std::string& axis
   const std::string l1 = axis_name + ": " + label(r.axis_values.front()) + " .. " +
                          label(r.axis_values.back()) + " (" + std::to_string(r.count) + " samples)    " +
                          to_string(coord) + ": " + label(ve.finite ? ve.lo : -1) + " .. " +
-                         label(ve.finite ? ve.hi : 1) + " " + coord_unit(coord);
+                         label(ve.finite ? ve.hi : 1) + " " + coord_units(r, coord);
   img.text(12, ly + 4, l1, black, 2);
   const std::string l2 = std::to_string(finite) + " points (" + std::to_string(r.count) + " x " +
                          std::to_string(r.starts) + " starts x " + std::to_string(r.sections) +

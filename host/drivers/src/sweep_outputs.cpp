@@ -44,19 +44,20 @@ void write_bifurcation_outputs(const std::string& dir, const bifurcation_spec& s
   const std::filesystem::path d(dir);
   const auto dt = spec.prec == precision::float64 ? npy_dtype::f8 : npy_dtype::f4;
   const int dim = model_of(r.samples.front()).dim;
-  write_array(d, "poincare", state_columns(r.sections_data, dim), with_tail(lane_shape_of(r), {r.sections, dim}),
-              dt);
+  write_array(d, "poincare", state_columns(r.sections_data, dim),
+              with_tail(lane_shape_of(r), {r.sections, dim}), dt);
   write_lane_files(d, spec, r);
-  const std::string title = "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
-                            (model_of(r.samples.front()).plain() ? model_of(r.samples.front()).name
-                                                                 : to_string(r.samples.front().contact) + " contact") +
-                            ", N = " + std::to_string(spec.integ.steps_per_rev) + ", " +
-                            (spec.continuation ? "continuation" : "independent") + ")";
+  const std::string title =
+      "bifurcation: " + to_string(coord) + " vs " + spec.axis.name + "  (" +
+      (model_of(r.samples.front()).plain() ? model_of(r.samples.front()).name
+                                           : to_string(r.samples.front().contact) + " contact") +
+      ", N = " + std::to_string(spec.integ.steps_per_rev) + ", " +
+      (spec.continuation ? "continuation" : "independent") + ")";
   write_png(d / "bifurcation.png", bifurcation_image(r, spec.axis.name, coord, title));
   if (r.values.has(observable::max_force))
     write_png(d / "max_force.png",
-            curve_image(r.axis_values, r.values[observable::max_force], r.starts, spec.axis.name,
-                        "max contact force [N]", "maximum contact force vs " + spec.axis.name, false));
+              curve_image(r.axis_values, r.values[observable::max_force], r.starts, spec.axis.name,
+                          "max contact force [N]", "maximum contact force vs " + spec.axis.name, false));
   write_file_atomic(d / "meta.json", bifurcation_meta_json(spec, r, be, ctx));
 }
 

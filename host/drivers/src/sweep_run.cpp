@@ -8,9 +8,9 @@
 
 #include "job_identity.hpp"
 #include "pass.hpp"
-#include "rotorsweep/models.hpp"
 #include "rotorsweep/bifurcation.hpp"
 #include "rotorsweep/error.hpp"
+#include "rotorsweep/models.hpp"
 #include "rotorsweep/output_folder.hpp"
 #include "sweep_parts.hpp"
 

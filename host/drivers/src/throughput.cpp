@@ -83,7 +83,8 @@ template double time_revolutions<float>(backend&, ensemble<float>&, const trig_t
 
 std::string bench_case(int model, int N) {
   const auto& m = model_of(model);
-  if (!m.bench) return m.name + " at its defaults, " + m.params.front().name + " spread by +-10 % across lanes";
+  if (!m.bench)
+    return m.name + " at its defaults, " + m.params.front().name + " spread by +-10 % across lanes";
   const auto& b = *m.bench;
   std::string start;
   for (int c = 0; c < m.dim; ++c) start += (c ? ", " : "") + format_number(b.initial[c]);
@@ -166,7 +167,8 @@ std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lan
                            r.backend.c_str(), r.instruction_set.c_str(), r.precision.c_str(), r.mode.c_str(),
                            r.threads, lanes, r.lane_steps_per_s);
             rows.push_back(r);
-            if (kind->comparison_rate && mode == kernels::lyapunov_mode::none && model == kernels::rotor_model) {
+            if (kind->comparison_rate && mode == kernels::lyapunov_mode::none &&
+                model == kernels::rotor_model) {
               // The straightforward kernel beside it, kernel-only, same lanes and precision.
               throughput_row nb = r;
               nb.instruction_set = "baseline kernel (sincos)";
@@ -209,7 +211,9 @@ std::string table_json(const std::vector<throughput_row>& rows, int N, int revs,
     j["case"] = {
         {"preset", "paper"}, {"omega", "0.3..0.9 across lanes"}, {"steps_per_rev", N}, {"revolutions", revs}};
   else
-    j["case"] = {{"model", model_of(model).name}, {"case", bench_case(model, N)}, {"steps_per_section", N},
+    j["case"] = {{"model", model_of(model).name},
+                 {"case", bench_case(model, N)},
+                 {"steps_per_section", N},
                  {"sections", revs}};
   j["rows"] = nlohmann::ordered_json::array();
   for (const auto& r : rows)

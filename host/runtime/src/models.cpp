@@ -51,7 +51,8 @@ const std::vector<model_info>& model_table() {
 
 const model_info& model_of(int id) {
   const auto& t = model_table();
-  if (id < 0 || id >= static_cast<int>(t.size())) throw std::logic_error("no model of id " + std::to_string(id));
+  if (id < 0 || id >= static_cast<int>(t.size()))
+    throw std::logic_error("no model of id " + std::to_string(id));
   return t[static_cast<std::size_t>(id)];
 }
 
@@ -70,6 +71,12 @@ std::string model_names() {
 double section_time(const kernels::model_params& p) {
   if (p.model == kernels::rotor_model) return 6.283185307179586476925286766559005768 / p.spin();
   return model_of(p.model).section_time(p.values.data());
+}
+
+double recorded_time(const kernels::model_params& p, int sections) {
+  // The rotor's in the order it always had (sections * 2 pi first): the same bits.
+  if (p.model == kernels::rotor_model) return sections * 6.283185307179586 / p.spin();
+  return sections * section_time(p);
 }
 
 kernels::model_params default_params(const model_info& m) {

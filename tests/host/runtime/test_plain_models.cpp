@@ -65,7 +65,8 @@ TEST_P(plain_model_test, lorenz_spectrum_matches_the_literature_and_sums_to_the_
   auto be = make();
   // h = 0.01, 2000 time units after 100.
   const auto r = rs::run_bifurcation(
-      with_lyapunov(model_sweep("lorenz", "rho=28:28:1", 100, 100, 2000), rs::lyapunov_method::variational), *be);
+      with_lyapunov(model_sweep("lorenz", "rho=28:28:1", 100, 100, 2000), rs::lyapunov_method::variational),
+      *be);
   ASSERT_EQ(r.spectrum.size(), 4u);
   EXPECT_NEAR(r.spectrum[0], 0.9056, 0.01);
   EXPECT_NEAR(r.spectrum[1], 0.0, 0.01);
@@ -76,7 +77,8 @@ TEST_P(plain_model_test, lorenz_spectrum_matches_the_literature_and_sums_to_the_
   const double trace = -(10 + 1 + 8.0 / 3);
   EXPECT_NEAR(r.spectrum[0] + r.spectrum[1] + r.spectrum[2], trace, 3e-4);
   const auto fine = rs::run_bifurcation(
-      with_lyapunov(model_sweep("lorenz", "rho=28:28:1", 1000, 10, 100), rs::lyapunov_method::variational), *be);
+      with_lyapunov(model_sweep("lorenz", "rho=28:28:1", 1000, 10, 100), rs::lyapunov_method::variational),
+      *be);
   EXPECT_NEAR(fine.spectrum[0] + fine.spectrum[1] + fine.spectrum[2], trace, 1e-7);
 }
 
@@ -90,15 +92,16 @@ TEST_P(plain_model_test, lorenz_twin_and_tangent_agree_with_the_spectrum) {
   EXPECT_NEAR(tangent.values[rs::observable::mle][0], 0.9056, 0.01);
   // Below rho = 1 the origin attracts: every exponent negative.
   const auto calm = rs::run_bifurcation(
-      with_lyapunov(model_sweep("lorenz", "rho=0.5:0.5:1", 100, 100, 200), rs::lyapunov_method::tangent), *be);
+      with_lyapunov(model_sweep("lorenz", "rho=0.5:0.5:1", 100, 100, 200), rs::lyapunov_method::tangent),
+      *be);
   EXPECT_LT(calm.values[rs::observable::mle][0], -0.1);
 }
 
 TEST_P(plain_model_test, duffing_spectrum_sums_to_minus_delta_and_its_period_one_orbit_is_exact) {
   auto be = make();
-  const auto r = rs::run_bifurcation(
-      with_lyapunov(model_sweep("duffing", "gamma=0.2:0.6:5", 256, 200, 500), rs::lyapunov_method::variational),
-      *be);
+  const auto r = rs::run_bifurcation(with_lyapunov(model_sweep("duffing", "gamma=0.2:0.6:5", 256, 200, 500),
+                                                   rs::lyapunov_method::variational),
+                                     *be);
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(r.spectrum[4 * i] + r.spectrum[4 * i + 1], -0.3, 1e-6) << "gamma " << r.axis_values[i];
     EXPECT_TRUE(std::isnan(r.spectrum[4 * i + 2]));
@@ -115,7 +118,8 @@ TEST_P(plain_model_test, duffing_spectrum_sums_to_minus_delta_and_its_period_one
   ASSERT_EQ(sec.sections_data.size(), 300u * 4);
   double worst = 0;
   for (int k = 0; k < 300; ++k)
-    for (int c = 0; c < 2; ++c) worst = std::max(worst, std::fabs(sec.sections_data[4 * k + c] - ref[2 * k + c]));
+    for (int c = 0; c < 2; ++c)
+      worst = std::max(worst, std::fabs(sec.sections_data[4 * k + c] - ref[2 * k + c]));
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(rs::detect_period(sec.sections_data.data() + 4 * 250, 50, sec.samples[0], {}), 1);
 }
@@ -131,7 +135,8 @@ TEST_P(plain_model_test, jeffcott_example_off_the_stator_is_the_linear_response)
   // Rubbing at Omega = 1.2 (the linear whirl would reach 1.2 clearances): part of every orbit
   // on the stator, and the spectrum still sums to the trace -4 xi (the stator's forces depend
   // on the position alone).
-  auto rub = with_lyapunov(model_sweep("jeffcott", "Omega=1.2:1.2:1", 512, 300, 200), rs::lyapunov_method::variational);
+  auto rub = with_lyapunov(model_sweep("jeffcott", "Omega=1.2:1.2:1", 512, 300, 200),
+                           rs::lyapunov_method::variational);
   const auto q = rs::run_bifurcation(rub, *be);
   EXPECT_GT(q.values[rs::observable::contact_fraction][0], 0.05);
   EXPECT_GT(q.values[rs::observable::max_force][0], 0.0);
@@ -144,7 +149,8 @@ TEST_P(plain_model_test, same_bytes_for_any_thread_count) {
   s.start.starts = 3;
   const auto a = rs::run_bifurcation(s, *one), b = rs::run_bifurcation(s, *all);
   EXPECT_EQ(a.sections_data, b.sections_data);
-  auto l = with_lyapunov(model_sweep("duffing", "gamma=0.2:0.6:37", 64, 5, 20), rs::lyapunov_method::variational);
+  auto l =
+      with_lyapunov(model_sweep("duffing", "gamma=0.2:0.6:37", 64, 5, 20), rs::lyapunov_method::variational);
   const auto c = rs::run_bifurcation(l, *one), d = rs::run_bifurcation(l, *all);
   ASSERT_EQ(c.spectrum.size(), d.spectrum.size());  // NaN past the dimension: compare bytes
   EXPECT_EQ(std::memcmp(c.spectrum.data(), d.spectrum.data(), c.spectrum.size() * sizeof(double)), 0);
@@ -154,15 +160,15 @@ TEST_P(plain_model_test, within_roundoff_of_the_scalar_reference) {
   auto be = make();
   auto ref_be = rs::make_backend(rs::backend_named("scalar"));
   for (const char* model : {"lorenz", "duffing", "jeffcott"}) {
-    const char* axis = std::string(model) == "lorenz" ? "rho=10:40:37"
+    const char* axis = std::string(model) == "lorenz"    ? "rho=10:40:37"
                        : std::string(model) == "duffing" ? "gamma=0.2:0.6:37"
-                                                        : "Omega=0.5:3:37";
+                                                         : "Omega=0.5:3:37";
     const auto s = model_sweep(model, axis, 256, 0, 5);
     const auto a = rs::run_bifurcation(s, *be), b = rs::run_bifurcation(s, *ref_be);
     double worst = 0;
     for (std::size_t i = 0; i < a.sections_data.size(); ++i)
-      worst = std::max(worst, std::fabs(a.sections_data[i] - b.sections_data[i]) /
-                                  (1 + std::fabs(b.sections_data[i])));
+      worst = std::max(
+          worst, std::fabs(a.sections_data[i] - b.sections_data[i]) / (1 + std::fabs(b.sections_data[i])));
     EXPECT_LT(worst, 1e-9) << model;
   }
 }

@@ -70,9 +70,10 @@ struct basin_attractor {
 /// and flags its period and flag; ids start at 1 in row-major order of first appearance, 0 is a
 /// flagged pixel. Periodic pixels match by period and canonical point within tol; others by
 /// their clouds' centre and spread, as count_attractors.
-std::vector<std::int32_t> label_basins(const std::vector<double>& signature, const std::vector<double>& periods,
-                                       const std::vector<double>& flags, double tol,
-                                       const std::array<double, 4>& scale, std::vector<basin_attractor>& out);
+std::vector<std::int32_t> label_basins(const std::vector<double>& signature,
+                                       const std::vector<double>& periods, const std::vector<double>& flags,
+                                       double tol, const std::array<double, 4>& scale,
+                                       std::vector<basin_attractor>& out);
 
 /// Per-pixel results, [NY][NX][K] (attractors [NY][NX]); double whatever the precision.
 struct map_result {

@@ -13,7 +13,8 @@ namespace rotorsweep {
 
 /// Which section coordinate goes up the bifurcation diagram.
 enum class plot_coord { x, y, vx, vy, r };
-plot_coord parse_plot_coord(std::string_view text);
+/// x | y | vx | vy | r of the rotor; a plain model's component names (by index) and r.
+plot_coord parse_plot_coord(std::string_view text, int model = 0);
 std::string to_string(plot_coord c);
 
 /// Swept value across, the chosen coordinate of every recorded section up, each pixel shaded

@@ -49,12 +49,10 @@ struct throughput_row {
 /// Every backend variant (or those whose backend name is in `only`) x precision x mode x
 /// {1 thread, all threads} at each lane count; GPU rows once per precision, mode and lane
 /// count, with the sincos baseline kernel beside the plain ones.
-std::vector<throughput_row> throughput_table(const std::vector<std::size_t>& lane_counts, int steps_per_rev,
-                                             int revs, const std::vector<precision>& precisions,
-                                             bool verbose = false, const std::vector<std::string>& only = {},
-                                             const std::vector<kernels::lyapunov_mode>& modes = {
-                                                 kernels::lyapunov_mode::none},
-                                             int model = 0);
+std::vector<throughput_row> throughput_table(
+    const std::vector<std::size_t>& lane_counts, int steps_per_rev, int revs,
+    const std::vector<precision>& precisions, bool verbose = false, const std::vector<std::string>& only = {},
+    const std::vector<kernels::lyapunov_mode>& modes = {kernels::lyapunov_mode::none}, int model = 0);
 
 /// The table as aligned text, and as JSON.
 std::string format_table(const std::vector<throughput_row>& rows);

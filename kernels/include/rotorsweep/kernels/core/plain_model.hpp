@@ -71,7 +71,8 @@ concept plain_model = requires(const double* p, const double* x, double* f, doub
   { M::section_time(p) } -> std::convertible_to<double>;
   M::template rhs<double>(p, 0.0, x, f);
   M::template jacobian<double>(p, 0.0, x, J);
-} && (M::dim >= 1 && M::dim <= max_state_dim);
+}
+&&(M::dim >= 1 && M::dim <= max_state_dim);
 
 template <class M, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE T plain_amplitude2(const T* x) {
@@ -112,13 +113,14 @@ struct plain_observers {
 /// One RK4 step of h from time t: the state and V tangent vectors (each dx/dt = J(x) v) by
 /// the classic four stages, the tangents at each stage's state.
 template <class M, int V, class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, const T& h, T* x, T (*y)[M::dim]) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, const T& h, T* x,
+                                                    T (*y)[M::dim]) {
   constexpr int D = M::dim;
   const T hh = T(0.5) * h, h6 = h / T(6);
   T k[D], acc[D], s[D];
   T ky[V > 0 ? V : 1][D], ay[V > 0 ? V : 1][D], sy[V > 0 ? V : 1][D];
   T J[D][D];
-  auto stage = [&](const T& ts, const T* xs, const T (*ys)[D], T w) {
+  auto stage = [&](const T& ts, const T* xs, const T(*ys)[D], T w) {
     M::template rhs<T>(p, ts, xs, k);
     if constexpr (V > 0) {
       M::template jacobian<T>(p, ts, xs, J);

@@ -27,9 +27,7 @@ struct duffing {
   static constexpr double initial[] = {1.0, 0.0};
 
   static double section_time(const double* p) { return 6.283185307179586476925286766559005768 / p[omega]; }
-  static std::string check(const double* p) {
-    return p[omega] > 0 ? std::string() : "omega must be > 0";
-  }
+  static std::string check(const double* p) { return p[omega] > 0 ? std::string() : "omega must be > 0"; }
 
   template <class U>
   ROTORSWEEP_HD ROTORSWEEP_INLINE static void rhs(const U* p, const U& t, const U* x, U* f) {

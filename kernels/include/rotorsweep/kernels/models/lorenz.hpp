@@ -10,7 +10,8 @@ namespace rotorsweep::kernels {
 
 struct lorenz {
   static constexpr const char* name = "lorenz";
-  static constexpr const char* title = "Lorenz system x' = sigma (y - x), y' = x (rho - z) - y, z' = x y - beta z";
+  static constexpr const char* title =
+      "Lorenz system x' = sigma (y - x), y' = x (rho - z) - y, z' = x y - beta z";
   static constexpr int dim = 3;
   enum : int { sigma, rho, beta, T };
   static constexpr plain_param params[] = {
@@ -26,9 +27,7 @@ struct lorenz {
   static constexpr plain_bench bench{rho, 0.0, 21.0, T, 0.01, {10.0, 10.0, 10.0, 0.0}};
 
   static double section_time(const double* p) { return p[T]; }
-  static std::string check(const double* p) {
-    return p[T] > 0 ? std::string() : "T must be > 0";
-  }
+  static std::string check(const double* p) { return p[T] > 0 ? std::string() : "T must be > 0"; }
   static double runaway_radius(const double*) { return 1e6; }
 
   template <class U>

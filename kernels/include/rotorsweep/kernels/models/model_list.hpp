@@ -7,11 +7,11 @@
 #include <type_traits>
 #include <utility>
 
+#include "jeffcott_rub.hpp"  // examples/models/: the worked example of docs/models.md
 #include "rotorsweep/kernels/core/plain_model.hpp"
 #include "rotorsweep/kernels/models/duffing.hpp"
 #include "rotorsweep/kernels/models/lorenz.hpp"
 #include "rotorsweep/kernels/rotor/model.hpp"
-#include "jeffcott_rub.hpp"  // examples/models/: the worked example of docs/models.md
 
 namespace rotorsweep::kernels {
 

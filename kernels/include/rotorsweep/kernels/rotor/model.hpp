@@ -74,7 +74,7 @@ struct model_params {
   X(inv_dl)    /* 1 / delta: scaled positions (Lyapunov twins) */        \
   X(inv_dv)    /* 1 / (delta w_n): scaled velocities */                  \
   X(inv_pos2)  /* 1 / (runaway radius)^2 */                              \
-  X(inv_vel2)  /* 1 / (runaway speed)^2 */                              \
+  X(inv_vel2)  /* 1 / (runaway speed)^2 */                               \
   X(split_h)   /* h where contact steps are split at crossings, else 0 */
 
 template <class T>
