@@ -110,17 +110,17 @@ struct plain_observers {
   T contact;  // steps of this section interval whose force was > 0
 };
 
-/// One RK4 step of h from time t: the state and V tangent vectors (each dx/dt = J(x) v) by
+/// One RK4 step of h from time t (hh = h / 2, h6 = h / 6, formed once by the caller): the state and V tangent vectors (each dx/dt = J(x) v) by
 /// the classic four stages, the tangents at each stage's state.
 template <class M, int V, class T>
-ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, const T& h, T* x,
-                                                    T (*y)[M::dim]) {
+ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, const T& h, const T& hh,
+                                                    const T& h6, T* x, T (*y)[M::dim]) {
   constexpr int D = M::dim;
-  const T hh = T(0.5) * h, h6 = h / T(6);
   T k[D], acc[D], s[D];
   T ky[V > 0 ? V : 1][D], ay[V > 0 ? V : 1][D], sy[V > 0 ? V : 1][D];
   T J[D][D];
-  auto stage = [&](const T& ts, const T* xs, const T(*ys)[D], T w) {
+  // k (and the tangents' ky) at one stage.
+  auto stage = [&](const T& ts, const T* xs, const T(*ys)[D]) {
     M::template rhs<T>(p, ts, xs, k);
     if constexpr (V > 0) {
       M::template jacobian<T>(p, ts, xs, J);
@@ -132,25 +132,33 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, cons
         }
     }
     (void)ys;
-    for (int i = 0; i < D; ++i) acc[i] = mul_add(w, k[i], acc[i]);
-    for (int v = 0; v < V; ++v)
-      for (int i = 0; i < D; ++i) ay[v][i] = mul_add(w, ky[v][i], ay[v][i]);
   };
-  for (int i = 0; i < D; ++i) acc[i] = T(0);
-  for (int v = 0; v < V; ++v)
-    for (int i = 0; i < D; ++i) ay[v][i] = T(0);
+  // acc = k1 + 2 k2 + 2 k3 + k4, the first stage taken as it is (no multiply by 1, no add of 0).
+  auto accumulate = [&](int stage_index) {
+    for (int i = 0; i < D; ++i)
+      acc[i] = stage_index == 0 ? k[i] : stage_index == 3 ? acc[i] + k[i] : mul_add(T(2), k[i], acc[i]);
+    for (int v = 0; v < V; ++v)
+      for (int i = 0; i < D; ++i)
+        ay[v][i] = stage_index == 0   ? ky[v][i]
+                   : stage_index == 3 ? ay[v][i] + ky[v][i]
+                                      : mul_add(T(2), ky[v][i], ay[v][i]);
+  };
   auto advance_to = [&](const T& step) {
     for (int i = 0; i < D; ++i) s[i] = mul_add(step, k[i], x[i]);
     for (int v = 0; v < V; ++v)
       for (int i = 0; i < D; ++i) sy[v][i] = mul_add(step, ky[v][i], y[v][i]);
   };
-  stage(t, x, y, T(1));
+  stage(t, x, y);
+  accumulate(0);
   advance_to(hh);
-  stage(t + hh, s, sy, T(2));
+  stage(t + hh, s, sy);
+  accumulate(1);
   advance_to(hh);
-  stage(t + hh, s, sy, T(2));
+  stage(t + hh, s, sy);
+  accumulate(2);
   advance_to(h);
-  stage(t + h, s, sy, T(1));
+  stage(t + h, s, sy);
+  accumulate(3);
   for (int i = 0; i < D; ++i) x[i] = mul_add(h6, acc[i], x[i]);
   for (int v = 0; v < V; ++v)
     for (int i = 0; i < D; ++i) y[v][i] = mul_add(h6, ay[v][i], y[v][i]);
@@ -161,6 +169,7 @@ template <class M, int V, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_section(const T* p, const T& h, int N, T* x, T (*y)[M::dim],
                                                    plain_observers<T>& ob) {
   ob.contact = T(0);
+  const T hh = T(0.5) * h, h6 = h / T(6);
   for (int n = 0; n < N; ++n) {
     const T t = T(n) * h;
     ob.max_amplitude2 = max(plain_amplitude2<M, T>(x), ob.max_amplitude2);
@@ -169,7 +178,7 @@ ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_section(const T* p, const T& h, int N
       ob.max_force = max(f, ob.max_force);
       ob.contact += select(f > T(0), T(1), T(0));
     }
-    plain_rk4_step<M, V>(p, t, h, x, y);
+    plain_rk4_step<M, V>(p, t, h, hh, h6, x, y);
   }
 }
 
