@@ -93,11 +93,28 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
 
 namespace rotorsweep {
 
+void basin_signature(const double* sec, int M, int per, const model_params& p, double* out) {
+  const auto scale = section_scale(p);
+  auto at = [&](int i, int c) { return sec[std::size_t(i) * 4 + c] / scale[c]; };
+  int best = M - 1;
+  for (int j = 1; j < per; ++j)
+    if (at(M - 1 - j, 0) < at(best, 0)) best = M - 1 - j;
+  for (int c = 0; c < 4; ++c) {
+    out[c] = per > 0 ? at(best, c) : std::nan("");
+    double mean = 0, var = 0;
+    for (int i = 0; i < M; ++i) mean += at(i, c);
+    mean /= M;
+    for (int i = 0; i < M; ++i) var += (at(i, c) - mean) * (at(i, c) - mean);
+    out[4 + c] = mean;
+    out[8 + c] = std::sqrt(var / M);
+  }
+}
+
 std::vector<std::int32_t> label_basins(const std::vector<double>& sig, const std::vector<double>& periods,
                                        const std::vector<double>& flags, double tol,
                                        const std::array<double, 4>& scale,
                                        std::vector<basin_attractor>& out) {
-  constexpr int S = 12;  // detail::signature_values
+  constexpr int S = basin_signature_values;
   const std::size_t pixels = periods.size();
   std::vector<std::int32_t> id(pixels, 0);
   std::vector<std::size_t> reps;  // the first pixel of each attractor

@@ -43,7 +43,7 @@ struct tile_data {
 };
 
 /// Per pixel of a basin map: canonical point, mean and spread of its sections (scaled).
-inline constexpr int signature_values = 12;
+inline constexpr int signature_values = basin_signature_values;
 
 /// Which rows a tile holds and which results a tile file carries.
 struct layout {

@@ -90,27 +90,7 @@ struct runner {
       std::copy(src, src + M * 4, sec.begin());
       const int per = v[int(observable::flag)] != 0 ? 0 : detect_period(sec.data(), M, p, s.period);
       d.values[observable::period][out] = per;
-      if (L.basin) basin_signature(sec, M, per, p, d.signature.data() + out * signature_values);
-    }
-  }
-
-  // Canonical point (the orbit's section with the least scaled first component; NaN when not
-  // periodic), then mean and spread of the M sections, scaled.
-  static void basin_signature(const std::vector<double>& sec, int M, int per, const model_params& p,
-                              double* out) {
-    const auto scale = section_scale(p);
-    auto at = [&](int i, int c) { return sec[std::size_t(i) * 4 + c] / scale[c]; };
-    int best = M - 1;
-    for (int j = 1; j < per; ++j)
-      if (at(M - 1 - j, 0) < at(best, 0)) best = M - 1 - j;
-    for (int c = 0; c < 4; ++c) {
-      out[c] = per > 0 ? at(best, c) : std::nan("");
-      double mean = 0, var = 0;
-      for (int i = 0; i < M; ++i) mean += at(i, c);
-      mean /= M;
-      for (int i = 0; i < M; ++i) var += (at(i, c) - mean) * (at(i, c) - mean);
-      out[4 + c] = mean;
-      out[8 + c] = std::sqrt(var / M);
+      if (L.basin) basin_signature(sec.data(), M, per, p, d.signature.data() + out * signature_values);
     }
   }
 

@@ -65,6 +65,14 @@ struct basin_attractor {
   std::int64_t pixels = 0, first_pixel = 0;
 };
 
+/// Values per pixel of a basin map's signature.
+inline constexpr int basin_signature_values = 12;
+
+/// A basin map pixel's signature from its last M sections ([M][4]) and period: the canonical
+/// point (the orbit's section with the least scaled first component; NaN when not periodic),
+/// then the mean and the spread of the sections, all scaled (section_scale).
+void basin_signature(const double* sections, int M, int period, const model_params& p, double* out);
+
 /// Labels every pixel with an attractor id, matched across the map (basin maps): `signature`
 /// holds per pixel its canonical point, section mean and spread (scaled, 12 values), periods
 /// and flags its period and flag; ids start at 1 in row-major order of first appearance, 0 is a
