@@ -92,31 +92,28 @@ void write_map_outputs(const std::string& dir, const map_spec& spec, const map_o
     apply_look(m, info, ctx.log_scale);
     write_png(d / (std::string(info.name) + ".png"), map_image(m));
   }
+  // attractors.npy and its image, one colour per count (K > 1) or per attractor (basins).
+  auto attractor_image = [&](const std::string& label, const std::string& title, const char* zero,
+                             const char* png) {
+    const std::vector<double> a(r.attractors.begin(), r.attractors.end());
+    auto m = image(a, label, title);
+    m.title = title;
+    m.scale = map_scale::categorical;
+    m.flagged.clear();
+    m.zero_colour = nan_colour;
+    m.zero_label = zero;
+    write_array(d, "attractors", a, {r.ny, r.nx}, npy_dtype::i4);
+    write_png(d / png, map_image(m));
+  };
   if (K > 1) {
     write_array(d, "starts", state_columns(r.initial_states, dim), with_state());
-    const std::vector<double> a(r.attractors.begin(), r.attractors.end());
-    auto m =
-        image(a, "attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid);
-    m.title = "distinct attractors among " + std::to_string(K) + " starts over " + grid;
-    m.scale = map_scale::categorical;
-    m.flagged.clear();
-    m.zero_colour = nan_colour;
-    m.zero_label = "every start flagged";
-    write_array(d, "attractors", a, {r.ny, r.nx}, npy_dtype::i4);
-    write_png(d / "attractors.png", map_image(m));
+    attractor_image("attractors", "distinct attractors among " + std::to_string(K) + " starts over " + grid,
+                    "every start flagged", "attractors.png");
   }
-  if (spec.basin()) {
-    const std::vector<double> a(r.attractors.begin(), r.attractors.end());
-    auto m =
-        image(a, "attractor",
-              "basins of attraction over " + grid + ": " + std::to_string(r.basins.size()) + " attractors");
-    m.scale = map_scale::categorical;
-    m.flagged.clear();
-    m.zero_colour = nan_colour;
-    m.zero_label = "flagged";
-    write_array(d, "attractors", a, {r.ny, r.nx}, npy_dtype::i4);
-    write_png(d / "basins.png", map_image(m));
-  }
+  if (spec.basin())
+    attractor_image("attractor",
+                    "basins of attraction over " + grid + ": " + std::to_string(r.basins.size()) + " attractors",
+                    "flagged", "basins.png");
   write_file_atomic(d / "meta.json", map_meta_json(spec, o, be, ctx));
 }
 
