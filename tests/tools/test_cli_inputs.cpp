@@ -179,16 +179,17 @@ TEST(cli_inputs, other_models_run_and_their_mistakes_are_one_line) {
   EXPECT_NE(slurp(dir / "meta.json").find("\"name\": \"lorenz\""), std::string::npos);
   EXPECT_NE(slurp(dir / "meta.json").find("\"rho\": 20"), std::string::npos);
   // A continuation, and a map with starts and their attractors, of plain models.
-  for (const std::string job :
+  for (const std::string plain_job :
        {"bifurcation --model duffing --sweep gamma=0.2:0.6:20 --continuation --starts 2 --steps-per-rev 64 "
         "--transient 20 --sections 8 --plot v",
-        "map --model lorenz --x rho=10:30:6 --y sigma=8:12:4 --starts 2 --observables mle,period --steps-per-rev 50 "
+        "map --model lorenz --x rho=10:30:6 --y sigma=8:12:4 --starts 2 --observables mle,period "
+        "--steps-per-rev 50 "
         "--transient 5 --sections 20"}) {
     const auto d = work() / "plain-job";
     fs::remove_all(d);
-    const auto j = run(job + " --out " + d.string());
-    EXPECT_EQ(j.code, 0) << job << ": " << j.err;
-    EXPECT_TRUE(fs::exists(d / "meta.json")) << job;
+    const auto j = run(plain_job + " --out " + d.string());
+    EXPECT_EQ(j.code, 0) << plain_job << ": " << j.err;
+    EXPECT_TRUE(fs::exists(d / "meta.json")) << plain_job;
   }
   const std::vector<std::pair<std::string, std::string>> bad = {
       {"bifurcation --model pendulum --sweep omega=0.3:0.9:3", "unknown model 'pendulum'"},

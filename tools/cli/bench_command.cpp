@@ -89,7 +89,7 @@ class bench_command final : public command {
                           (b == "cuda" ? " (no usable CUDA GPU found)" : ""));
     }
     std::vector<kernels::lyapunov_mode> modes;
-    for (const auto& m : modes_) modes.push_back(parse_bench_mode(m));
+    for (const auto& name : modes_) modes.push_back(parse_bench_mode(name));
     const auto rows =
         throughput_table(lanes_, steps_, revs_, precs, ::isatty(STDERR_FILENO), backends_, modes, m.id);
     if (m.plain())
