@@ -94,7 +94,14 @@ quantity_runs gather(const std::string& job, const std::string& observables,
   q.runs.coarse = a[0].data, q.runs.mid = a[1].data, q.runs.fine = a[2].data;
   q.runs.per_sample = samples ? a[2].data.size() / samples : 1;
   q.runs.relative = !mle;
-  if (sections) q.runs.group_of = {0, 0, 1, 1};
+  // The rotor's positions and velocities are two groups; another model's components one each.
+  if (sections) {
+    const auto dim = a[2].shape.back();
+    if (dim == 4)
+      q.runs.group_of = {0, 0, 1, 1};
+    else
+      for (int c = 0; c < dim; ++c) q.runs.group_of.push_back(c);
+  }
   q.runs.kinds.assign(samples, sample_kind::regular);
   const bool periods = fs::exists(dirs[2] / "period.npy");
   const npy_array period = periods ? read_of(dirs[2], "period") : npy_array{};

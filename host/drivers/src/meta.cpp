@@ -37,6 +37,11 @@ nlohmann::ordered_json params_json(const model_params& p) {
   return j;
 }
 
+std::string integrator_method(const model_params& p) {
+  return model_of(p).plain() ? "rk4 in the model's time, steps_per_rev steps a section"
+                             : "rk4, phase as independent variable";
+}
+
 // The model's name and its state's components (the last axis of poincare.npy and starts.npy).
 nlohmann::ordered_json model_json(const model_params& p) {
   const auto& m = model_of(p);
@@ -62,14 +67,20 @@ nlohmann::ordered_json backend_json(const backend& be, precision p) {
 }
 
 // Every observable the run wrote: its file, unit and meaning (observables.hpp).
-nlohmann::ordered_json observables_json(const observable_columns& values) {
+nlohmann::ordered_json observables_json(const observable_columns& values, const model_params& p) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  for (const auto& o : observable_table())
-    if (values.has(o.id))
-      out.push_back({{"name", o.name},
-                     {"file", std::string(o.name) + ".npy"},
-                     {"unit", o.unit},
-                     {"meaning", o.meaning}});
+  const auto& m = model_of(p);
+  for (const auto& o : observable_table()) {
+    if (!values.has(o.id)) continue;
+    // A plain model's amplitude is its own (kernels/core/plain_model.hpp: amplitude2).
+    const bool own = m.plain() && o.id == observable::amplitude;
+    out.push_back({{"name", o.name},
+                   {"file", std::string(o.name) + ".npy"},
+                   {"unit", own ? m.state[0].unit : o.unit},
+                   {"meaning", own ? "maximum amplitude of model " + m.name +
+                                         " over the recorded sections (default: |" + m.state[0].name + "|)"
+                                   : std::string(o.meaning)}});
+  }
   return out;
 }
 
@@ -120,12 +131,12 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
     }
   }
   j["grid"] = {{"axes", nlohmann::ordered_json::array({axis})}};
-  j["integrator"] = {{"method", "rk4, phase as independent variable"},
+  j["integrator"] = {{"method", integrator_method(r.samples.front())},
                      {"steps_per_rev", spec.integ.steps_per_rev},
                      {"contact_steps", to_string(spec.integ.contact_steps)},
                      {"transient_revolutions", spec.integ.transient},
                      {"sections", spec.integ.sections},
-                     {"section_phase", "2 pi"},
+                     {"section_phase", model_of(r.samples.front()).plain() ? "every section_time" : "2 pi"},
                      {"mode", spec.continuation ? "continuation" : "independent"}};
   if (ctx.convergence_max_diff >= 0)
     j["integrator"]["convergence_check"] = {{"compared_with_steps_per_rev", 2 * spec.integ.steps_per_rev},
@@ -155,7 +166,7 @@ std::string bifurcation_meta_json(const bifurcation_spec& spec, const bifurcatio
   j["outputs"] = {{"poincare", spec.keep_sections ? "poincare.npy" : "not stored"},
                   {"plot", ctx.plot},
                   {"flagged_lanes", flagged},
-                  {"observables", observables_json(r.values)}};
+                  {"observables", observables_json(r.values, r.samples.front())}};
   j["timing"] = {{"wall_seconds", r.wall_seconds},
                  {"lane_steps", r.lane_steps},
                  {"lane_steps_this_process", r.lane_steps_run},
@@ -184,7 +195,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
   j["grid"] = {{"x", axis(spec.x, "x.npy")},
                {"y", axis(spec.y, "y.npy")},
                {"layout", "[NY, NX] (row i = y[i], column j = x[j]); [NY, NX, K] with K starts"}};
-  j["integrator"] = {{"method", "rk4, phase as independent variable"},
+  j["integrator"] = {{"method", integrator_method(spec.params.base)},
                      {"steps_per_rev", spec.integ.steps_per_rev},
                      {"contact_steps", to_string(spec.integ.contact_steps)},
                      {"transient_revolutions", spec.integ.transient},
@@ -226,7 +237,7 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
   j["backend"]["result_identity"] = be.result_identity();
   observable_columns written;
   for (auto v : spec.observables) written.allocate(v, 0);
-  j["observables"] = observables_json(written);
+  j["observables"] = observables_json(written, spec.params.base);
   if (spec.observes(observable::mle))
     j["lyapunov"] = {{"method", to_string(spec.lyapunov.method)},
                      {"eps_scaled", spec.lyapunov.eps},
