@@ -195,12 +195,16 @@ void apply_run_options(const run_opts& r, start_settings& st, integrator_setting
   st.seed = static_cast<std::uint64_t>(r.seed);
 }
 
-param_set model_from(const common_opts& c) {
-  const auto& m = model_named(c.model);
-  if (m.plain() && c.preset != "paper")
+param_set model_defaults(const std::string& model, const std::string& preset_name) {
+  const auto& m = model_named(model);
+  if (m.plain() && preset_name != "paper")
     throw input_error("--preset sets the rotor's parameters; model " + m.name +
                       " starts from its own defaults (`rotorsweep params --model " + m.name + "`)");
-  param_set ps = m.plain() ? model_preset(c.model) : preset(c.preset);
+  return m.plain() ? model_preset(model) : preset(preset_name);
+}
+
+param_set model_from(const common_opts& c) {
+  param_set ps = model_defaults(c.model, c.preset);
   for (const auto& s : c.sets) apply_assignment(ps, s);
   return ps;
 }

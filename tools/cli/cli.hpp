@@ -146,6 +146,9 @@ void add_run_options(CLI::App* sc, integrator_settings& integ, start_settings& s
 void apply_run_options(const run_opts& r, start_settings& st, integrator_settings& integ,
                        const param_set& params);
 
+/// The parameters of --model at its defaults, or of the rotor's --preset (refused with another model).
+param_set model_defaults(const std::string& model, const std::string& preset_name);
+/// model_defaults, then the --sets.
 param_set model_from(const common_opts& c);
 /// input_error when a --set names a swept parameter (or pins the derived name of one: xi
 /// against c, k1_over_k against k1), which the sweep would silently override or contradict.

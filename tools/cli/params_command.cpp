@@ -4,7 +4,6 @@
 #include <cstdlib>
 
 #include "cli.hpp"
-#include "rotorsweep/error.hpp"
 #include "rotorsweep/models.hpp"
 #include "rotorsweep/params.hpp"
 
@@ -33,9 +32,7 @@ class params_command final : public command {
 
   int run(const invocation&) override {
     const auto& m = model_named(model_);
-    if (m.plain() && preset_ != "paper")
-      throw input_error("--preset sets the rotor's parameters; model " + m.name + " has its own defaults");
-    const auto p = resolve(m.plain() ? model_preset(model_) : preset(preset_));
+    const auto p = resolve(model_defaults(model_, preset_));
     if (m.plain())
       std::printf("model %s: %s\n", m.name.c_str(), m.title.c_str());
     else

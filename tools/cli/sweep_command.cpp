@@ -9,7 +9,6 @@
 #include "cluster.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/meta.hpp"
-#include "rotorsweep/models.hpp"
 #include "rotorsweep/output.hpp"
 #include "rotorsweep/output_folder.hpp"
 #include "rotorsweep/plot.hpp"
@@ -112,9 +111,7 @@ class sweep_command final : public command {
     check_sets_not_swept(common_, {spec.axis.name});
     spec.prec = parse_precision(common_.precision);
     apply_run_options(run_, spec.start, spec.integ, spec.params);
-    const auto& model = model_of(spec.params.base);
-    const auto coord =
-        parse_plot_coord(plot_.empty() ? (model.plain() ? model.state[0].name : "y") : plot_, model.id);
+    const auto coord = parse_plot_coord(plot_, spec.params.base.model);
     spec.period = {period_tol_, period_max_};
     check_spec(spec);
     // The convergence run at 2N is checked now, not after the first run has taken its time.

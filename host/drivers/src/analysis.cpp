@@ -9,6 +9,29 @@
 
 namespace rotorsweep {
 
+namespace {
+
+// Mean and standard deviation of at(i) over i < M (one component of a lane's scaled sections).
+template <class At>
+void cloud_moments(At&& at, int M, double& mean, double& sd) {
+  mean = 0;
+  for (int i = 0; i < M; ++i) mean += at(i);
+  mean /= M;
+  double var = 0;
+  for (int i = 0; i < M; ++i) var += (at(i) - mean) * (at(i) - mean);
+  sd = std::sqrt(var / M);
+}
+
+// Two section clouds match in a component: means within 0.35 of the larger standard
+// deviation, deviations within a factor 1.4 (both at least tol); robust to the sampling of a
+// chaotic attractor by M points.
+bool same_cloud(double mean_a, double sd_a, double mean_b, double sd_b, double tol) {
+  const double big = std::max({sd_a, sd_b, tol}), small = std::max(std::min(sd_a, sd_b), tol);
+  return std::fabs(mean_a - mean_b) <= 0.35 * big && big <= 1.4 * small;
+}
+
+}  // namespace
+
 std::array<double, 4> section_scale(const model_params& p) {
   if (p.model != kernels::rotor_model) return {1, 1, 1, 1};
   const double d = p.R - p.L;
@@ -57,20 +80,12 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
       }
       return false;
     }
-    // Not periodic: the two section clouds have the same centre and spread in every
-    // component (means within 0.35 of the larger standard deviation, deviations within a
-    // factor 1.4): robust to the sampling of a chaotic attractor by M points.
+    // Not periodic: the two section clouds have the same centre and spread in every component.
     for (int c = 0; c < 4; ++c) {
-      double mean[2] = {0, 0}, sd[2] = {0, 0};
-      for (int w = 0; w < 2; ++w) {
-        for (int i = 0; i < M; ++i) mean[w] += at(w ? b : a, i, c);
-        mean[w] /= M;
-        for (int i = 0; i < M; ++i)
-          sd[w] += (at(w ? b : a, i, c) - mean[w]) * (at(w ? b : a, i, c) - mean[w]);
-        sd[w] = std::sqrt(sd[w] / M);
-      }
-      const double big = std::max({sd[0], sd[1], tol}), small = std::max(std::min(sd[0], sd[1]), tol);
-      if (!(std::fabs(mean[0] - mean[1]) <= 0.35 * big && big <= 1.4 * small)) return false;
+      double mean[2], sd[2];
+      for (int w = 0; w < 2; ++w)
+        cloud_moments([&](int i) { return at(w ? b : a, i, c); }, M, mean[w], sd[w]);
+      if (!same_cloud(mean[0], sd[0], mean[1], sd[1], tol)) return false;
     }
     return true;
   };
@@ -89,10 +104,6 @@ int count_attractors(const double* sec, int M, const std::int32_t* periods, cons
   return n;
 }
 
-}  // namespace rotorsweep
-
-namespace rotorsweep {
-
 void basin_signature(const double* sec, int M, int per, const model_params& p, double* out) {
   const auto scale = section_scale(p);
   auto at = [&](int i, int c) { return sec[std::size_t(i) * 4 + c] / scale[c]; };
@@ -101,12 +112,7 @@ void basin_signature(const double* sec, int M, int per, const model_params& p, d
     if (at(M - 1 - j, 0) < at(best, 0)) best = M - 1 - j;
   for (int c = 0; c < 4; ++c) {
     out[c] = per > 0 ? at(best, c) : std::nan("");
-    double mean = 0, var = 0;
-    for (int i = 0; i < M; ++i) mean += at(i, c);
-    mean /= M;
-    for (int i = 0; i < M; ++i) var += (at(i, c) - mean) * (at(i, c) - mean);
-    out[4 + c] = mean;
-    out[8 + c] = std::sqrt(var / M);
+    cloud_moments([&](int i) { return at(i, c); }, M, out[4 + c], out[8 + c]);
   }
 }
 
@@ -129,11 +135,8 @@ std::vector<std::int32_t> label_basins(const std::vector<double>& sig, const std
       return worst < tol;
     }
     // As count_attractors: the same centre and spread in every component.
-    for (int c = 0; c < 4; ++c) {
-      const double big = std::max({x[8 + c], y[8 + c], tol}),
-                   small = std::max(std::min(x[8 + c], y[8 + c]), tol);
-      if (!(std::fabs(x[4 + c] - y[4 + c]) <= 0.35 * big && big <= 1.4 * small)) return false;
-    }
+    for (int c = 0; c < 4; ++c)
+      if (!same_cloud(x[4 + c], x[8 + c], y[4 + c], y[8 + c], tol)) return false;
     return true;
   };
   for (std::size_t p = 0; p < pixels; ++p) {

@@ -86,14 +86,14 @@ void check_map_spec(const map_spec& s) {
     throw input_error(field("starts") + " must be in 1..4096, got " + std::to_string(s.start.starts));
   if (s.observables.empty()) throw input_error(field("observables") + ": name at least one");
   if (s.basin() && s.start.starts > 1)
-    throw input_error(field("starts") + ": a basin map (an axis of state." +
-                      "NAME) starts each pixel from its "
-                      "axes' state; give one start");
+    throw input_error(field("starts") +
+                      ": a basin map (an axis of state.NAME) starts each pixel from its axes' state; "
+                      "give one start");
   if (s.basin() && s.continuation_x)
     throw input_error(field("continuation") + ": a basin map starts each pixel from its own state");
   if (const auto& m = model_of(s.params.base); !m.has_force)
-    for (auto o : {observable::max_force, observable::contact_fraction})
-      if (s.observes(o))
+    for (auto o : s.observables)
+      if (needs_contact_force(o))
         throw input_error(field("observables") + ": " + to_string(o) +
                           " needs a contact force, which model " + m.name + " has not");
   if (!(s.period.tol > 0) || !std::isfinite(s.period.tol))

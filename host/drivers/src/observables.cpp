@@ -64,6 +64,10 @@ std::vector<observable> parse_observables(std::string_view list) {
   return out;
 }
 
+bool needs_contact_force(observable o) {
+  return o == observable::max_force || o == observable::contact_fraction;
+}
+
 bool computed(observable o, bool lyapunov, bool sections) {
   switch (info_of(o).needs) {
     case observable_needs::lyapunov:

@@ -32,6 +32,7 @@ std::string coord_units(const bifurcation_result& r, plot_coord c) {
 
 plot_coord parse_plot_coord(std::string_view t, int model) {
   const auto& m = model_of(model);
+  if (t.empty()) return m.plain() ? plot_coord::x : plot_coord::y;  // the first component; the rotor's y
   if (m.plain()) {
     for (int c = 0; c < m.dim; ++c)
       if (t == m.state[c].name) return static_cast<plot_coord>(c);

@@ -228,8 +228,7 @@ bifurcation_result run_bifurcation(const bifurcation_spec& spec, backend& be, co
   r.sections_data.assign(out * r.sections * 4, 0.0);
   const bool force = model_of(spec.params.base).has_force;
   for (const auto& o : observable_table())
-    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections) &&
-        (force || (o.id != observable::max_force && o.id != observable::contact_fraction)))
+    if (computed(o.id, spec.lyapunov.enabled, spec.keep_sections) && (force || !needs_contact_force(o.id)))
       r.values.allocate(o.id, out);
   if (spec.lyapunov.spectrum()) r.spectrum.assign(out * 4, 0.0);
   r.initial_states = start_states(spec, r.samples);

@@ -57,6 +57,10 @@ std::vector<observable> parse_observables(std::string_view list);
 /// Poincare sections kept or not.
 bool computed(observable o, bool lyapunov, bool sections);
 
+/// Whether observable o means something only for a model with a contact force (max_force,
+/// contact_fraction; models.hpp: has_force).
+bool needs_contact_force(observable o);
+
 /// The NPY type of an observable's file at a run's precision (float32: true).
 npy_dtype npy_type_of(observable o, bool float32);
 

@@ -13,7 +13,8 @@ namespace rotorsweep {
 
 /// Which section coordinate goes up the bifurcation diagram.
 enum class plot_coord { x, y, vx, vy, r };
-/// x | y | vx | vy | r of the rotor; a plain model's component names (by index) and r.
+/// x | y | vx | vy | r of the rotor; a plain model's component names (by index) and r. Empty:
+/// the default, y of the rotor and a plain model's first component.
 plot_coord parse_plot_coord(std::string_view text, int model = 0);
 std::string to_string(plot_coord c);
 

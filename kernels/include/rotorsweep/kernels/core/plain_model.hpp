@@ -110,8 +110,9 @@ struct plain_observers {
   T contact;  // steps of this section interval whose force was > 0
 };
 
-/// One RK4 step of h from time t (hh = h / 2, h6 = h / 6, formed once by the caller): the state and V tangent vectors (each dx/dt = J(x) v) by
-/// the classic four stages, the tangents at each stage's state.
+/// One RK4 step of h from time t (hh = h / 2, h6 = h / 6, formed once by the caller): the state
+/// and V tangent vectors (each dx/dt = J(x) v) by the classic four stages, the tangents at each
+/// stage's state.
 template <class M, int V, class T>
 ROTORSWEEP_HD ROTORSWEEP_INLINE void plain_rk4_step(const T* p, const T& t, const T& h, const T& hh,
                                                     const T& h6, T* x, T (*y)[M::dim]) {

@@ -28,7 +28,6 @@ struct lorenz {
 
   static double section_time(const double* p) { return p[T]; }
   static std::string check(const double* p) { return p[T] > 0 ? std::string() : "T must be > 0"; }
-  static double runaway_radius(const double*) { return 1e6; }
 
   template <class U>
   ROTORSWEEP_HD ROTORSWEEP_INLINE static void rhs(const U* p, const U&, const U* x, U* f) {

@@ -7,6 +7,7 @@
 
 #include "rotorsweep/kernels/core/config.hpp"
 #include "rotorsweep/kernels/core/lanes.hpp"
+#include "rotorsweep/kernels/core/plain_model.hpp"
 
 namespace rotorsweep::kernels {
 
@@ -41,7 +42,7 @@ struct model_params {
   // The model these are parameters of (kernels/models/model_list.hpp): 0 is this rotor, whose
   // fields are the above; another model's parameters are `values`, in its table's order.
   int model = 0;
-  std::array<double, 20> values{};
+  std::array<double, max_plain_params> values{};
   // The initial state where a job sets it by name (state.x=..., a basin's axes); NaN: the
   // job's initial state (--initial, --starts).
   std::array<double, 4> initial{NAN, NAN, NAN, NAN};
