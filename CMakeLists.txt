@@ -57,6 +57,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(xsimd REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Debian's xsimd target names the optional xtl as a link dependency; xsimd is header-only, so
 # take its headers alone.
 get_target_property(ROTORSWEEP_XSIMD_INCLUDE xsimd INTERFACE_INCLUDE_DIRECTORIES)
@@ -209,7 +210,8 @@ target_include_directories(rotorsweep_drivers
 target_precompile_headers(rotorsweep_drivers PRIVATE <nlohmann/json.hpp>)
 target_link_libraries(rotorsweep_drivers
   PUBLIC rotorsweep::runtime
-  PRIVATE rotorsweep::warnings rotorsweep::math rotorsweep::light PNG::PNG nlohmann_json::nlohmann_json)
+  PRIVATE rotorsweep::warnings rotorsweep::math rotorsweep::light PNG::PNG nlohmann_json::nlohmann_json
+          Eigen3::Eigen)
 add_library(rotorsweep::drivers ALIAS rotorsweep_drivers)
 
 # backends: the composition root that registers every backend of this build.

@@ -98,6 +98,21 @@ class map_command final : public command {
     map->add_option("--attractor-tol", spec_.attractor_tol,
                     "scaled distance below which two starts share an orbit")
         ->capture_default_str();
+    adaptive_opt_ = map->add_option("--adaptive", adaptive_,
+                    "on: a pixel whose sections repeat (period <= --settle-max-period) stops early, its "
+                    "exponents from the Floquet multipliers of one period, and frees its lane for the next "
+                    "pixel; off: every pixel runs all its revolutions (docs/numerics.md)")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    map->add_option("--settle-tol", spec_.adaptive.tol,
+                    "settling: sections p revolutions apart agree to this, relative to the orbit's size "
+                    "(scaled state)")
+        ->capture_default_str();
+    map->add_option("--settle-max-period", spec_.adaptive.max_period, "settling: largest period that settles")
+        ->capture_default_str();
+    map->add_option("--settle-repeats", spec_.adaptive.repeats,
+                    "settling: consecutive section pairs that must agree")
+        ->capture_default_str();
     map->add_option("--tile-rows", spec_.tile_rows, "grid rows per saved tile (0 = about 4096 pixel-starts)")
         ->capture_default_str();
     map->add_option("--batch-lanes", batch_,
@@ -192,6 +207,9 @@ class map_command final : public command {
       throw input_error("--continuation: only x is supported (each row is a chain along x), got '" +
                         continuation_ + "'");
     spec_.continuation_x = continuation_ == "x";
+    // On by default for independent pixels; a continuation map runs off unless asked.
+    const bool asked = adaptive_opt_ && adaptive_opt_->count() > 0;
+    spec_.adaptive.enabled = adaptive_ == "on" && (asked || !spec_.continuation_x);
     spec_.prec = parse_precision(common_.precision);
     spec_.lyapunov = {spec_.observes(observable::mle), parse_lyapunov_method(method_), eps_};
     apply_run_options(run_, spec_.start, spec_.integ, spec_.params);
@@ -277,6 +295,8 @@ class map_command final : public command {
   long long batch_ = 0;
   double eps_ = 1e-9;
   std::string method_ = "twin";
+  std::string adaptive_ = "on";
+  CLI::Option* adaptive_opt_ = nullptr;
   std::string shard_text_;
   shard_spec shard_;
 };

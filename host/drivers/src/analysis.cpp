@@ -5,6 +5,8 @@
 #include <numeric>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "rotorsweep/map.hpp"
 
 namespace rotorsweep {
@@ -53,6 +55,46 @@ int detect_period(const double* sec, int count, const model_params& p, const per
     if (ok) return per;
   }
   return 0;
+}
+
+int settled_period(const double* sec, int count, const model_params& p, const adaptive_settings& s) {
+  const auto scale = section_scale(p);
+  // The orbit's own size, not the clearance: orbits of the y0 maps are a few nanometres
+  // across. The floor keeps a lane that converges onto the origin from never settling.
+  double size = 1e-12;
+  for (int i = 0; i < 4 * count; ++i) {
+    if (!std::isfinite(sec[i])) return 0;
+    size = std::max(size, std::fabs(sec[i]) / scale[i % 4]);
+  }
+  const double tol = s.tol * size;
+  for (int per = 1; per <= s.max_period && s.repeats + per <= count; ++per) {
+    bool ok = true;
+    for (int i = count - s.repeats; ok && i < count; ++i)
+      for (int c = 0; c < 4; ++c)
+        if (!(std::fabs(sec[4 * i + c] - sec[4 * (i - per) + c]) / scale[c] <= tol)) {
+          ok = false;
+          break;
+        }
+    if (ok) return per;
+  }
+  return 0;
+}
+
+void floquet_exponents(const double* m, int dim, double time, double* out) {
+  Eigen::MatrixXd a(dim, dim);
+  bool finite = true;
+  for (int c = 0; c < dim; ++c)
+    for (int r = 0; r < dim; ++r) {
+      a(r, c) = m[c * dim + r];
+      finite = finite && std::isfinite(a(r, c));
+    }
+  if (!finite) {
+    std::fill(out, out + dim, std::nan(""));
+    return;
+  }
+  const Eigen::VectorXcd mu = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  for (int k = 0; k < dim; ++k) out[k] = std::log(std::abs(mu(k))) / time;
+  std::sort(out, out + dim, [](double x, double y) { return x > y; });
 }
 
 std::vector<std::int32_t> detect_periods(const std::vector<double>& sections, int S,

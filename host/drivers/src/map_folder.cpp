@@ -51,6 +51,11 @@ std::string map_job_json(const map_spec& s, const backend& be) {
     j["periods"] = {
         {"tol", number_text(s.period.tol)}, {"max_period", s.period.max_period}, {"window", s.window()}};
   if (s.start.starts > 1) j["attractor_tol"] = number_text(s.attractor_tol);
+  // Only when on, so that a map without it keeps its identity (and its folders resume).
+  if (s.adaptive.enabled)
+    j["adaptive"] = {{"tol", number_text(s.adaptive.tol)},
+                     {"max_period", s.adaptive.max_period},
+                     {"repeats", s.adaptive.repeats}};
   j["tile_rows"] = s.rows_per_tile();
   j["backend"] = be.result_identity();
   return j.dump(2);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "adaptive_pass.hpp"
 #include "map_parts.hpp"
 #include "pass.hpp"
 #include "rotorsweep/analysis.hpp"
@@ -33,6 +34,7 @@ struct runner {
   double estimate_rate = 0;    // from the calibration
   clock_type::time_point t0 = clock_type::now();
   int tiles_done = 0;
+  std::int64_t settled = 0;  // lanes the adaptive pool settled
   std::array<double, 4> box{};
 
   bool stopping() const { return opts.stop && opts.stop->load(); }
@@ -76,31 +78,36 @@ struct runner {
         });
   }
 
+  // A lane of a full-length pass as the adaptive pool reports its lanes.
   template <class T>
-  void gather(const ensemble<T>& e, std::size_t lane, tile_data& d, std::size_t out, const model_params& p) {
-    std::array<double, 4> spectrum{};
-    const auto v = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p, &spectrum);
-    for (const auto& o : observable_table())
-      if (o.id != observable::period && L.computes(o.id)) d.values[o.id][out] = v[int(o.id)];
-    if (L.spectrum) std::copy(spectrum.begin(), spectrum.end(), d.spectrum.begin() + out * 4);
+  lane_outcome outcome_of(const ensemble<T>& e, std::size_t lane, const model_params& p) const {
+    lane_outcome o;
+    o.v = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p, &o.spectrum);
     if (L.period) {
       const int M = s.window();
-      std::vector<double> sec(std::size_t(M) * 4);
       const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
-      std::copy(src, src + M * 4, sec.begin());
-      const int per = v[int(observable::flag)] != 0 ? 0 : detect_period(sec.data(), M, p, s.period);
+      o.window.assign(src, src + std::size_t(M) * 4);
+    }
+    return o;
+  }
+
+  void gather(const lane_outcome& v, tile_data& d, std::size_t out, const model_params& p) const {
+    for (const auto& o : observable_table())
+      if (o.id != observable::period && L.computes(o.id)) d.values[o.id][out] = v.v[int(o.id)];
+    if (L.spectrum) std::copy(v.spectrum.begin(), v.spectrum.end(), d.spectrum.begin() + out * 4);
+    if (L.period) {
+      const int M = s.window();
+      const int per = v.v[int(observable::flag)] != 0 ? 0 : detect_period(v.window.data(), M, p, s.period);
       d.values[observable::period][out] = per;
-      if (L.basin) basin_signature(sec.data(), M, per, p, d.signature.data() + out * signature_values);
+      if (L.basin) basin_signature(v.window.data(), M, per, p, d.signature.data() + out * signature_values);
     }
   }
 
-  template <class T>
-  void attractors_of(const ensemble<T>& e, std::size_t lane0, tile_data& d, std::size_t pixel,
-                     const model_params& p) {
+  // The K starts of a pixel, outcomes first..first + K.
+  void attractors_of(const lane_outcome* first, tile_data& d, std::size_t pixel, const model_params& p) const {
     const int K = s.start.starts, M = s.window();
     std::vector<double> sec(std::size_t(K) * M * 4);
-    const T* src = e.section_data.data() + lane0 * std::size_t(e.sections) * 4;
-    std::copy(src, src + sec.size(), sec.begin());
+    for (int k = 0; k < K; ++k) std::copy(first[k].window.begin(), first[k].window.end(), sec.begin() + k * M * 4);
     std::vector<std::int32_t> periods(std::size_t(K), 0);
     std::vector<std::uint8_t> flags(std::size_t(K), 0);
     for (std::size_t k = 0; k < std::size_t(K); ++k) {
@@ -138,8 +145,7 @@ struct runner {
     std::size_t lanes = 0;
     for (int t : tiles) lanes += L.lanes(t);
     const auto rows = batch_rows(tiles);
-    auto e = make_ensemble<T>(lanes, rows.front().front());
-    std::vector<std::array<double, 4>> starts(lanes);  // kept for starts.npy
+    std::vector<lane_job> jobs(lanes);
     auto first_lane = [&](std::size_t row, std::size_t c) {
       return map_patch_order(row, c, rows.size(), NX) * K;
     };
@@ -148,13 +154,12 @@ struct runner {
       for (int r = 0; r < L.rows(t); ++r, ++row)
         for (std::size_t c = 0; c < NX; ++c)
           for (int k = 0; k < K; ++k) {
-            const std::size_t lane = first_lane(row, c) + k;
-            e.set_params(lane, rows[row][c]);
-            starts[lane] = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k, &rows[row][c]);
-            e.set_state(lane, starts[lane]);
+            auto& j = jobs[first_lane(row, c) + k];
+            j.p = rows[row][c];
+            j.start = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k, &rows[row][c]);
           }
-    e.fill_padding();
-    if (!pass(e, table)) return false;
+    std::vector<lane_outcome> res;
+    if (!(s.adaptive.enabled ? adaptive(jobs, table, res) : full_length(jobs, table, res))) return false;
     row = 0;
     for (std::size_t i = 0; i < tiles.size(); ++i) {
       auto& d = out[i];
@@ -164,13 +169,43 @@ struct runner {
         for (std::size_t c = 0; c < NX; ++c) {
           const std::size_t first = first_lane(row, c);
           for (std::size_t k = 0, lane = first; k < std::size_t(K); ++k, ++lane, ++o) {
-            gather(e, lane, d, o, rows[row][c]);
-            if (L.attractors) std::copy(starts[lane].begin(), starts[lane].end(), d.initial.begin() + o * 4);
+            gather(res[lane], d, o, rows[row][c]);
+            if (L.attractors) std::copy(jobs[lane].start.begin(), jobs[lane].start.end(), d.initial.begin() + o * 4);
           }
-          if (L.attractors) attractors_of(e, first, d, std::size_t(r) * NX + c, rows[row][c]);
+          if (L.attractors) attractors_of(res.data() + first, d, std::size_t(r) * NX + c, rows[row][c]);
         }
     }
     return true;
+  }
+
+  // Every lane of a batch together, each its whole length.
+  template <class T>
+  bool full_length(const std::vector<lane_job>& jobs, const trig_table<T>& table, std::vector<lane_outcome>& res) {
+    auto e = make_ensemble<T>(jobs.size(), jobs.front().p);
+    for (std::size_t l = 0; l < jobs.size(); ++l) {
+      e.set_params(l, jobs[l].p);
+      e.set_state(l, jobs[l].start);
+    }
+    e.fill_padding();
+    if (!pass(e, table)) return false;
+    res.resize(jobs.size());
+    for (std::size_t l = 0; l < jobs.size(); ++l) res[l] = outcome_of(e, l, jobs[l].p);
+    return true;
+  }
+
+  // Lanes through the adaptive pool: settled ones stop and free their slot for the next.
+  template <class T>
+  bool adaptive(const std::vector<lane_job>& jobs, const trig_table<T>& table, std::vector<lane_outcome>& res) {
+    adaptive_pool<T> pool(be, table, s.integ, map_lyapunov(s), s.adaptive, L.period ? s.window() : 0);
+    const bool ok = pool.run(
+        jobs, opts.batch_lanes ? opts.batch_lanes : std::max<std::size_t>(lane_padding, be.preferred_lanes()), res, [&] { return stopping(); },
+        [&](double steps) {
+          done += steps;
+          run_steps += steps;
+          report(false);
+        });
+    for (const auto& o : res) settled += o.settled_period > 0;
+    return ok;
   }
 
   // Continuation along x: one chain per row and start, through the columns in order; a
@@ -205,12 +240,14 @@ struct runner {
         auto& d = out[i];
         for (int r = 0; r < d.rows; ++r, ++row) {
           const std::size_t pixel = std::size_t(r) * NX + c;
+          std::vector<lane_outcome> res(K);
           for (int k = 0; k < K; ++k) {
             const std::size_t l = row * K + k, o = pixel * K + k;
-            gather(e, l, d, o, rows[row][c]);
+            res[k] = outcome_of(e, l, rows[row][c]);
+            gather(res[k], d, o, rows[row][c]);
             if (L.attractors) std::copy(initial[l].begin(), initial[l].end(), d.initial.begin() + o * 4);
           }
-          if (L.attractors) attractors_of(e, row * K, d, pixel, rows[row][c]);
+          if (L.attractors) attractors_of(res.data(), d, pixel, rows[row][c]);
         }
       }
     }
@@ -433,7 +470,9 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
 
   // Batches of consecutive unfinished tiles, about preferred_lanes() lanes each, and small
   // enough that a long map saves tiles at least every half minute or so (by the calibration).
-  std::size_t want = std::max<std::size_t>(1, opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes());
+  // An adaptive batch holds several pools' worth, so that settled lanes' slots have pixels to take.
+  const std::size_t pools = spec.adaptive.enabled ? 4 : 1;
+  std::size_t want = std::max<std::size_t>(1, pools * (opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes()));
   if (!opts.batch_lanes && outcome.estimate_seconds > 30) {
     std::size_t left = 0;
     for (int u = 0; u < L.tiles; ++u)
@@ -478,6 +517,7 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   outcome.tiles_done = run.tiles_done;
   outcome.wall_seconds = run.elapsed();
   outcome.lane_steps_run = run.run_steps;
+  outcome.lanes_settled = run.settled;
   // Claimed tiles stop coming when a stop was asked for: some may be left.
   if (share.claims.claim && run.stopping()) outcome.status = map_status::interrupted;
   if (outcome.status == map_status::interrupted) return outcome;

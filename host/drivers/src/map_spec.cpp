@@ -102,6 +102,17 @@ void check_map_spec(const map_spec& s) {
   if (s.period_window < 0) throw input_error(field("period_window") + " must be >= 0 (0 = automatic)");
   if (!(s.attractor_tol > 0) || !std::isfinite(s.attractor_tol))
     throw input_error(field("attractor_tol") + " must be a positive number");
+  if (s.adaptive.enabled) {
+    if (s.continuation_x)
+      throw input_error(field("adaptive") +
+                        ": a continuation chain carries each state to the next pixel, so its lanes cannot "
+                        "stop early; use adaptive off with continuation");
+    if (!(s.adaptive.tol > 0) || !std::isfinite(s.adaptive.tol))
+      throw input_error(field("settle_tol") + " must be a positive number");
+    if (s.adaptive.max_period < 1 || s.adaptive.max_period > 64)
+      throw input_error(field("settle_max_period") + " must be 1..64");
+    if (s.adaptive.repeats < 2) throw input_error(field("settle_repeats") + " must be >= 2");
+  }
   if (s.tile_rows < 0) throw input_error(field("tile_rows") + " must be >= 0 (0 = automatic)");
   // Memory: the assembled outputs (double) and the largest batch a tile alone makes.
   const double pixels = double(s.x.count) * double(s.y.count) * s.start.starts;

@@ -249,6 +249,16 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
         {"max_period", spec.period.max_period},
         {"window_sections", spec.window()},
         {"meaning", "smallest p with |s[i+p] - s[i]| < tol over the last window sections; 0 = not periodic"}};
+  if (spec.adaptive.enabled)
+    j["adaptive"] = {
+        {"settle_tol", spec.adaptive.tol},
+        {"max_period", spec.adaptive.max_period},
+        {"repeats", spec.adaptive.repeats},
+        {"lanes_settled_this_process", o.lanes_settled},
+        {"meaning",
+         "a lane whose last `repeats` section pairs p <= max_period apart agree within settle_tol (relative to "
+         "the orbit's size) stops: mle and spectrum from the Floquet multipliers of its p-revolution "
+         "monodromy matrix, observers and the kept sections from that period"}};
   const std::size_t flagged = flagged_lanes(o.result.values);
   j["outputs"] = {{"flagged_lanes", flagged},
                   {"colour_scale", ctx.log_scale ? "log (magnitudes)" : "linear"}};

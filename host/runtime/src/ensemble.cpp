@@ -71,56 +71,99 @@ std::array<double, 4> ensemble<T>::state(std::size_t i) const {
 
 template <class T>
 void ensemble<T>::reset_observers() {
-  std::fill(max_force_h.begin(), max_force_h.end(), T(0));
-  std::fill(max_r2.begin(), max_r2.end(), T(0));
-  std::fill(contact_steps.begin(), contact_steps.end(), 0.0);
-  std::fill(observed_steps.begin(), observed_steps.end(), 0.0);
+  for (std::size_t i = 0; i < padded; ++i) reset_observers(i);
+}
+
+template <class T>
+void ensemble<T>::reset_observers(std::size_t i) {
+  max_force_h[i] = T(0);
+  max_r2[i] = T(0);
+  contact_steps[i] = 0.0;
+  observed_steps[i] = 0.0;
 }
 
 template <class T>
 void ensemble<T>::seed_twins(double eps) {
+  for (std::size_t i = 0; i < padded; ++i) seed_twin(i, eps);
+}
+
+template <class T>
+void ensemble<T>::seed_twin(std::size_t i, double eps) {
+  log_sum[i] = 0.0;
   if (model != kernels::rotor_model) {
     // Along (1, ..., 1) / sqrt(dim) in the model's own state.
     std::vector<T>* base[4] = {&x, &y, &vx, &vy};
     std::vector<T>* twin[4] = {&tx, &ty, &tvx, &tvy};
     const double step = eps / std::sqrt(double(dim));
-    for (std::size_t i = 0; i < padded; ++i) {
-      for (int c = 0; c < 4; ++c)
-        (*twin[c])[i] = c < dim ? static_cast<T>(double((*base[c])[i]) + step) : (*base[c])[i];
-      log_sum[i] = 0.0;
-    }
+    for (int c = 0; c < 4; ++c)
+      (*twin[c])[i] = c < dim ? static_cast<T>(double((*base[c])[i]) + step) : (*base[c])[i];
     return;
   }
   const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
   const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
-  for (std::size_t i = 0; i < padded; ++i) {
-    const double pl = 0.5 * eps / double(dl[i]), pv = 0.5 * eps / double(dv[i]);
-    tx[i] = static_cast<T>(double(x[i]) + pl);
-    ty[i] = static_cast<T>(double(y[i]) + pl);
-    tvx[i] = static_cast<T>(double(vx[i]) + pv);
-    tvy[i] = static_cast<T>(double(vy[i]) + pv);
-    log_sum[i] = 0.0;
-  }
+  const double pl = 0.5 * eps / double(dl[i]), pv = 0.5 * eps / double(dv[i]);
+  tx[i] = static_cast<T>(double(x[i]) + pl);
+  ty[i] = static_cast<T>(double(y[i]) + pl);
+  tvx[i] = static_cast<T>(double(vx[i]) + pv);
+  tvy[i] = static_cast<T>(double(vy[i]) + pv);
 }
 
 template <class T>
 void ensemble<T>::seed_tangents() {
-  if (model != kernels::rotor_model) {
-    for (std::size_t i = 0; i < padded; ++i)
-      for (int v = 0; v < 4; ++v) {
-        for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(v == c && v < dim ? 1 : 0);
-        log_r[v][i] = 0.0;
-      }
-    return;
+  for (std::size_t i = 0; i < padded; ++i) seed_tangents(i);
+}
+
+// The scaled-state unit vector c in the lane's own units: 1 for a plain model; 1 / inv_dl
+// for the rotor's positions, 1 / inv_dv for its velocities.
+template <class T>
+static T unit_component(const ensemble<T>& e, std::size_t i, int c) {
+  if (e.model != kernels::rotor_model) return T(c < e.dim ? 1 : 0);
+  const auto k = c < 2 ? kernels::coeff::inv_dl : kernels::coeff::inv_dv;
+  return static_cast<T>(1.0 / double(e.coeffs[static_cast<int>(k)][i]));
+}
+
+template <class T>
+void ensemble<T>::seed_tangents(std::size_t i) {
+  for (int v = 0; v < 4; ++v) {
+    for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(0);
+    tangent[4 * v + v][i] = unit_component(*this, i, v);
+    log_r[v][i] = 0.0;
   }
-  const auto& dl = coeffs[static_cast<int>(kernels::coeff::inv_dl)];
-  const auto& dv = coeffs[static_cast<int>(kernels::coeff::inv_dv)];
-  for (std::size_t i = 0; i < padded; ++i)
-    for (int v = 0; v < 4; ++v) {
-      for (int c = 0; c < 4; ++c) tangent[4 * v + c][i] = T(0);
-      tangent[4 * v + v][i] = static_cast<T>(v < 2 ? 1.0 / double(dl[i]) : 1.0 / double(dv[i]));
-      log_r[v][i] = 0.0;
-    }
+}
+
+template <class T>
+void ensemble<T>::seed_tangent_along(std::size_t i, int c) {
+  for (int k = 0; k < 4; ++k) tangent[k][i] = T(0);
+  tangent[c][i] = unit_component(*this, i, c);
+  log_r[0][i] = 0.0;
+}
+
+template <class T>
+void ensemble<T>::copy_lane(std::size_t from, std::size_t to) {
+  coeff_version = 0;
+  kernels::soa_lanes<T> view{};
+  kernels::lane_outputs<T> out{};
+  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v[to] = v[from]; });
+  for_each_count_field(*this, view, out,
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { v[to] = v[from]; });
+  force_scale[to] = force_scale[from];
+  flag[to] = flag[from];
+}
+
+template <class T>
+void ensemble<T>::truncate(std::size_t n) {
+  coeff_version = 0;
+  lanes = n;
+  padded = (n + lane_padding - 1) / lane_padding * lane_padding;
+  kernels::soa_lanes<T> view{};
+  kernels::lane_outputs<T> out{};
+  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.resize(padded); });
+  for_each_count_field(*this, view, out,
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { v.resize(padded); });
+  force_scale.resize(padded);
+  flag.resize(padded);
+  section_data.resize(padded * static_cast<std::size_t>(sections) * 4);
+  if (n > 0) fill_padding();
 }
 
 template <class T>

@@ -32,6 +32,7 @@ struct map_spec {
   precision prec = precision::float64;
   lyapunov_settings lyapunov;  // method and eps; enabled when mle is observed
   period_settings period;
+  adaptive_settings adaptive;   // settled lanes stop early (independent pixels only)
   int period_window = 0;        // M: last sections kept for periods and attractors (0 = automatic)
   double attractor_tol = 1e-3;  // scaled state: starts on the same periodic orbit
   std::vector<observable> observables;
@@ -156,6 +157,7 @@ struct map_outcome {
   double wall_seconds = 0;    // this process's integration
   double lane_steps_run = 0;  // integrated by this process
   double estimate_seconds = -1, calibration_rate = 0;
+  std::int64_t lanes_settled = 0;  // adaptive: lanes this process stopped early
 };
 
 /// The job's identity as canonical JSON: every setting that changes a result byte, plus

@@ -72,6 +72,20 @@ struct ensemble {
   /// Fills padding lanes with lane 0's coefficients and state.
   void fill_padding();
 
+  // One lane at a time, for drivers that start and finish lanes at different revolutions
+  // (adaptive maps): the same values as the all-lane calls above give that lane.
+  void reset_observers(std::size_t i);
+  void seed_twin(std::size_t i, double eps);
+  void seed_tangents(std::size_t i);
+  /// Tangent vector 0 along the scaled-state unit vector c (what seed_tangents gives vector
+  /// c), its log sum cleared: the tangent method then carries column c of a monodromy matrix.
+  void seed_tangent_along(std::size_t i, int c);
+  /// Copies every per-lane value (state, coefficients, observers, twins, tangents, sums, flag)
+  /// of lane `from` to lane `to`; recorded sections are not copied.
+  void copy_lane(std::size_t from, std::size_t to);
+  /// Keeps the first n lanes (n <= lanes) and their values; the padding is refilled.
+  void truncate(std::size_t n);
+
   std::span<T> coeff(kernels::coeff c) {
     coeff_version = 0;
     return coeffs[static_cast<int>(c)];
