@@ -15,7 +15,7 @@ void adaptive_pool<T>::floquet() {
   std::map<int, std::vector<settled_lane>> by_period;
   for (const auto& s : settled_) by_period[s.period].push_back(s);
   settled_.clear();
-  const int dim = e_.dim;
+  const int dim = ph_[0].e.dim;
   for (const auto& [per, lanes] : by_period) {
     ensemble<T> m;
     m.configure((*jobs_)[lanes.front().job].p);

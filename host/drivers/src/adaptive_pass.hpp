@@ -44,13 +44,17 @@ inline int check_interval(const integrator_settings& in) {
   return 16;
 }
 
+// The pool has one phase, or two when the recorded revolutions carry a twin: lanes in their
+// transient then run without it (as run_pass runs them) and move to the recorded phase at its
+// end, so that a lane's twin costs nothing before it counts.
 template <class T>
 class adaptive_pool {
  public:
   adaptive_pool(backend& be, const trig_table<T>& table, const integrator_settings& in,
                 const lyapunov_settings& ly, const adaptive_settings& a, int window)
       : be_(be), table_(table), in_(in), ly_(ly), a_(a), window_(window), mode_(recorded_mode(ly)),
-        check_(check_interval(in)), history_(std::max(window, a.history())) {}
+        check_(check_interval(in)), history_(std::max(window, a.history())),
+        phases_(mode_ == kernels::lyapunov_mode::twin && in.transient > 0 ? 2 : 1) {}
 
   /// Runs every job into out (same order), at most `pool` lanes at a time. stop() is asked
   /// before every backend call (true: returns false); after_call(lane_steps) reports the
@@ -63,23 +67,28 @@ class adaptive_pool {
     jobs_ = &jobs;
     out_ = &out;
     next_ = 0;
-    e_ = ensemble<T>{};
-    e_.configure(jobs.front().p);
-    e_.resize(std::min(pool, jobs.size()), check_, in_.steps_per_rev);
-    e_.stepping = in_.contact_steps;
-    slots_.assign(e_.lanes, {});
-    ring_.assign(e_.lanes * std::size_t(history_) * 4, T(0));
+    pool_ = std::max<std::size_t>(1, pool);
     settled_.clear();
-    for (std::size_t i = 0; i < slots_.size(); ++i) start(i);
-    e_.fill_padding();
-    while (e_.lanes > 0) {
-      if (stop()) return false;
-      int revs = check_;
-      for (const auto& sl : slots_) revs = std::min(revs, next_event(sl.rev) - sl.rev);
-      be_.advance(e_, table_, advance_request{0, revs, 0, mode_, ly_.eps});
+    for (int k = 0; k < 2; ++k) {
+      auto& ph = ph_[k];
+      ph = phase{};
+      ph.mode = k == 0 && phases_ == 2 ? kernels::lyapunov_mode::none : mode_;
+      ph.e.configure(jobs.front().p);
+      ph.e.resize(0, check_, in_.steps_per_rev);
+      ph.e.stepping = in_.contact_steps;
+    }
+    refill();
+    while (ph_[0].e.lanes + ph_[1].e.lanes > 0) {
       double credit = 0;
-      for (std::size_t i = 0; i < slots_.size(); ++i) credit += after_revolutions(i, revs);
-      if (settled_.size() >= std::max<std::size_t>(1, pool / 4)) floquet();
+      for (auto& ph : ph_) {
+        if (ph.e.lanes == 0) continue;
+        if (stop()) return false;
+        int revs = check_;
+        for (const auto& sl : ph.slots) revs = std::min(revs, next_event(sl.rev) - sl.rev);
+        be_.advance(ph.e, table_, advance_request{0, revs, 0, ph.mode, ly_.eps});
+        for (std::size_t i = 0; i < ph.slots.size(); ++i) credit += after_revolutions(ph, i, revs);
+      }
+      if (settled_.size() >= std::max<std::size_t>(1, pool_ / 4)) floquet();
       refill();
       after_call(credit);
     }
@@ -92,7 +101,13 @@ class adaptive_pool {
     std::size_t job = 0;
     int rev = 0;
     int kept = 0;  // sections in the slot's ring (at most history_), the newest at rev - 1
-    bool done = false;
+    bool done = false, moves = false;
+  };
+  struct phase {
+    kernels::lyapunov_mode mode = kernels::lyapunov_mode::none;
+    ensemble<T> e;
+    std::vector<slot> slots;
+    std::vector<T> ring;  // [slot][history_][4]: the section of revolution n at n % history_
   };
   struct settled_lane {
     std::size_t job;
@@ -107,25 +122,22 @@ class adaptive_pool {
   adaptive_settings a_;
   int window_;
   kernels::lyapunov_mode mode_;
-  int check_, history_;
+  int check_, history_, phases_;
   const std::vector<lane_job>* jobs_ = nullptr;
   std::vector<lane_outcome>* out_ = nullptr;
-  std::size_t next_ = 0;
-  ensemble<T> e_;
-  std::vector<slot> slots_;
-  std::vector<T> ring_;  // [slot][history_][4]: section of revolution n at n % history_
+  std::size_t next_ = 0, pool_ = 1;
+  phase ph_[2];
   std::vector<settled_lane> settled_;
   std::vector<double> scratch_;
 
-  T* ring(std::size_t i) { return ring_.data() + i * std::size_t(history_) * 4; }
+  T* ring(phase& ph, std::size_t i) { return ph.ring.data() + i * std::size_t(history_) * 4; }
   // Slot i's last n sections, oldest first, into scratch_.
-  const double* last_sections(std::size_t i, int n) {
+  const double* last_sections(phase& ph, std::size_t i, int n) {
     scratch_.resize(std::size_t(n) * 4);
-    const T* r = ring(i);
+    const T* r = ring(ph, i);
     for (int k = 0; k < n; ++k) {
-      const int rev = slots_[i].rev - n + k;
-      std::copy(r + std::size_t(rev % history_) * 4, r + std::size_t(rev % history_) * 4 + 4,
-                scratch_.begin() + std::size_t(k) * 4);
+      const std::size_t at = std::size_t((ph.slots[i].rev - n + k) % history_) * 4;
+      std::copy(r + at, r + at + 4, scratch_.begin() + std::size_t(k) * 4);
     }
     return scratch_.data();
   }
@@ -143,83 +155,117 @@ class adaptive_pool {
     return double(in_.steps_per_rev) * (tr + trajectories_of(mode_) * (rev - tr));
   }
 
-  // Slot i takes the next job, as run_pass starts a lane: tangents seeded now and carried
-  // through the transient; the twin seeded again at the transient's end.
+  // Lane i of phase 0 takes the next job, as run_pass starts a lane: tangents seeded now and
+  // carried through the transient; a twin seeded at the transient's end.
   void start(std::size_t i) {
-    auto& sl = slots_[i];
-    sl = slot{next_++, 0, 0, false};
-    const auto& j = (*jobs_)[sl.job];
-    e_.set_params(i, j.p);
-    e_.set_state(i, j.start);
-    e_.flag[i] = 0;
-    e_.reset_observers(i);
-    begin_recorded(i);
-    if (kernels::tangents_of(mode_) > 0) e_.seed_tangents(i);
+    auto& ph = ph_[0];
+    ph.slots[i] = slot{next_++, 0, 0, false, false};
+    const auto& j = (*jobs_)[ph.slots[i].job];
+    ph.e.set_params(i, j.p);
+    ph.e.set_state(i, j.start);
+    ph.e.flag[i] = 0;
+    begin_recorded(ph.e, i);
+    if (kernels::tangents_of(mode_) > 0) ph.e.seed_tangents(i);
   }
-  void begin_recorded(std::size_t i) {
-    e_.reset_observers(i);
-    if (mode_ == kernels::lyapunov_mode::twin) e_.seed_twin(i, ly_.eps);
-    for (auto& sums : e_.log_r) sums[i] = 0.0;
+  void begin_recorded(ensemble<T>& e, std::size_t i) {
+    e.reset_observers(i);
+    if (mode_ == kernels::lyapunov_mode::twin) e.seed_twin(i, ly_.eps);
+    for (auto& sums : e.log_r) sums[i] = 0.0;
   }
 
   // Slot i after `revs` more revolutions: its sections kept, its transient ended, its end
   // or its settling found. Returns the progress credit.
-  double after_revolutions(std::size_t i, int revs) {
-    auto& sl = slots_[i];
+  double after_revolutions(phase& ph, std::size_t i, int revs) {
+    auto& sl = ph.slots[i];
     const double before = nominal(sl.rev);
-    const T* src = e_.section_data.data() + i * std::size_t(check_) * 4;
-    T* r = ring(i);
+    const T* src = ph.e.section_data.data() + i * std::size_t(check_) * 4;
+    T* r = ring(ph, i);
     for (int k = 0; k < revs; ++k)
       std::copy(src + k * 4, src + k * 4 + 4, r + std::size_t((sl.rev + k) % history_) * 4);
     sl.rev += revs;
     sl.kept = std::min(history_, sl.kept + revs);
-    if (e_.flag[i] || sl.rev == end_rev()) {
-      finish(i);
+    if (ph.e.flag[i] || sl.rev == end_rev()) {
+      finish(ph, i);
       return nominal(end_rev()) - before;
     }
     const auto& p = (*jobs_)[sl.job].p;
     const int n = std::min(sl.kept, a_.history());
     const int per = a_.enabled && sl.rev % check_ == 0 && n >= a_.repeats + 1
-                        ? settled_period(last_sections(i, n), n, p, a_)
+                        ? settled_period(last_sections(ph, i, n), n, p, a_)
                         : 0;
     if (per > 0) {
-      settled_.push_back({sl.job, sl.rev, per, e_.state(i)});
+      settled_.push_back({sl.job, sl.rev, per, ph.e.state(i)});
       sl.done = true;
       return nominal(end_rev()) - before;
     }
-    if (sl.rev == in_.transient) begin_recorded(i);
+    if (sl.rev == in_.transient) {
+      if (&ph == &ph_[0] && phases_ == 2)
+        sl.done = sl.moves = true;
+      else
+        begin_recorded(ph.e, i);
+    }
     return nominal(sl.rev) - before;
   }
 
   // A lane that ran its whole length (or was stopped as non-finite or runaway).
-  void finish(std::size_t i) {
-    auto& sl = slots_[i];
+  void finish(phase& ph, std::size_t i) {
+    auto& sl = ph.slots[i];
     auto& o = (*out_)[sl.job];
-    o.v = observables_of(e_, i, ly_, in_.sections, (*jobs_)[sl.job].p, &o.spectrum);
+    o.v = observables_of(ph.e, i, ly_, in_.sections, (*jobs_)[sl.job].p, &o.spectrum);
     o.window.assign(std::size_t(window_) * 4, std::nan(""));
     const int have = std::min(sl.kept, window_);
-    const double* last = last_sections(i, have);
+    const double* last = last_sections(ph, i, have);
     std::copy(last, last + std::size_t(have) * 4, o.window.end() - std::ptrdiff_t(have) * 4);
     sl.done = true;
   }
 
-  // Finished slots take pending jobs; the rest close up (the pool shrinks once none are left).
+  // Lanes at their transient's end move to the recorded phase, finished slots of phase 0 take
+  // pending jobs while the pool has room, and both phases close up.
   void refill() {
+    auto& p0 = ph_[0];
+    auto& p1 = ph_[1];
+    std::size_t to = p1.e.lanes, moving = 0;
+    for (const auto& sl : p0.slots) moving += sl.moves;
+    if (moving > 0) p1.e.set_lanes(to + moving);
+    for (std::size_t i = 0; i < p0.slots.size(); ++i) {
+      if (!p0.slots[i].moves) continue;
+      p1.e.copy_lane(p0.e, i, to);
+      p1.slots.push_back(p0.slots[i]);
+      p1.slots.back().done = p1.slots.back().moves = false;
+      p1.ring.insert(p1.ring.end(), ring(p0, i), ring(p0, i) + std::size_t(history_) * 4);
+      begin_recorded(p1.e, to++);
+    }
+    if (moving > 0) p1.e.fill_padding();
+    compact(p1);
+    std::size_t active = p1.slots.size();
+    for (const auto& sl : p0.slots) active += !sl.done;
+    for (std::size_t i = 0; i < p0.slots.size(); ++i)
+      if (p0.slots[i].done && next_ < jobs_->size() && active < pool_) start(i), ++active;
+    const std::size_t grow = std::min(jobs_->size() - next_, pool_ - std::min(pool_, active));
+    if (grow > 0) {
+      const std::size_t first = p0.e.lanes;
+      p0.e.set_lanes(first + grow);
+      p0.slots.resize(first + grow);
+      p0.ring.resize(p0.slots.size() * std::size_t(history_) * 4);
+      for (std::size_t i = first; i < first + grow; ++i) start(i);
+    }
+    compact(p0);
+  }
+
+  void compact(phase& ph) {
     std::size_t n = 0;
-    for (std::size_t i = 0; i < slots_.size(); ++i) {
-      if (slots_[i].done && next_ < jobs_->size()) start(i);
-      if (slots_[i].done) continue;
+    for (std::size_t i = 0; i < ph.slots.size(); ++i) {
+      if (ph.slots[i].done) continue;
       if (n != i) {
-        e_.copy_lane(i, n);
-        std::swap(slots_[n], slots_[i]);
-        std::copy(ring(i), ring(i) + std::size_t(history_) * 4, ring(n));
+        ph.e.copy_lane(ph.e, i, n);
+        ph.slots[n] = ph.slots[i];
+        std::copy(ring(ph, i), ring(ph, i) + std::size_t(history_) * 4, ring(ph, n));
       }
       ++n;
     }
-    slots_.resize(n);
-    ring_.resize(n * std::size_t(history_) * 4);
-    if (n < e_.lanes) e_.truncate(n);
-    e_.fill_padding();
+    ph.slots.resize(n);
+    ph.ring.resize(n * std::size_t(history_) * 4);
+    ph.e.set_lanes(n);
   }
 
   void floquet();

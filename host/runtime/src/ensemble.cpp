@@ -139,30 +139,37 @@ void ensemble<T>::seed_tangent_along(std::size_t i, int c) {
 }
 
 template <class T>
-void ensemble<T>::copy_lane(std::size_t from, std::size_t to) {
+void ensemble<T>::copy_lane(ensemble& src, std::size_t from, std::size_t to) {
   coeff_version = 0;
   kernels::soa_lanes<T> view{};
   kernels::lane_outputs<T> out{};
-  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v[to] = v[from]; });
+  std::vector<std::vector<T>*> values;
+  std::vector<std::vector<double>*> counts;
+  for_each_value_field(src, view, [&](int, std::vector<T>& v, T*&, field_use, int) { values.push_back(&v); });
+  for_each_count_field(src, view, out,
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { counts.push_back(&v); });
+  std::size_t k = 0;
+  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v[to] = (*values[k++])[from]; });
+  k = 0;
   for_each_count_field(*this, view, out,
-                       [&](int, std::vector<double>& v, double*&, field_use, int) { v[to] = v[from]; });
-  force_scale[to] = force_scale[from];
-  flag[to] = flag[from];
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { v[to] = (*counts[k++])[from]; });
+  force_scale[to] = src.force_scale[from];
+  flag[to] = src.flag[from];
 }
 
 template <class T>
-void ensemble<T>::truncate(std::size_t n) {
+void ensemble<T>::set_lanes(std::size_t n) {
   coeff_version = 0;
   lanes = n;
   padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   kernels::soa_lanes<T> view{};
   kernels::lane_outputs<T> out{};
-  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.resize(padded); });
+  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.resize(padded, T(0)); });
   for_each_count_field(*this, view, out,
-                       [&](int, std::vector<double>& v, double*&, field_use, int) { v.resize(padded); });
-  force_scale.resize(padded);
-  flag.resize(padded);
-  section_data.resize(padded * static_cast<std::size_t>(sections) * 4);
+                       [&](int, std::vector<double>& v, double*&, field_use, int) { v.resize(padded, 0.0); });
+  force_scale.resize(padded, 1.0);
+  flag.resize(padded, 0);
+  section_data.resize(padded * static_cast<std::size_t>(sections) * 4, T(0));
   if (n > 0) fill_padding();
 }
 

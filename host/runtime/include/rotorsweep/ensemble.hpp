@@ -81,10 +81,12 @@ struct ensemble {
   /// c), its log sum cleared: the tangent method then carries column c of a monodromy matrix.
   void seed_tangent_along(std::size_t i, int c);
   /// Copies every per-lane value (state, coefficients, observers, twins, tangents, sums, flag)
-  /// of lane `from` to lane `to`; recorded sections are not copied.
-  void copy_lane(std::size_t from, std::size_t to);
-  /// Keeps the first n lanes (n <= lanes) and their values; the padding is refilled.
-  void truncate(std::size_t n);
+  /// of lane `from` of `src` (of the same model, blades and law) to lane `to`; recorded
+  /// sections are not copied.
+  void copy_lane(ensemble& src, std::size_t from, std::size_t to);
+  /// n lanes: the first min(n, lanes) keep their values, new ones are zero; the padding is
+  /// refilled.
+  void set_lanes(std::size_t n);
 
   std::span<T> coeff(kernels::coeff c) {
     coeff_version = 0;
