@@ -28,6 +28,9 @@ for r in $(seq "$rounds"); do
     rows+="$mode $(echo "$end - $start" | bc)"$'\n'
   done
 done
+echo "$rows" | awk -v n="$n" 'NF { t[$1] = (t[$1] == "" || $2 < t[$1]) ? $2 : t[$1] }
+  END { printf "maps job %s x %s: --adaptive off %.2f s, on %.2f s, %.2fx\n", n, n, t["off"], t["on"], t["off"] / t["on"] }'
+python3 -c "import numpy" 2>/dev/null || { echo "(no numpy here: the maps are compared elsewhere)"; exit 0; }
 python3 - "$out" "$n" "$rows" <<'PY'
 import json, sys
 import numpy as np

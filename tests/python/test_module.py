@@ -1,6 +1,7 @@
 """The jobs run from Python: the same bytes as the CLI's files, errors as ValueError with the
 CLI's message, progress callbacks, stops, and maps resumable with out=."""
 
+import json
 import os
 import pathlib
 import subprocess
@@ -39,6 +40,17 @@ def test_arrays_equal_the_cli_files_byte_for_byte(tmp_path):
     ref = cli(tmp_path / "m", "map", "--x", "omega=0.3:0.9:6", "--y", "y0=0.0100000048:0.0100002:4", "--sections",
               "20", "--set", "mu=0.2", "--transient", "10", "--steps-per-rev", "256")
     assert m["mle"].values.tobytes() == np.load(ref / "mle.npy").tobytes()
+
+
+def test_adaptive_off_and_on_reach_the_map(tmp_path):
+    kw = dict(sections=40, progress=False, **SMALL)
+    on = rotorsweep.map("omega=0.3:0.5:4", "y0=0.0100001:0.0100002:2", **kw)
+    off = rotorsweep.map("omega=0.3:0.5:4", "y0=0.0100001:0.0100002:2", adaptive="off", **kw)
+    ref = cli(tmp_path / "m", "map", "--x", "omega=0.3:0.5:4", "--y", "y0=0.0100001:0.0100002:2", "--sections",
+              "40", "--adaptive", "off", "--transient", "10", "--steps-per-rev", "256")
+    assert off["mle"].values.tobytes() == np.load(ref / "mle.npy").tobytes()
+    assert "adaptive" in json.loads(on.attrs["meta_json"]) and "adaptive" not in json.loads(off.attrs["meta_json"])
+    assert (on["period"].values == off["period"].values).all()
 
 
 def test_bad_input_raises_value_error_with_the_cli_message():

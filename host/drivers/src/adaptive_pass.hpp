@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 #include "pass.hpp"
@@ -86,7 +87,7 @@ class adaptive_pool {
         int revs = check_;
         for (const auto& sl : ph.slots) revs = std::min(revs, next_event(sl.rev) - sl.rev);
         be_.advance(ph.e, table_, advance_request{0, revs, 0, ph.mode, ly_.eps});
-        for (std::size_t i = 0; i < ph.slots.size(); ++i) credit += after_revolutions(ph, i, revs);
+        credit += after_call_of(ph, revs);
       }
       if (settled_.size() >= std::max<std::size_t>(1, pool_ / 4)) floquet();
       refill();
@@ -128,18 +129,44 @@ class adaptive_pool {
   std::size_t next_ = 0, pool_ = 1;
   phase ph_[2];
   std::vector<settled_lane> settled_;
-  std::vector<double> scratch_;
+  // What one share of a call's slots found (the host's work after a call goes in shares).
+  struct share {
+    std::vector<double> scratch;
+    std::vector<settled_lane> settled;
+    double credit = 0;
+  };
 
   T* ring(phase& ph, std::size_t i) { return ph.ring.data() + i * std::size_t(history_) * 4; }
-  // Slot i's last n sections, oldest first, into scratch_.
-  const double* last_sections(phase& ph, std::size_t i, int n) {
-    scratch_.resize(std::size_t(n) * 4);
+  // Slot i's last n sections, oldest first, into scratch.
+  const double* last_sections(phase& ph, std::size_t i, int n, std::vector<double>& scratch) {
+    scratch.resize(std::size_t(n) * 4);
     const T* r = ring(ph, i);
     for (int k = 0; k < n; ++k) {
       const std::size_t at = std::size_t((ph.slots[i].rev - n + k) % history_) * 4;
-      std::copy(r + at, r + at + 4, scratch_.begin() + std::size_t(k) * 4);
+      std::copy(r + at, r + at + 4, scratch.begin() + std::size_t(k) * 4);
     }
-    return scratch_.data();
+    return scratch.data();
+  }
+
+  // after_revolutions for every slot of ph, in shares across the host's threads (a GPU's
+  // pool has half a million slots); settled lanes are kept in slot order.
+  double after_call_of(phase& ph, int revs) {
+    const std::size_t n = ph.slots.size();
+    const std::size_t threads = std::clamp<std::size_t>(n / 8192, 1, std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<share> shares(threads);
+    auto work = [&](std::size_t t) {
+      for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) after_revolutions(ph, i, revs, shares[t]);
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+    double credit = 0;
+    for (auto& sh : shares) {
+      settled_.insert(settled_.end(), sh.settled.begin(), sh.settled.end());
+      credit += sh.credit;
+    }
+    return credit;
   }
 
   int end_rev() const { return in_.transient + in_.sections; }
@@ -174,8 +201,8 @@ class adaptive_pool {
   }
 
   // Slot i after `revs` more revolutions: its sections kept, its transient ended, its end
-  // or its settling found. Returns the progress credit.
-  double after_revolutions(phase& ph, std::size_t i, int revs) {
+  // or its settling found; the progress credit into sh.
+  void after_revolutions(phase& ph, std::size_t i, int revs, share& sh) {
     auto& sl = ph.slots[i];
     const double before = nominal(sl.rev);
     const T* src = ph.e.section_data.data() + i * std::size_t(check_) * 4;
@@ -185,18 +212,20 @@ class adaptive_pool {
     sl.rev += revs;
     sl.kept = std::min(history_, sl.kept + revs);
     if (ph.e.flag[i] || sl.rev == end_rev()) {
-      finish(ph, i);
-      return nominal(end_rev()) - before;
+      finish(ph, i, sh.scratch);
+      sh.credit += nominal(end_rev()) - before;
+      return;
     }
     const auto& p = (*jobs_)[sl.job].p;
     const int n = std::min(sl.kept, a_.history());
     const int per = a_.enabled && sl.rev % check_ == 0 && n >= a_.repeats + 1
-                        ? settled_period(last_sections(ph, i, n), n, p, a_)
+                        ? settled_period(last_sections(ph, i, n, sh.scratch), n, p, a_)
                         : 0;
     if (per > 0) {
-      settled_.push_back({sl.job, sl.rev, per, ph.e.state(i)});
+      sh.settled.push_back({sl.job, sl.rev, per, ph.e.state(i)});
       sl.done = true;
-      return nominal(end_rev()) - before;
+      sh.credit += nominal(end_rev()) - before;
+      return;
     }
     if (sl.rev == in_.transient) {
       if (&ph == &ph_[0] && phases_ == 2)
@@ -204,17 +233,17 @@ class adaptive_pool {
       else
         begin_recorded(ph.e, i);
     }
-    return nominal(sl.rev) - before;
+    sh.credit += nominal(sl.rev) - before;
   }
 
   // A lane that ran its whole length (or was stopped as non-finite or runaway).
-  void finish(phase& ph, std::size_t i) {
+  void finish(phase& ph, std::size_t i, std::vector<double>& scratch) {
     auto& sl = ph.slots[i];
     auto& o = (*out_)[sl.job];
     o.v = observables_of(ph.e, i, ly_, in_.sections, (*jobs_)[sl.job].p, &o.spectrum);
     o.window.assign(std::size_t(window_) * 4, std::nan(""));
     const int have = std::min(sl.kept, window_);
-    const double* last = last_sections(ph, i, have);
+    const double* last = last_sections(ph, i, have, scratch);
     std::copy(last, last + std::size_t(have) * 4, o.window.end() - std::ptrdiff_t(have) * 4);
     sl.done = true;
   }
@@ -252,16 +281,20 @@ class adaptive_pool {
     compact(p0);
   }
 
+  // Finished slots of ph filled from its end: as many moves as holes.
   void compact(phase& ph) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < ph.slots.size(); ++i) {
-      if (ph.slots[i].done) continue;
-      if (n != i) {
-        ph.e.copy_lane(ph.e, i, n);
-        ph.slots[n] = ph.slots[i];
-        std::copy(ring(ph, i), ring(ph, i) + std::size_t(history_) * 4, ring(ph, n));
+    std::size_t n = ph.slots.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!ph.slots[i].done) continue;
+      while (n > i + 1 && ph.slots[n - 1].done) --n;
+      if (n == i + 1) {
+        n = i;
+        break;
       }
-      ++n;
+      --n;
+      ph.e.copy_lane(ph.e, n, i);
+      ph.slots[i] = ph.slots[n];
+      std::copy(ring(ph, n), ring(ph, n) + std::size_t(history_) * 4, ring(ph, i));
     }
     ph.slots.resize(n);
     ph.ring.resize(n * std::size_t(history_) * 4);

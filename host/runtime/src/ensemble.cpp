@@ -143,16 +143,15 @@ void ensemble<T>::copy_lane(ensemble& src, std::size_t from, std::size_t to) {
   coeff_version = 0;
   kernels::soa_lanes<T> view{};
   kernels::lane_outputs<T> out{};
-  std::vector<std::vector<T>*> values;
-  std::vector<std::vector<double>*> counts;
-  for_each_value_field(src, view, [&](int, std::vector<T>& v, T*&, field_use, int) { values.push_back(&v); });
+  std::array<std::vector<T>*, value_rows> values{};
+  std::array<std::vector<double>*, count_rows> counts{};
+  for_each_value_field(src, view, [&](int row, std::vector<T>& v, T*&, field_use, int) { values[row] = &v; });
   for_each_count_field(src, view, out,
-                       [&](int, std::vector<double>& v, double*&, field_use, int) { counts.push_back(&v); });
-  std::size_t k = 0;
-  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v[to] = (*values[k++])[from]; });
-  k = 0;
+                       [&](int row, std::vector<double>& v, double*&, field_use, int) { counts[row] = &v; });
+  for_each_value_field(*this, view,
+                       [&](int row, std::vector<T>& v, T*&, field_use, int) { v[to] = (*values[row])[from]; });
   for_each_count_field(*this, view, out,
-                       [&](int, std::vector<double>& v, double*&, field_use, int) { v[to] = (*counts[k++])[from]; });
+                       [&](int row, std::vector<double>& v, double*&, field_use, int) { v[to] = (*counts[row])[from]; });
   force_scale[to] = src.force_scale[from];
   flag[to] = src.flag[from];
 }
