@@ -98,12 +98,14 @@ class map_command final : public command {
     map->add_option("--attractor-tol", spec_.attractor_tol,
                     "scaled distance below which two starts share an orbit")
         ->capture_default_str();
-    adaptive_opt_ = map->add_option("--adaptive", adaptive_,
-                    "on: a pixel whose sections repeat (period <= --settle-max-period) stops early, its "
-                    "exponents from the Floquet multipliers of one period, and frees its lane for the next "
-                    "pixel; off: every pixel runs all its revolutions (docs/numerics.md)")
-        ->check(CLI::IsMember({"on", "off"}))
-        ->capture_default_str();
+    adaptive_opt_ =
+        map->add_option(
+               "--adaptive", adaptive_,
+               "on: a pixel whose sections repeat (period <= --settle-max-period) stops early, its "
+               "exponents from the Floquet multipliers of one period, and frees its lane for the next "
+               "pixel; off: every pixel runs all its revolutions (docs/numerics.md)")
+            ->check(CLI::IsMember({"on", "off"}))
+            ->capture_default_str();
     map->add_option("--settle-tol", spec_.adaptive.tol,
                     "settling: sections p revolutions apart agree to this, relative to the orbit's size "
                     "(scaled state)")

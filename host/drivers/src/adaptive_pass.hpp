@@ -53,8 +53,15 @@ class adaptive_pool {
  public:
   adaptive_pool(backend& be, const trig_table<T>& table, const integrator_settings& in,
                 const lyapunov_settings& ly, const adaptive_settings& a, int window)
-      : be_(be), table_(table), in_(in), ly_(ly), a_(a), window_(window), mode_(recorded_mode(ly)),
-        check_(check_interval(in)), history_(std::max(window, a.history())),
+      : be_(be),
+        table_(table),
+        in_(in),
+        ly_(ly),
+        a_(a),
+        window_(window),
+        mode_(recorded_mode(ly)),
+        check_(check_interval(in)),
+        history_(std::max(window, a.history())),
         phases_(mode_ == kernels::lyapunov_mode::twin && in.transient > 0 ? 2 : 1) {}
 
   /// Runs every job into out (same order), at most `pool` lanes at a time. stop() is asked
@@ -152,10 +159,12 @@ class adaptive_pool {
   // pool has half a million slots); settled lanes are kept in slot order.
   double after_call_of(phase& ph, int revs) {
     const std::size_t n = ph.slots.size();
-    const std::size_t threads = std::clamp<std::size_t>(n / 8192, 1, std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t threads =
+        std::clamp<std::size_t>(n / 8192, 1, std::max(1u, std::thread::hardware_concurrency()));
     std::vector<share> shares(threads);
     auto work = [&](std::size_t t) {
-      for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i) after_revolutions(ph, i, revs, shares[t]);
+      for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i)
+        after_revolutions(ph, i, revs, shares[t]);
     };
     std::vector<std::thread> pool;
     for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);

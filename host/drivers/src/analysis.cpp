@@ -1,11 +1,10 @@
 #include "rotorsweep/analysis.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <vector>
-
-#include <Eigen/Eigenvalues>
 
 #include "rotorsweep/map.hpp"
 

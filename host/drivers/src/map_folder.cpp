@@ -11,6 +11,7 @@
 #include "checked_file.hpp"
 #include "job_identity.hpp"
 #include "map_parts.hpp"
+#include "rotorsweep/analysis.hpp"
 #include "rotorsweep/error.hpp"
 #include "rotorsweep/map.hpp"
 #include "rotorsweep/output.hpp"
@@ -223,5 +224,49 @@ void remove_finished_tiles(const std::string& dir) {
   std::error_code ec;
   fs::remove_all(fs::path(dir) / "tiles", ec);
 }
+
+namespace detail {
+
+// Every tile saved: the result comes from the files, whichever process wrote them.
+void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& dir, std::uint64_t hash,
+                         map_result& r) {
+  const std::size_t NX = spec.x.count, NY = spec.y.count, K = spec.start.starts;
+  const std::size_t n = NX * NY * K;
+  r.nx = spec.x.count;
+  r.ny = spec.y.count;
+  r.starts = spec.start.starts;
+  r.x_values = spec.x.values();
+  r.y_values = spec.y.values();
+  for (const auto& ob : observable_table())
+    if (L.computes(ob.id)) r.values.allocate(ob.id, n);
+  if (L.spectrum) r.spectrum.assign(n * 4, 0.0);
+  if (L.attractors) {
+    r.attractors.assign(NX * NY, 0);
+    r.initial_states.assign(n * 4, 0.0);
+  }
+  std::vector<double> signature(L.basin ? NX * NY * signature_values : 0);
+  for (int tt = 0; tt < L.tiles; ++tt) {
+    if (!tile_valid(dir, L, hash, tt))
+      throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
+    const auto d = read_tile(dir, L, tt);
+    const std::size_t o = std::size_t(d.row0) * NX * K;
+    auto place = [&](const auto& src, auto& dst, std::size_t per) {
+      std::copy(src.begin(), src.end(), dst.begin() + o * per);
+    };
+    for (const auto& ob : observable_table())
+      if (L.computes(ob.id)) place(d.values[ob.id], r.values[ob.id], 1);
+    if (L.spectrum) place(d.spectrum, r.spectrum, 4);
+    if (L.attractors) {
+      std::copy(d.attractors.begin(), d.attractors.end(), r.attractors.begin() + std::size_t(d.row0) * NX);
+      place(d.initial, r.initial_states, 4);
+    }
+    if (L.basin) place(d.signature, signature, signature_values);
+  }
+  if (L.basin)
+    r.attractors = label_basins(signature, r.values[observable::period], r.values[observable::flag],
+                                spec.attractor_tol, section_scale(resolve(spec.params)), r.basins);
+}
+
+}  // namespace detail
 
 }  // namespace rotorsweep

@@ -87,5 +87,8 @@ inline bool tile_valid(const fs::path& dir, const layout& L, std::uint64_t job, 
 fs::path tile_path(const fs::path& dir, int t);
 /// Reads a tile that check_tile found valid.
 tile_data read_tile(const fs::path& dir, const layout& L, int t);
+/// The map's result from its saved tiles, whichever process wrote them (basins labelled).
+void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& dir, std::uint64_t hash,
+                         map_result& r);
 
 }  // namespace rotorsweep::detail

@@ -104,10 +104,12 @@ struct runner {
   }
 
   // The K starts of a pixel, outcomes first..first + K.
-  void attractors_of(const lane_outcome* first, tile_data& d, std::size_t pixel, const model_params& p) const {
+  void attractors_of(const lane_outcome* first, tile_data& d, std::size_t pixel,
+                     const model_params& p) const {
     const int K = s.start.starts, M = s.window();
     std::vector<double> sec(std::size_t(K) * M * 4);
-    for (int k = 0; k < K; ++k) std::copy(first[k].window.begin(), first[k].window.end(), sec.begin() + k * M * 4);
+    for (int k = 0; k < K; ++k)
+      std::copy(first[k].window.begin(), first[k].window.end(), sec.begin() + k * M * 4);
     std::vector<std::int32_t> periods(std::size_t(K), 0);
     std::vector<std::uint8_t> flags(std::size_t(K), 0);
     for (std::size_t k = 0; k < std::size_t(K); ++k) {
@@ -170,7 +172,8 @@ struct runner {
           const std::size_t first = first_lane(row, c);
           for (std::size_t k = 0, lane = first; k < std::size_t(K); ++k, ++lane, ++o) {
             gather(res[lane], d, o, rows[row][c]);
-            if (L.attractors) std::copy(jobs[lane].start.begin(), jobs[lane].start.end(), d.initial.begin() + o * 4);
+            if (L.attractors)
+              std::copy(jobs[lane].start.begin(), jobs[lane].start.end(), d.initial.begin() + o * 4);
           }
           if (L.attractors) attractors_of(res.data() + first, d, std::size_t(r) * NX + c, rows[row][c]);
         }
@@ -180,7 +183,8 @@ struct runner {
 
   // Every lane of a batch together, each its whole length.
   template <class T>
-  bool full_length(const std::vector<lane_job>& jobs, const trig_table<T>& table, std::vector<lane_outcome>& res) {
+  bool full_length(const std::vector<lane_job>& jobs, const trig_table<T>& table,
+                   std::vector<lane_outcome>& res) {
     auto e = make_ensemble<T>(jobs.size(), jobs.front().p);
     for (std::size_t l = 0; l < jobs.size(); ++l) {
       e.set_params(l, jobs[l].p);
@@ -195,10 +199,12 @@ struct runner {
 
   // Lanes through the adaptive pool: settled ones stop and free their slot for the next.
   template <class T>
-  bool adaptive(const std::vector<lane_job>& jobs, const trig_table<T>& table, std::vector<lane_outcome>& res) {
+  bool adaptive(const std::vector<lane_job>& jobs, const trig_table<T>& table,
+                std::vector<lane_outcome>& res) {
     adaptive_pool<T> pool(be, table, s.integ, map_lyapunov(s), s.adaptive, L.period ? s.window() : 0);
     const bool ok = pool.run(
-        jobs, opts.batch_lanes ? opts.batch_lanes : std::max<std::size_t>(lane_padding, be.preferred_lanes()), res, [&] { return stopping(); },
+        jobs, opts.batch_lanes ? opts.batch_lanes : std::max<std::size_t>(lane_padding, be.preferred_lanes()),
+        res, [&] { return stopping(); },
         [&](double steps) {
           done += steps;
           run_steps += steps;
@@ -320,60 +326,6 @@ struct runner {
 
 }  // namespace
 
-double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate) {
-  const double observed = elapsed > 0 && run_steps > 0 ? run_steps / elapsed : 0;
-  if (observed <= 0 && calibration_rate <= 0) return -1;
-  if (lane_steps_left <= 0) return 0;
-  if (observed <= 0) return lane_steps_left / calibration_rate;
-  if (calibration_rate <= 0) return lane_steps_left / observed;
-  const double f = run_steps / (run_steps + lane_steps_left);
-  return lane_steps_left * (f / observed + (1 - f) / calibration_rate);
-}
-
-namespace {
-
-// Every tile saved: the result comes from the files, whichever process wrote them.
-void assemble_from_tiles(const map_spec& spec, const layout& L, const fs::path& dir, std::uint64_t hash,
-                         map_result& r) {
-  const std::size_t NX = spec.x.count, NY = spec.y.count, K = spec.start.starts;
-  const std::size_t n = NX * NY * K;
-  r.nx = spec.x.count;
-  r.ny = spec.y.count;
-  r.starts = spec.start.starts;
-  r.x_values = spec.x.values();
-  r.y_values = spec.y.values();
-  for (const auto& ob : observable_table())
-    if (L.computes(ob.id)) r.values.allocate(ob.id, n);
-  if (L.spectrum) r.spectrum.assign(n * 4, 0.0);
-  if (L.attractors) {
-    r.attractors.assign(NX * NY, 0);
-    r.initial_states.assign(n * 4, 0.0);
-  }
-  std::vector<double> signature(L.basin ? NX * NY * signature_values : 0);
-  for (int tt = 0; tt < L.tiles; ++tt) {
-    if (!tile_valid(dir, L, hash, tt))
-      throw std::runtime_error("tile " + std::to_string(tt) + " went missing");
-    const auto d = read_tile(dir, L, tt);
-    const std::size_t o = std::size_t(d.row0) * NX * K;
-    auto place = [&](const auto& src, auto& dst, std::size_t per) {
-      std::copy(src.begin(), src.end(), dst.begin() + o * per);
-    };
-    for (const auto& ob : observable_table())
-      if (L.computes(ob.id)) place(d.values[ob.id], r.values[ob.id], 1);
-    if (L.spectrum) place(d.spectrum, r.spectrum, 4);
-    if (L.attractors) {
-      std::copy(d.attractors.begin(), d.attractors.end(), r.attractors.begin() + std::size_t(d.row0) * NX);
-      place(d.initial, r.initial_states, 4);
-    }
-    if (L.basin) place(d.signature, signature, signature_values);
-  }
-  if (L.basin)
-    r.attractors = label_basins(signature, r.values[observable::period], r.values[observable::flag],
-                                spec.attractor_tol, section_scale(resolve(spec.params)), r.basins);
-}
-
-}  // namespace
-
 map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_text,
                     const map_run_options& opts) {
   check_map_spec(spec);
@@ -472,7 +424,8 @@ map_outcome run_map(const map_spec& spec, backend& be, const std::string& dir_te
   // enough that a long map saves tiles at least every half minute or so (by the calibration).
   // An adaptive batch holds several pools' worth, so that settled lanes' slots have pixels to take.
   const std::size_t pools = spec.adaptive.enabled ? 4 : 1;
-  std::size_t want = std::max<std::size_t>(1, pools * (opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes()));
+  std::size_t want =
+      std::max<std::size_t>(1, pools * (opts.batch_lanes ? opts.batch_lanes : be.preferred_lanes()));
   if (!opts.batch_lanes && outcome.estimate_seconds > 30) {
     std::size_t left = 0;
     for (int u = 0; u < L.tiles; ++u)

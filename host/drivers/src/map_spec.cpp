@@ -129,4 +129,14 @@ void check_map_spec(const map_spec& s) {
   for (std::int64_t r = 0; r < s.y.count; ++r) row_params(s, r);
 }
 
+double map_eta_seconds(double lane_steps_left, double run_steps, double elapsed, double calibration_rate) {
+  const double observed = elapsed > 0 && run_steps > 0 ? run_steps / elapsed : 0;
+  if (observed <= 0 && calibration_rate <= 0) return -1;
+  if (lane_steps_left <= 0) return 0;
+  if (observed <= 0) return lane_steps_left / calibration_rate;
+  if (calibration_rate <= 0) return lane_steps_left / observed;
+  const double f = run_steps / (run_steps + lane_steps_left);
+  return lane_steps_left * (f / observed + (1 - f) / calibration_rate);
+}
+
 }  // namespace rotorsweep

@@ -256,7 +256,8 @@ std::string map_meta_json(const map_spec& spec, const map_outcome& o, const back
         {"repeats", spec.adaptive.repeats},
         {"lanes_settled_this_process", o.lanes_settled},
         {"meaning",
-         "a lane whose last `repeats` section pairs p <= max_period apart agree within settle_tol (relative to "
+         "a lane whose last `repeats` section pairs p <= max_period apart agree within settle_tol (relative "
+         "to "
          "the orbit's size) stops: mle and spectrum from the Floquet multipliers of its p-revolution "
          "monodromy matrix, observers and the kept sections from that period"}};
   const std::size_t flagged = flagged_lanes(o.result.values);

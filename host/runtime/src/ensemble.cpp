@@ -148,10 +148,11 @@ void ensemble<T>::copy_lane(ensemble& src, std::size_t from, std::size_t to) {
   for_each_value_field(src, view, [&](int row, std::vector<T>& v, T*&, field_use, int) { values[row] = &v; });
   for_each_count_field(src, view, out,
                        [&](int row, std::vector<double>& v, double*&, field_use, int) { counts[row] = &v; });
-  for_each_value_field(*this, view,
-                       [&](int row, std::vector<T>& v, T*&, field_use, int) { v[to] = (*values[row])[from]; });
-  for_each_count_field(*this, view, out,
-                       [&](int row, std::vector<double>& v, double*&, field_use, int) { v[to] = (*counts[row])[from]; });
+  for_each_value_field(
+      *this, view, [&](int row, std::vector<T>& v, T*&, field_use, int) { v[to] = (*values[row])[from]; });
+  for_each_count_field(*this, view, out, [&](int row, std::vector<double>& v, double*&, field_use, int) {
+    v[to] = (*counts[row])[from];
+  });
   force_scale[to] = src.force_scale[from];
   flag[to] = src.flag[from];
 }
@@ -163,7 +164,8 @@ void ensemble<T>::set_lanes(std::size_t n) {
   padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   kernels::soa_lanes<T> view{};
   kernels::lane_outputs<T> out{};
-  for_each_value_field(*this, view, [&](int, std::vector<T>& v, T*&, field_use, int) { v.resize(padded, T(0)); });
+  for_each_value_field(*this, view,
+                       [&](int, std::vector<T>& v, T*&, field_use, int) { v.resize(padded, T(0)); });
   for_each_count_field(*this, view, out,
                        [&](int, std::vector<double>& v, double*&, field_use, int) { v.resize(padded, 0.0); });
   force_scale.resize(padded, 1.0);

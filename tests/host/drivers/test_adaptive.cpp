@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("rotorsweep_adaptive_test_" + std::to_string(::getpid())) / name;
+  const auto d =
+      fs::temp_directory_path() / ("rotorsweep_adaptive_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -52,7 +53,8 @@ rs::map_outcome run(const rs::map_spec& s, rs::backend& be, const std::string& n
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 void expect_same_values(const rs::map_result& a, const rs::map_result& b) {
@@ -96,8 +98,7 @@ TEST_P(adaptive_test, floquet_exponents_match_finite_differences_of_the_return_m
   // Two rubbing period-1 orbits of the maps' job (y0 at the top of its range).
   for (const std::string omega : {"0.3774193548", "0.6096774194"}) {
     SCOPED_TRACE("omega " + omega);
-    auto s = rotor_map("omega=" + omega + ":" + omega + ":1",
-                       "y0=0.0100002:0.0100002:1", 512, true);
+    auto s = rotor_map("omega=" + omega + ":" + omega + ":1", "y0=0.0100002:0.0100002:1", 512, true);
     s.lyapunov.method = rs::lyapunov_method::variational;
     const auto o = run(s, *be, "floquet");
     ASSERT_EQ(o.lanes_settled, 1);

@@ -31,8 +31,8 @@ struct adaptive_settings {
 };
 
 /// The smallest p <= s.max_period whose last s.repeats section pairs p apart agree within
-/// s.tol relative to the orbit's size (the largest scaled component of the sections), or 0. sections: the lane's last
-/// `count` sections, [count][4], oldest first; needs count >= s.repeats + p.
+/// s.tol relative to the orbit's size (the largest scaled component of the sections), or 0. sections: the
+/// lane's last `count` sections, [count][4], oldest first; needs count >= s.repeats + p.
 int settled_period(const double* sections, int count, const model_params& p, const adaptive_settings& s);
 
 /// Floquet exponents ln |mu| / time of the dim x dim monodromy matrix m (column-major: m[c * dim
