@@ -25,7 +25,7 @@ for r in $(seq "$rounds"); do
     start=$(date +%s.%N)
     "$bin" "${job[@]}" --adaptive "$mode" --out "$dir" > "$out/${n}_$mode.log" 2>&1
     end=$(date +%s.%N)
-    rows+="$mode $(echo "$end - $start" | bc)"$'\n'
+    rows+="$mode $(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.2f", b - a }')"$'\n'
   done
 done
 echo "$rows" | awk -v n="$n" 'NF { t[$1] = (t[$1] == "" || $2 < t[$1]) ? $2 : t[$1] }

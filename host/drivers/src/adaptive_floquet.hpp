@@ -16,6 +16,7 @@ void adaptive_pool<T>::floquet() {
   for (const auto& s : settled_) by_period[s.period].push_back(s);
   settled_.clear();
   const int dim = ph_[0].e.dim;
+  std::vector<double> window;
   for (const auto& [per, lanes] : by_period) {
     ensemble<T> m;
     m.configure((*jobs_)[lanes.front().job].p);
@@ -60,13 +61,15 @@ void adaptive_pool<T>::floquet() {
       if (ly_.spectrum()) o.spectrum = ex;
       // The rest of the lane's revolutions repeat the cycle: section q of the monodromy run
       // is the lane's section after revolution s.rev + q + 1.
-      o.window.assign(std::size_t(window_) * 4, nan);
+      window.assign(std::size_t(window_) * 4, nan);
       const T* cyc = m.section_data.data() + l0 * std::size_t(check_) * 4;
       for (int w = 0; w < window_; ++w) {
         const int rev = end_rev() - window_ + w + 1;
         const int q = ((rev - s.rev - 1) % per + per) % per;
-        for (int c = 0; c < 4; ++c) o.window[std::size_t(w) * 4 + c] = cyc[std::size_t(q) * 4 + c];
+        for (int c = 0; c < 4; ++c) window[std::size_t(w) * 4 + c] = cyc[std::size_t(q) * 4 + c];
       }
+      summary_(o, window.data(), p);
+      if (keep_window_) o.window = window;
     }
   }
 }

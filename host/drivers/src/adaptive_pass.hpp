@@ -10,12 +10,14 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <functional>
 #include <numeric>
 #include <thread>
 #include <vector>
 
 #include "pass.hpp"
 #include "rotorsweep/analysis.hpp"
+#include "rotorsweep/map.hpp"
 
 namespace rotorsweep::detail {
 
@@ -25,15 +27,22 @@ struct lane_job {
   std::array<double, 4> start{};
 };
 
-/// What a lane gave: every observable (its period excepted), the spectrum (variational), its
-/// last `window` sections, and whether (and where, in revolutions from its start) it settled.
+/// What a lane gave: every observable (its period excepted), the spectrum (variational), what
+/// its last `window` sections tell (period, basin signature; the sections themselves only
+/// where a pixel's starts are compared), and whether (and where, in revolutions from its
+/// start) it settled.
 struct lane_outcome {
   lane_values v{};
   std::array<double, 4> spectrum{};
-  std::vector<double> window;  // [window][4]
+  int period = 0;
+  std::array<double, basin_signature_values> signature{};
+  std::vector<double> window;  // [window][4], kept only when asked for
   int settled_period = 0;      // 0: ran its whole length
   int settled_rev = 0;
 };
+
+/// Fills a lane's period and signature from its last sections ([window][4]).
+using lane_summary = std::function<void(lane_outcome&, const double* window, const model_params&)>;
 
 /// Revolutions between settling checks: a divisor of the transient and of the recorded
 /// revolutions in 8..32 where one exists, so that lanes that start together stay together
@@ -51,14 +60,18 @@ inline int check_interval(const integrator_settings& in) {
 template <class T>
 class adaptive_pool {
  public:
+  // summary: what a lane's last `window` sections give; keep_window: also keep them.
   adaptive_pool(backend& be, const trig_table<T>& table, const integrator_settings& in,
-                const lyapunov_settings& ly, const adaptive_settings& a, int window)
+                const lyapunov_settings& ly, const adaptive_settings& a, int window, lane_summary summary,
+                bool keep_window)
       : be_(be),
         table_(table),
         in_(in),
         ly_(ly),
         a_(a),
         window_(window),
+        summary_(std::move(summary)),
+        keep_window_(keep_window),
         mode_(recorded_mode(ly)),
         check_(check_interval(in)),
         history_(std::max(window, a.history())),
@@ -129,6 +142,8 @@ class adaptive_pool {
   lyapunov_settings ly_;
   adaptive_settings a_;
   int window_;
+  lane_summary summary_;
+  bool keep_window_;
   kernels::lyapunov_mode mode_;
   int check_, history_, phases_;
   const std::vector<lane_job>* jobs_ = nullptr;
@@ -138,7 +153,7 @@ class adaptive_pool {
   std::vector<settled_lane> settled_;
   // What one share of a call's slots found (the host's work after a call goes in shares).
   struct share {
-    std::vector<double> scratch;
+    std::vector<double> scratch, window;
     std::vector<settled_lane> settled;
     double credit = 0;
   };
@@ -221,7 +236,7 @@ class adaptive_pool {
     sl.rev += revs;
     sl.kept = std::min(history_, sl.kept + revs);
     if (ph.e.flag[i] || sl.rev == end_rev()) {
-      finish(ph, i, sh.scratch);
+      finish(ph, i, sh);
       sh.credit += nominal(end_rev()) - before;
       return;
     }
@@ -246,14 +261,17 @@ class adaptive_pool {
   }
 
   // A lane that ran its whole length (or was stopped as non-finite or runaway).
-  void finish(phase& ph, std::size_t i, std::vector<double>& scratch) {
+  void finish(phase& ph, std::size_t i, share& sh) {
     auto& sl = ph.slots[i];
     auto& o = (*out_)[sl.job];
-    o.v = observables_of(ph.e, i, ly_, in_.sections, (*jobs_)[sl.job].p, &o.spectrum);
-    o.window.assign(std::size_t(window_) * 4, std::nan(""));
+    const auto& p = (*jobs_)[sl.job].p;
+    o.v = observables_of(ph.e, i, ly_, in_.sections, p, &o.spectrum);
+    sh.window.assign(std::size_t(window_) * 4, std::nan(""));
     const int have = std::min(sl.kept, window_);
-    const double* last = last_sections(ph, i, have, scratch);
-    std::copy(last, last + std::size_t(have) * 4, o.window.end() - std::ptrdiff_t(have) * 4);
+    const double* last = last_sections(ph, i, have, sh.scratch);
+    std::copy(last, last + std::size_t(have) * 4, sh.window.end() - std::ptrdiff_t(have) * 4);
+    summary_(o, sh.window.data(), p);
+    if (keep_window_) o.window = sh.window;
     sl.done = true;
   }
 

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "adaptive_pass.hpp"
 #include "map_parts.hpp"
+#include "map_pixels.hpp"
 #include "pass.hpp"
 #include "rotorsweep/analysis.hpp"
 #include "rotorsweep/error.hpp"
@@ -78,48 +80,6 @@ struct runner {
         });
   }
 
-  // A lane of a full-length pass as the adaptive pool reports its lanes.
-  template <class T>
-  lane_outcome outcome_of(const ensemble<T>& e, std::size_t lane, const model_params& p) const {
-    lane_outcome o;
-    o.v = detail::observables_of(e, lane, map_lyapunov(s), s.integ.sections, p, &o.spectrum);
-    if (L.period) {
-      const int M = s.window();
-      const T* src = e.section_data.data() + lane * std::size_t(e.sections) * 4;
-      o.window.assign(src, src + std::size_t(M) * 4);
-    }
-    return o;
-  }
-
-  void gather(const lane_outcome& v, tile_data& d, std::size_t out, const model_params& p) const {
-    for (const auto& o : observable_table())
-      if (o.id != observable::period && L.computes(o.id)) d.values[o.id][out] = v.v[int(o.id)];
-    if (L.spectrum) std::copy(v.spectrum.begin(), v.spectrum.end(), d.spectrum.begin() + out * 4);
-    if (L.period) {
-      const int M = s.window();
-      const int per = v.v[int(observable::flag)] != 0 ? 0 : detect_period(v.window.data(), M, p, s.period);
-      d.values[observable::period][out] = per;
-      if (L.basin) basin_signature(v.window.data(), M, per, p, d.signature.data() + out * signature_values);
-    }
-  }
-
-  // The K starts of a pixel, outcomes first..first + K.
-  void attractors_of(const lane_outcome* first, tile_data& d, std::size_t pixel,
-                     const model_params& p) const {
-    const int K = s.start.starts, M = s.window();
-    std::vector<double> sec(std::size_t(K) * M * 4);
-    for (int k = 0; k < K; ++k)
-      std::copy(first[k].window.begin(), first[k].window.end(), sec.begin() + k * M * 4);
-    std::vector<std::int32_t> periods(std::size_t(K), 0);
-    std::vector<std::uint8_t> flags(std::size_t(K), 0);
-    for (std::size_t k = 0; k < std::size_t(K); ++k) {
-      periods[k] = static_cast<std::int32_t>(d.values[observable::period][pixel * K + k]);
-      flags[k] = static_cast<std::uint8_t>(d.values[observable::flag][pixel * K + k]);
-    }
-    d.attractors[pixel] =
-        count_attractors(sec.data(), M, periods.data(), flags.data(), K, p, s.attractor_tol);
-  }
-
   // The pixel parameters of every row of a batch, in order.
   std::vector<std::vector<model_params>> batch_rows(const std::vector<int>& tiles) const {
     std::vector<std::vector<model_params>> rows;
@@ -160,8 +120,23 @@ struct runner {
             j.p = rows[row][c];
             j.start = start_state(s.start, box, std::uint64_t(L.row0(t) + r) * NX + c, k, &rows[row][c]);
           }
+    // Adaptive: every lane's outcome from the pool; else one ensemble, read lane by lane.
     std::vector<lane_outcome> res;
-    if (!(s.adaptive.enabled ? adaptive(jobs, table, res) : full_length(jobs, table, res))) return false;
+    std::optional<ensemble<T>> e;
+    if (s.adaptive.enabled) {
+      if (!adaptive(jobs, table, res)) return false;
+    } else {
+      e.emplace(make_ensemble<T>(jobs.size(), jobs.front().p));
+      for (std::size_t l = 0; l < jobs.size(); ++l) {
+        e->set_params(l, jobs[l].p);
+        e->set_state(l, jobs[l].start);
+      }
+      e->fill_padding();
+      if (!pass(*e, table)) return false;
+    }
+    std::vector<lane_outcome> tmp(K);
+    std::vector<const lane_outcome*> starts(K);
+    std::vector<double> buf;
     row = 0;
     for (std::size_t i = 0; i < tiles.size(); ++i) {
       auto& d = out[i];
@@ -171,29 +146,14 @@ struct runner {
         for (std::size_t c = 0; c < NX; ++c) {
           const std::size_t first = first_lane(row, c);
           for (std::size_t k = 0, lane = first; k < std::size_t(K); ++k, ++lane, ++o) {
-            gather(res[lane], d, o, rows[row][c]);
+            starts[k] = e ? outcome_of(s, L, *e, lane, rows[row][c], tmp[k], buf) : &res[lane];
+            gather(L, *starts[k], d, o);
             if (L.attractors)
               std::copy(jobs[lane].start.begin(), jobs[lane].start.end(), d.initial.begin() + o * 4);
           }
-          if (L.attractors) attractors_of(res.data() + first, d, std::size_t(r) * NX + c, rows[row][c]);
+          if (L.attractors) attractors_of(s, starts.data(), d, std::size_t(r) * NX + c, rows[row][c]);
         }
     }
-    return true;
-  }
-
-  // Every lane of a batch together, each its whole length.
-  template <class T>
-  bool full_length(const std::vector<lane_job>& jobs, const trig_table<T>& table,
-                   std::vector<lane_outcome>& res) {
-    auto e = make_ensemble<T>(jobs.size(), jobs.front().p);
-    for (std::size_t l = 0; l < jobs.size(); ++l) {
-      e.set_params(l, jobs[l].p);
-      e.set_state(l, jobs[l].start);
-    }
-    e.fill_padding();
-    if (!pass(e, table)) return false;
-    res.resize(jobs.size());
-    for (std::size_t l = 0; l < jobs.size(); ++l) res[l] = outcome_of(e, l, jobs[l].p);
     return true;
   }
 
@@ -201,7 +161,10 @@ struct runner {
   template <class T>
   bool adaptive(const std::vector<lane_job>& jobs, const trig_table<T>& table,
                 std::vector<lane_outcome>& res) {
-    adaptive_pool<T> pool(be, table, s.integ, map_lyapunov(s), s.adaptive, L.period ? s.window() : 0);
+    adaptive_pool<T> pool(
+        be, table, s.integ, map_lyapunov(s), s.adaptive, L.period ? s.window() : 0,
+        [this](lane_outcome& o, const double* w, const model_params& p) { summarise(s, L, o, w, p); },
+        L.attractors);
     const bool ok = pool.run(
         jobs, opts.batch_lanes ? opts.batch_lanes : std::max<std::size_t>(lane_padding, be.preferred_lanes()),
         res, [&] { return stopping(); },
@@ -226,6 +189,9 @@ struct runner {
     const std::size_t chains = rows.size() * K;
     auto e = make_ensemble<T>(chains, rows.front().front());
     for (std::size_t i = 0; i < tiles.size(); ++i) L.allocate(out[i], tiles[i]);
+    std::vector<lane_outcome> tmp(K);
+    std::vector<const lane_outcome*> starts(K);
+    std::vector<double> buf;
     auto start_of = [&](std::size_t row, std::size_t c, int k) {
       return start_state(s.start, box, std::uint64_t(first_row + row) * NX, k, &rows[row][c]);
     };
@@ -246,14 +212,13 @@ struct runner {
         auto& d = out[i];
         for (int r = 0; r < d.rows; ++r, ++row) {
           const std::size_t pixel = std::size_t(r) * NX + c;
-          std::vector<lane_outcome> res(K);
           for (int k = 0; k < K; ++k) {
             const std::size_t l = row * K + k, o = pixel * K + k;
-            res[k] = outcome_of(e, l, rows[row][c]);
-            gather(res[k], d, o, rows[row][c]);
+            starts[k] = outcome_of(s, L, e, l, rows[row][c], tmp[k], buf);
+            gather(L, *starts[k], d, o);
             if (L.attractors) std::copy(initial[l].begin(), initial[l].end(), d.initial.begin() + o * 4);
           }
-          if (L.attractors) attractors_of(res.data(), d, pixel, rows[row][c]);
+          if (L.attractors) attractors_of(s, starts.data(), d, pixel, rows[row][c]);
         }
       }
     }
