@@ -41,18 +41,13 @@ void adaptive_pool<T>::floquet() {
       o.settled_rev = s.rev;
       // Column c of the monodromy matrix in the scaled state: the tangent times its scale.
       std::array<double, 16> mono{};
-      std::array<double, 4> scale{1, 1, 1, 1};
       bool bad = false;
       for (int c = 0; c < dim; ++c) {
         const std::size_t l = l0 + c;
         bad = bad || m.flag[l];
-        if (m.model == kernels::rotor_model) {
-          const double dl = m.coeffs[static_cast<int>(kernels::coeff::inv_dl)][l];
-          const double dv = m.coeffs[static_cast<int>(kernels::coeff::inv_dv)][l];
-          scale = {dl, dl, dv, dv};
-        }
         const double grow = std::exp(m.log_r[0][l]);
-        for (int r = 0; r < dim; ++r) mono[c * dim + r] = double(m.tangent[r][l]) * scale[r] * grow;
+        for (int r = 0; r < dim; ++r)
+          mono[c * dim + r] = double(m.tangent[r][l]) * m.scaled_state_factor(l, r) * grow;
       }
       const double nan = std::nan("");
       std::array<double, 4> ex{nan, nan, nan, nan};

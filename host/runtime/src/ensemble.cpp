@@ -11,20 +11,11 @@ namespace rotorsweep {
 
 template <class T>
 void ensemble<T>::resize(std::size_t n, int sections_per_lane, int steps_per_revolution) {
-  coeff_version = 0;
   steps_per_rev = steps_per_revolution;
-  lanes = n;
-  padded = (n + lane_padding - 1) / lane_padding * lane_padding;
   sections = sections_per_lane;
-  kernels::soa_lanes<T> view{};
-  kernels::lane_outputs<T> out{};
-  for_each_value_field(*this, view,
-                       [&](int, std::vector<T>& v, T*&, field_use, int) { v.assign(padded, T(0)); });
-  for_each_count_field(*this, view, out,
-                       [&](int, std::vector<double>& v, double*&, field_use, int) { v.assign(padded, 0.0); });
-  force_scale.assign(padded, 1.0);
-  flag.assign(padded, 0);
-  section_data.assign(padded * static_cast<std::size_t>(sections) * 4, T(0));
+  // Nothing kept: every lane starts zeroed (force scale 1), as set_lanes makes new lanes.
+  set_lanes(0);
+  set_lanes(n);
 }
 
 template <class T>
@@ -113,13 +104,19 @@ void ensemble<T>::seed_tangents() {
   for (std::size_t i = 0; i < padded; ++i) seed_tangents(i);
 }
 
-// The scaled-state unit vector c in the lane's own units: 1 for a plain model; 1 / inv_dl
-// for the rotor's positions, 1 / inv_dv for its velocities.
+template <class T>
+double ensemble<T>::scaled_state_factor(std::size_t i, int c) const {
+  if (model != kernels::rotor_model) return 1.0;
+  const auto k = c < 2 ? kernels::coeff::inv_dl : kernels::coeff::inv_dv;
+  return double(coeffs[static_cast<int>(k)][i]);
+}
+
+// The scaled-state unit vector c in the lane's own units: 1 for a plain model's components
+// (0 beyond its dimension); 1 / inv_dl for the rotor's positions, 1 / inv_dv for its velocities.
 template <class T>
 static T unit_component(const ensemble<T>& e, std::size_t i, int c) {
   if (e.model != kernels::rotor_model) return T(c < e.dim ? 1 : 0);
-  const auto k = c < 2 ? kernels::coeff::inv_dl : kernels::coeff::inv_dv;
-  return static_cast<T>(1.0 / double(e.coeffs[static_cast<int>(k)][i]));
+  return static_cast<T>(1.0 / e.scaled_state_factor(i, c));
 }
 
 template <class T>

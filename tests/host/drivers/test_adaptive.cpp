@@ -91,7 +91,20 @@ std::array<double, 16> return_map_jacobian(rs::backend& be, const rs::model_para
   return m;
 }
 
-class adaptive_test : public rs::testing::backend_fixture {};
+class adaptive_test : public rs::testing::backend_fixture {
+ protected:
+  // Runs `on` (adaptive) and the same job off; expects no lane to settle and the same bytes.
+  // Returns the full-length run's result.
+  rs::map_result expect_never_settles(const rs::map_spec& on, const std::string& name) {
+    auto be = make();
+    auto off = on;
+    off.adaptive.enabled = false;
+    const auto a = run(on, *be, name + "_on"), b = run(off, *be, name + "_off");
+    EXPECT_EQ(a.lanes_settled, 0);
+    expect_same_values(a.result, b.result);
+    return b.result;
+  }
+};
 
 TEST_P(adaptive_test, floquet_exponents_match_finite_differences_of_the_return_map) {
   auto be = make();
@@ -126,19 +139,13 @@ TEST_P(adaptive_test, floquet_exponents_match_finite_differences_of_the_return_m
 }
 
 TEST_P(adaptive_test, chaotic_lanes_never_settle_and_keep_their_full_length_bytes) {
-  auto be = make();
   // Omega 0.74 from rest (the reference case's chaos) and a strip beyond it.
-  const auto on = rotor_map("omega=0.74:0.9:6", "y0=0.0100002:0.0100002:1", 512, true);
-  auto off = on;
-  off.adaptive.enabled = false;
-  const auto a = run(on, *be, "chaos_on"), b = run(off, *be, "chaos_off");
-  EXPECT_EQ(a.lanes_settled, 0);
-  for (double l : b.result.values[rs::observable::mle]) EXPECT_GT(l, 0.05);
-  expect_same_values(a.result, b.result);
+  const auto full =
+      expect_never_settles(rotor_map("omega=0.74:0.9:6", "y0=0.0100002:0.0100002:1", 512, true), "chaos");
+  for (double l : full.values[rs::observable::mle]) EXPECT_GT(l, 0.05);
 }
 
 TEST_P(adaptive_test, quasi_periodic_lanes_never_settle) {
-  auto be = make();
   // Undamped linear oscillator forced off resonance: the sections turn on a circle by 2 pi /
   // omega each period, an irrational rotation.
   rs::map_spec s;
@@ -153,12 +160,8 @@ TEST_P(adaptive_test, quasi_periodic_lanes_never_settle) {
   s.observables = rs::parse_observables("mle,period");
   s.lyapunov.enabled = true;
   s.adaptive.enabled = true;
-  auto off = s;
-  off.adaptive.enabled = false;
-  const auto a = run(s, *be, "qp_on"), b = run(off, *be, "qp_off");
-  EXPECT_EQ(a.lanes_settled, 0);
-  for (double p : b.result.values[rs::observable::period]) EXPECT_EQ(p, 0);
-  expect_same_values(a.result, b.result);
+  const auto full = expect_never_settles(s, "qp");
+  for (double p : full.values[rs::observable::period]) EXPECT_EQ(p, 0);
 }
 
 TEST_P(adaptive_test, refills_threads_and_pool_sizes_give_the_same_bytes) {

@@ -77,6 +77,9 @@ struct ensemble {
   void reset_observers(std::size_t i);
   void seed_twin(std::size_t i, double eps);
   void seed_tangents(std::size_t i);
+  /// What component c of lane i is multiplied by in the scaled state the twins, tangents and
+  /// periods use: inv_dl (positions) or inv_dv (velocities) for the rotor, 1 for a plain model.
+  double scaled_state_factor(std::size_t i, int c) const;
   /// Tangent vector 0 along the scaled-state unit vector c (what seed_tangents gives vector
   /// c), its log sum cleared: the tangent method then carries column c of a monodromy matrix.
   void seed_tangent_along(std::size_t i, int c);
